@@ -1,0 +1,307 @@
+"""Scene schema: typed, validated sections, YAML loading and dotted ``--set`` overrides.
+
+A scene is one YAML file (DESIGN.md section 5).  Every problem is collected and reported at once as a
+:class:`ConfigError` whose lines name the dotted key, the offending value and what would be valid; the
+command line turns it into exit code 2 before any kernel is compiled.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal, Optional
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+
+class ConfigError(ValueError):
+    """Invalid scene.  ``problems`` is a list of ``(dotted_key, value, message)``."""
+
+    def __init__(self, problems: list[tuple[str, Any, str]]):
+        self.problems = problems
+        lines = [f"  {key} = {value!r}: {msg}" for key, value, msg in problems]
+        super().__init__("invalid scene:\n" + "\n".join(lines))
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class Physics(_Section):
+    gravity: float = Field(9.81, gt=0)
+    density: float = Field(1000.0, gt=0)
+    viscosity: float = Field(1.0e-6, ge=0, description="kinematic viscosity, m^2/s")
+
+
+class Discretisation(_Section):
+    spacing: float = Field(gt=0, description="initial particle spacing dp, m")
+    re_ratio: float = Field(2.3, gt=1.0, le=4.5, description="cutoff radius re = re_ratio * spacing")
+    gamma: float = Field(0.01, ge=0, le=1, description="mixed-source blending parameter of eq. 12")
+    laplacian: Literal["normalised", "paper"] = Field(
+        "normalised", description="PPE Laplacian: exact eq.-9 weight normalised on the lattice, or eq. 10 as printed")
+    pressure_gradient: Literal["min_reference", "conservative"] = Field(
+        "min_reference", description="gradient stencil: (P_j - P_hat_i) or the momentum-conservative (P_i + P_j) of eq. 5")
+    gradient_density: Literal["local", "n0"] = Field(
+        "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")
+    surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")
+    surface_beta_low: float = Field(0.8, gt=0, lt=1, description="n < this * n0: surface")
+    surface_alpha: float = Field(0.9, gt=0, description="|F| > alpha |F|0: surface (eq. 19)")
+
+
+class Solver(_Section):
+    preconditioner: Literal["jacobi"] = "jacobi"
+    tolerance: float = Field(1.0e-8, gt=0, lt=1, description="CG residual relative to ||b||")
+    max_iterations: int = Field(5000, gt=0)
+
+
+class Time(_Section):
+    dt: float = Field(gt=0)
+    end: float = Field(gt=0)
+
+
+class Tank(_Section):
+    length: float = Field(gt=0)
+    height: float = Field(gt=0)
+
+
+class WaterBlock(_Section):
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+
+class Water(_Section):
+    depth: Optional[float] = Field(None, gt=0)
+    blocks: Optional[list[WaterBlock]] = None
+
+    @model_validator(mode="after")
+    def _one_of(self):
+        if (self.depth is None) == (self.blocks is None):
+            raise ValueError("give exactly one of water.depth or water.blocks")
+        return self
+
+
+class Gauge(_Section):
+    name: str
+    type: Literal["elevation", "front", "column_height", "pressure"]
+    x: Optional[float] = None
+    point: Optional[tuple[float, float]] = None
+    radius: Optional[float] = Field(None, gt=0)
+
+
+class Frames(_Section):
+    interval: float = Field(0.04, gt=0)
+    width: int = Field(1280, gt=0)
+
+
+class Output(_Section):
+    interval: float = Field(0.01, gt=0)
+    frames: Frames = Frames()
+    checkpoint_interval: float = Field(1.0, gt=0)
+    progress_interval_s: float = Field(2.0, gt=0, description="seconds of wall time between progress lines")
+
+
+class Scene(_Section):
+    name: str = Field(min_length=1)
+    physics: Physics = Physics()
+    discretisation: Discretisation
+    solver: Solver = Solver()
+    time: Time
+    tank: Tank
+    water: Water
+    gauges: list[Gauge] = []
+    output: Output = Output()
+
+    # --- derived quantities -------------------------------------------------------------------------
+    @property
+    def spacing(self) -> float:
+        return self.discretisation.spacing
+
+    @property
+    def cutoff_radius(self) -> float:
+        return self.discretisation.re_ratio * self.discretisation.spacing
+
+    @property
+    def still_water_level(self) -> Optional[float]:
+        return self.water.depth
+
+
+# ----------------------------------------------------------------------------------------------------
+def _dotted(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+def _lookup(data: Any, loc: tuple) -> Any:
+    cur = data
+    for part in loc:
+        try:
+            cur = cur[part]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return cur
+
+
+def _parse_value(text: str) -> Any:
+    """Parse the right-hand side of ``--set key=value`` as YAML (numbers, lists, booleans, strings)."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:
+    """Set dotted keys (``a.b.c`` or ``bodies[0].mass``) in a nested dict; returns a new dict."""
+    import copy
+    import re
+
+    data = copy.deepcopy(data)
+    problems = []
+    for key, value in overrides.items():
+        parts: list[Any] = []
+        for token in key.split("."):
+            m = re.fullmatch(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)", token)
+            if not m:
+                problems.append((key, value, "not a dotted key (use section.key or list[index].key)"))
+                parts = []
+                break
+            parts.append(m.group(1))
+            parts.extend(int(i) for i in re.findall(r"\[(\d+)\]", m.group(2)))
+        if not parts:
+            continue
+        cur = data
+        ok = True
+        for part in parts[:-1]:
+            if isinstance(part, int):
+                if not isinstance(cur, list) or part >= len(cur):
+                    ok = False
+                    break
+                cur = cur[part]
+            else:
+                if not isinstance(cur, dict):
+                    ok = False
+                    break
+                cur = cur.setdefault(part, {})
+        last = parts[-1]
+        if ok and isinstance(last, int):
+            ok = isinstance(cur, list) and last < len(cur)
+        elif ok:
+            ok = isinstance(cur, dict)
+        if not ok:
+            problems.append((key, value, "no such place in the scene to set"))
+            continue
+        cur[last] = _parse_value(value) if isinstance(value, str) else value
+    if problems:
+        raise ConfigError(problems)
+    return data
+
+
+def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
+    """Cross-field checks that a single field's type cannot express."""
+    problems = []
+    L, H = scene.tank.length, scene.tank.height
+    dp = scene.spacing
+    if scene.time.end < scene.time.dt:
+        problems.append(("time.end", scene.time.end, f"must be at least one step (time.dt = {scene.time.dt})"))
+    if 4 * dp > min(L, H):
+        problems.append(("discretisation.spacing", dp, f"must be at most a quarter of the tank's smaller side ({min(L, H)})"))
+    if scene.water.depth is not None:
+        if scene.water.depth > H:
+            problems.append(("water.depth", scene.water.depth, f"must not exceed tank.height = {H}"))
+        elif scene.water.depth < 2 * dp:
+            problems.append(("water.depth", scene.water.depth, f"must be at least two spacings (2 x {dp})"))
+    for i, b in enumerate(scene.water.blocks or []):
+        for axis, (lo, hi), top in (("x", b.x, L), ("y", b.y, H)):
+            key = f"water.blocks[{i}].{axis}"
+            if not (0.0 <= lo < hi <= top + 1e-12):
+                problems.append((key, [lo, hi], f"must satisfy 0 <= lo < hi <= {top} (inside the tank)"))
+            elif hi - lo < dp:
+                problems.append((key, [lo, hi], f"narrower than one spacing ({dp})"))
+    names = set()
+    for i, g in enumerate(scene.gauges):
+        if g.name in names or g.name in ("t",):
+            problems.append((f"gauges[{i}].name", g.name, "gauge names must be unique and not 't'"))
+        names.add(g.name)
+        if g.type in ("elevation", "column_height"):
+            if g.x is None:
+                problems.append((f"gauges[{i}].x", None, f"required for a {g.type} gauge"))
+            elif not 0.0 <= g.x <= L:
+                problems.append((f"gauges[{i}].x", g.x, f"must lie inside the tank, 0 <= x <= {L}"))
+        if g.type == "pressure":
+            if g.point is None:
+                problems.append((f"gauges[{i}].point", None, "required for a pressure gauge"))
+            elif not (0.0 <= g.point[0] <= L and 0.0 <= g.point[1] <= H):
+                problems.append((f"gauges[{i}].point", list(g.point), f"must lie inside the tank [0, {L}] x [0, {H}]"))
+    c_visc = scene.physics.viscosity * scene.time.dt / dp**2
+    if c_visc > 0.1:
+        problems.append(("time.dt", scene.time.dt,
+                         f"viscous number nu dt / dp^2 = {c_visc:.3g} exceeds 0.1; use dt <= {0.1 * dp**2 / scene.physics.viscosity:.3g}"))
+    if scene.water.depth is not None:
+        courant = math.sqrt(scene.physics.gravity * scene.water.depth) * scene.time.dt / dp
+        if courant > 1.0:
+            problems.append(("time.dt", scene.time.dt,
+                             f"Courant number sqrt(g h) dt / dp = {courant:.3g} exceeds 1; use dt <= {dp / math.sqrt(scene.physics.gravity * scene.water.depth):.3g}"))
+    return problems
+
+
+def validate(data: Any) -> Scene:
+    """Validate a scene mapping; raise :class:`ConfigError` listing every problem."""
+    if not isinstance(data, dict):
+        raise ConfigError([("<scene>", type(data).__name__, "a scene file must be a YAML mapping")])
+    try:
+        scene = Scene.model_validate(data)
+    except ValidationError as exc:
+        problems = []
+        for err in exc.errors():
+            loc = tuple(err["loc"])
+            key = _dotted(loc) or "<scene>"
+            value = err.get("input") if err["type"] != "missing" else None
+            msg = err["msg"]
+            if err["type"] == "extra_forbidden":
+                msg = "unknown key"
+            elif err["type"] == "missing":
+                msg = "required key is missing"
+            problems.append((key, value, msg))
+        raise ConfigError(problems) from None
+    problems = _check_consistency(scene)
+    if problems:
+        raise ConfigError(problems)
+    return scene
+
+
+def load_scene(source: str | Path | dict, overrides: Optional[dict[str, Any]] = None) -> Scene:
+    """Load a scene from a YAML path (or an already-parsed mapping) and apply dotted overrides."""
+    if isinstance(source, dict):
+        data = source
+    else:
+        path = Path(source)
+        if not path.is_file():
+            raise ConfigError([("<scene>", str(path), "no such scene file")])
+        try:
+            data = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as exc:
+            raise ConfigError([("<scene>", str(path), f"not valid YAML: {exc}")]) from None
+    if overrides:
+        if not isinstance(data, dict):
+            raise ConfigError([("<scene>", type(data).__name__, "a scene file must be a YAML mapping")])
+        data = apply_overrides(data, overrides)
+    return validate(data)
+
+
+def parse_set_arguments(items: list[str]) -> dict[str, Any]:
+    """``["a.b=1", ...]`` -> ``{"a.b": "1"}``; values are parsed as YAML when applied."""
+    out = {}
+    problems = []
+    for item in items or []:
+        if "=" not in item:
+            problems.append(("--set", item, "expected key=value"))
+            continue
+        k, v = item.split("=", 1)
+        out[k.strip()] = v
+    if problems:
+        raise ConfigError(problems)
+    return out

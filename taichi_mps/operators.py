@@ -1,0 +1,98 @@
+"""MPS kernel weights and the normalisation constants of the operators (paper eqs. 4-10, 17-19).
+
+The per-particle sums themselves live in :mod:`taichi_mps.solver` as Taichi kernels; this module owns
+the weight functions they share and the constants taken from the initial full lattice.
+
+PPE Laplacian (eq. 9 with the kernel of eq. 4).  With ``s = 0.85 r + 0.15 re``:
+``W = re/s - 1``, ``dW/dr = -0.85 re / s^2``, ``d2W/dr2 = 2 * 0.85^2 re / s^3 = 1.445 re / s^3``, so eq. 9's
+weight ``W'' - W'/r`` is ``c(r) = re (1.445 / s^3 + 0.85 / (r s^2))``.  The paper's eq. 10 prints
+``2.295 / s^3``: that is ``c`` with ``r`` set to ``s`` (exact only at ``r = re``) and without the factor
+``re``.  Normalised with eq. 9's ``1/n0`` neither reproduces ``lap(r^2) = 2D`` on the lattice, so the
+default (``laplacian: normalised``) scales like ``lambda`` in eq. 7::
+
+    lap(phi)_i = L0 * sum_j c(r_ij) (phi_j - phi_i),    L0 = 2D / (sum_j c(r_j) r_j^2) on the lattice,
+
+which is exact for quadratic fields on the lattice by construction.  ``laplacian: paper`` keeps eq. 10
+(with the ``re`` factor restored for dimensional consistency) and its ``1/n0``, for comparison.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import taichi as ti
+
+DIM = 2
+
+
+@ti.func
+def kernel_weight(r: ti.f64, re: ti.f64) -> ti.f64:
+    """Non-singular kernel, eq. 4."""
+    w = 0.0
+    if r < re:
+        w = re / (0.85 * r + 0.15 * re) - 1.0
+    return w
+
+
+@ti.func
+def laplacian_weight(r: ti.f64, re: ti.f64, paper_form: ti.template()) -> ti.f64:
+    """Weight c(r) of the higher-order Laplacian (eq. 9 exact, or eq. 10 as printed)."""
+    c = 0.0
+    if r < re:
+        s = 0.85 * r + 0.15 * re
+        if ti.static(paper_form):
+            c = 2.295 * re / (s * s * s)
+        else:
+            c = re * (1.445 / (s * s * s) + 0.85 / (r * s * s))
+    return c
+
+
+def kernel_weight_np(r, re):
+    r = np.asarray(r, dtype=np.float64)
+    return np.where(r < re, re / (0.85 * r + 0.15 * re) - 1.0, 0.0)
+
+
+def laplacian_weight_np(r, re, paper_form=False):
+    r = np.asarray(r, dtype=np.float64)
+    s = 0.85 * r + 0.15 * re
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c = 2.295 * re / s**3 if paper_form else re * (1.445 / s**3 + 0.85 / (r * s**2))
+    return np.where(r < re, c, 0.0)
+
+
+def lattice_offsets(re_ratio: float, half_plane: bool = False) -> np.ndarray:
+    """Offsets (in spacings) of the neighbours of a lattice site within ``re``; optionally only y <= 0."""
+    m = int(math.ceil(re_ratio)) + 1
+    i, j = np.meshgrid(np.arange(-m, m + 1), np.arange(-m, m + 1), indexing="ij")
+    off = np.column_stack([i.ravel(), j.ravel()]).astype(np.float64)
+    r = np.hypot(off[:, 0], off[:, 1])
+    keep = (r > 0) & (r < re_ratio)
+    if half_plane:
+        keep &= off[:, 1] <= 0
+    return off[keep]
+
+
+@dataclass(frozen=True)
+class LatticeConstants:
+    """Normalisation constants of the full initial lattice (computed once per scene)."""
+
+    n0: float                 # particle number density, eq. 6
+    lam: float                # lambda of eq. 8
+    laplacian_scale: float    # L0 (normalised) or 1/n0 (paper form)
+    surface_asymmetry0: float # |F|0, eq. 18, for a particle on a flat free surface
+
+    @classmethod
+    def compute(cls, spacing: float, re_ratio: float, laplacian: str = "normalised"):
+        re = re_ratio * spacing
+        off = lattice_offsets(re_ratio) * spacing
+        r = np.hypot(off[:, 0], off[:, 1])
+        w = kernel_weight_np(r, re)
+        n0 = float(w.sum())
+        lam = float((w * r**2).sum() / w.sum())
+        paper = laplacian == "paper"
+        c = laplacian_weight_np(r, re, paper)
+        scale = 1.0 / n0 if paper else 2.0 * DIM / float((c * r**2).sum())
+        half = lattice_offsets(re_ratio, half_plane=True) * spacing
+        rh = np.hypot(half[:, 0], half[:, 1])
+        F = DIM / n0 * ((-half) / rh[:, None] * kernel_weight_np(rh, re)[:, None]).sum(axis=0)
+        return cls(n0=n0, lam=lam, laplacian_scale=scale, surface_asymmetry0=float(np.hypot(*F)))

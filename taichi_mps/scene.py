@@ -1,0 +1,138 @@
+"""Geometry builders: scene -> numpy particle arrays.
+
+Conventions (DESIGN.md 3.1): x = 0 at the left wall's inner face, y = 0 at the tank bottom, the tank's inner
+region is ``[0, length] x [0, height]`` and its walls lie outside it.  Every lattice site sits at
+``(i + 1/2) dp``, so a still surface of ``depth`` has its top particle centres at ``depth - dp/2``.
+
+Particle kinds:
+
+* ``FLUID``;
+* ``WALL``: the first boundary layer, an unknown of the pressure equation unless it is a surface particle;
+* ``DUMMY``: the layers behind it (``floor(re/dp) + 1`` layers in all, so that a wall particle as well as a
+  fluid particle touching the wall sees a full support).  Dummies are not unknowns; their pressure is
+  extrapolated hydrostatically from the nearest wall particle (``dummy_wall``).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .config import Scene
+
+FLUID, WALL, DUMMY = 0, 1, 2
+KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}
+
+#: boundary ids: -1 for fluid, 0 for the fixed tank; later ids for moving boundaries and bodies
+TANK = 0
+
+
+@dataclass
+class ParticleSet:
+    position: np.ndarray          # (N, 2) float64
+    velocity: np.ndarray          # (N, 2) float64
+    kind: np.ndarray              # (N,) int32, FLUID / WALL / DUMMY
+    boundary: np.ndarray          # (N,) int32, -1 for fluid
+    dummy_wall: np.ndarray        # (N,) int32, index of the nearest wall particle for dummies, else -1
+    spacing: float
+    boundary_names: list = field(default_factory=lambda: ["tank"])
+
+    @property
+    def count(self) -> dict:
+        return {
+            "fluid": int(np.sum(self.kind == FLUID)),
+            "wall": int(np.sum(self.kind == WALL)),
+            "dummy": int(np.sum(self.kind == DUMMY)),
+            "total": int(self.kind.size),
+        }
+
+
+def boundary_layers(re_ratio: float) -> int:
+    """Layers of wall + dummy particles so that a wall particle sees a full support."""
+    return int(math.floor(re_ratio)) + 1
+
+
+def _lattice(n_lo: int, n_hi: int, dp: float) -> np.ndarray:
+    return (np.arange(n_lo, n_hi) + 0.5) * dp
+
+
+def fluid_lattice(scene: Scene) -> np.ndarray:
+    """Fluid particle centres for ``water.depth`` or each of ``water.blocks``."""
+    dp = scene.spacing
+    L = scene.tank.length
+    eps = 1e-9 * dp
+    if scene.water.depth is not None:
+        blocks = [((0.0, L), (0.0, scene.water.depth))]
+    else:
+        blocks = [(b.x, b.y) for b in scene.water.blocks]
+    pts = []
+    for (x0, x1), (y0, y1) in blocks:
+        xs = _lattice(int(math.floor(x0 / dp)), int(math.ceil(x1 / dp)), dp)
+        ys = _lattice(int(math.floor(y0 / dp)), int(math.ceil(y1 / dp)), dp)
+        xs = xs[(xs > x0 + eps) & (xs < x1 - eps)]
+        ys = ys[(ys > y0 + eps) & (ys < y1 - eps)]
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        pts.append(np.column_stack([X.ravel(), Y.ravel()]))
+    p = np.concatenate(pts) if pts else np.zeros((0, 2))
+    # overlapping blocks: keep each lattice site once
+    keys = np.round(p / dp - 0.5).astype(np.int64)
+    _, first = np.unique(keys, axis=0, return_index=True)
+    return p[np.sort(first)]
+
+
+def tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """Left, right and bottom walls of the open-topped tank: positions and kinds (WALL / DUMMY)."""
+    dp = scene.spacing
+    nl = boundary_layers(scene.discretisation.re_ratio)
+    nx = int(round(scene.tank.length / dp))
+    ny = int(round(scene.tank.height / dp))
+    i = np.arange(-nl, nx + nl)
+    j = np.arange(-nl, ny)
+    I, J = np.meshgrid(i, j, indexing="ij")
+    I, J = I.ravel(), J.ravel()
+    outside = (I < 0) | (I >= nx) | (J < 0)
+    I, J = I[outside], J[outside]
+    # Chebyshev layer index: 0 for the wall layer touching the inner region
+    layer_x = np.where(I < 0, -I - 1, np.where(I >= nx, I - nx, -1))
+    layer_y = np.where(J < 0, -J - 1, -1)
+    layer = np.maximum(layer_x, layer_y)
+    pos = np.column_stack([(I + 0.5) * dp, (J + 0.5) * dp])
+    kind = np.where(layer == 0, WALL, DUMMY).astype(np.int32)
+    return pos, kind
+
+
+def nearest_wall(position: np.ndarray, kind: np.ndarray, boundary: np.ndarray) -> np.ndarray:
+    """For each dummy, the index of the nearest wall particle of the same boundary (chunked numpy)."""
+    out = np.full(kind.size, -1, dtype=np.int32)
+    for b in np.unique(boundary[boundary >= 0]):
+        walls = np.flatnonzero((kind == WALL) & (boundary == b))
+        dummies = np.flatnonzero((kind == DUMMY) & (boundary == b))
+        if dummies.size == 0:
+            continue
+        if walls.size == 0:
+            raise ValueError(f"boundary {b} has dummy particles but no wall layer")
+        wp = position[walls]
+        for start in range(0, dummies.size, 2048):
+            chunk = dummies[start:start + 2048]
+            d2 = ((position[chunk, None, :] - wp[None, :, :]) ** 2).sum(axis=2)
+            out[chunk] = walls[np.argmin(d2, axis=1)]
+    return out
+
+
+def build_particles(scene: Scene) -> ParticleSet:
+    """All particles of the scene, fluid first, then boundaries."""
+    fluid = fluid_lattice(scene)
+    wall_pos, wall_kind = tank_walls(scene)
+    position = np.concatenate([fluid, wall_pos]).astype(np.float64)
+    kind = np.concatenate([np.full(len(fluid), FLUID, np.int32), wall_kind])
+    boundary = np.concatenate([np.full(len(fluid), -1, np.int32), np.full(len(wall_pos), TANK, np.int32)])
+    dummy_wall = nearest_wall(position, kind, boundary)
+    return ParticleSet(
+        position=position,
+        velocity=np.zeros_like(position),
+        kind=kind,
+        boundary=boundary,
+        dummy_wall=dummy_wall,
+        spacing=scene.spacing,
+    )

@@ -1,0 +1,590 @@
+"""The modified-MPS fluid model: Taichi fields and one time step (DESIGN.md 3.4, paper eqs. 11-16).
+
+Choices the paper leaves open, stated once here and tested in ``tests/``:
+
+* **Boundary particles** (DESIGN 3.1).  Wall particles are unknowns of the PPE and go through surface
+  detection like fluid; dummies are not unknowns and take part neither in the PPE Laplacian nor in the
+  divergence; their pressure is extrapolated hydrostatically from their nearest wall particle,
+  ``P_d = max(0, P_w + rho g (y_w - y_d))``, for the pressure gradient.
+* **Wall Neumann condition counted once.**  The divergence ``div(u*)`` of a *fluid* row sums fluid
+  neighbours only; a *wall* row sums its fluid neighbours' motion relative to the wall.  So fluid moving
+  into a wall raises the wall particle's pressure, not both ends of the pair.
+* **Number density in eq. 12.**  The paper's text says ``n^k`` in eq. 12 and ``n*`` in eq. 11; we use
+  ``n*`` (the density at the temporary positions, the ones the PPE is solved on).
+* **Pressure gradient.**  Eq. 5's momentum-conservative form ``(P_i + P_j)`` is kept selectable
+  (``discretisation.pressure_gradient: conservative``); the default subtracts the neighbourhood minimum
+  ``P_hat_i`` (Koshizuka's form, ``P_j - P_hat_i``), which is exact for a uniform field next to a free
+  surface and measured the calmer of the two (README, "Stability").  Negative pressures are clipped to
+  zero in the gradient (water does not pull).
+* **Neighbour lists** are built once per step at the temporary positions ``r*``; the viscous term of the
+  next step reuses them with current distances (particles move a small fraction of ``dp`` per step).
+"""
+
+import math
+
+import numpy as np
+import taichi as ti
+
+from .config import Scene
+from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
+from .scene import DUMMY, FLUID, WALL, ParticleSet, boundary_layers
+
+MAX_NEIGHBOURS = 48
+#: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
+CG_BLOCK = 8
+#: particle count from which kernels run their loops in parallel
+PARALLEL_THRESHOLD = 30000
+
+
+class DivergenceError(RuntimeError):
+    """The state became unphysical; ``diagnosis`` says what, where and when."""
+
+    def __init__(self, diagnosis: str):
+        super().__init__(diagnosis)
+        self.diagnosis = diagnosis
+
+
+@ti.data_oriented
+class MPSModel:
+    """Owns every Taichi field of one scene (allocated once) and advances it by one step."""
+
+    def __init__(self, scene: Scene, particles: ParticleSet, serial=None):
+        self.scene = scene
+        self.particles = particles
+        dp = scene.spacing
+        self.dp = dp
+        self.re = scene.cutoff_radius
+        d = scene.discretisation
+        self.constants = LatticeConstants.compute(dp, d.re_ratio, d.laplacian)
+        self.n0 = self.constants.n0
+        self.rho = scene.physics.density
+        self.nu = scene.physics.viscosity
+        self.gravity_y = -scene.physics.gravity
+        self.gamma = d.gamma
+        self.paper_laplacian = d.laplacian == "paper"
+        self.conservative_gradient = d.pressure_gradient == "conservative"
+        self.local_gradient_density = d.gradient_density == "local"
+        self.n = n = particles.kind.size
+        #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
+        self.serial = bool(serial) if serial is not None else n < PARALLEL_THRESHOLD
+
+        # background grid of cells of size re for the neighbour search
+        nl = boundary_layers(d.re_ratio)
+        self.grid_x0 = -(nl + 1) * dp
+        self.grid_y0 = -(nl + 1) * dp
+        hi_x = scene.tank.length + (nl + 1) * dp
+        hi_y = 1.5 * scene.tank.height + (nl + 1) * dp
+        self.cell_size = self.re
+        self.ncx = int(math.ceil((hi_x - self.grid_x0) / self.cell_size))
+        self.ncy = int(math.ceil((hi_y - self.grid_y0) / self.cell_size))
+        self.lam = self.constants.lam
+        self.laplacian_scale = self.constants.laplacian_scale
+        self.surface_low = d.surface_beta_low * self.n0
+        self.surface_high = d.surface_beta * self.n0
+        self.surface_f_limit = d.surface_alpha * self.constants.surface_asymmetry0
+        ncell = self.ncx * self.ncy
+
+        vec = ti.types.vector(2, ti.f64)
+        self.position = ti.Vector.field(2, ti.f64, n)
+        self.position_n = ti.Vector.field(2, ti.f64, n)
+        self.velocity = ti.Vector.field(2, ti.f64, n)
+        self.acceleration = ti.Vector.field(2, ti.f64, n)
+        self.kind = ti.field(ti.i32, n)
+        self.boundary = ti.field(ti.i32, n)
+        self.dummy_wall = ti.field(ti.i32, n)
+        self.number_density = ti.field(ti.f64, n)
+        self.is_surface = ti.field(ti.i32, n)
+        self.is_unknown = ti.field(ti.i32, n)
+        self.pressure = ti.field(ti.f64, n)
+        self.rhs = ti.field(ti.f64, n)
+        self.diag = ti.field(ti.f64, n)
+        self.dirichlet_weight = ti.field(ti.f64, n)
+
+        self.cell_count = ti.field(ti.i32, ncell)
+        self.cell_start = ti.field(ti.i32, ncell + 1)
+        self.cell_of = ti.field(ti.i32, n)
+        self.cell_sorted = ti.field(ti.i32, n)
+        self.neighbour = ti.field(ti.i32, (n, MAX_NEIGHBOURS))
+        self.neighbour_count = ti.field(ti.i32, n)
+        self.matrix_col = ti.field(ti.i32, (n, MAX_NEIGHBOURS))
+        self.matrix_val = ti.field(ti.f64, (n, MAX_NEIGHBOURS))
+        self.matrix_len = ti.field(ti.i32, n)
+
+        self.cg_r = ti.field(ti.f64, n)
+        self.cg_z = ti.field(ti.f64, n)
+        self.cg_p = ti.field(ti.f64, n)
+        self.cg_Ap = ti.field(ti.f64, n)
+        self.cg_scalar = ti.field(ti.f64, 8)
+        self.group = ti.field(ti.i32, n)
+        self.grounded = ti.field(ti.i32, n)
+        self.flags = ti.field(ti.i32, 4)    # 0: neighbour overflow, 1: out of grid, 2: label changed
+        self.max_speed = 0.0
+
+        self.position.from_numpy(particles.position)
+        self.position_n.from_numpy(particles.position)
+        self.velocity.from_numpy(particles.velocity)
+        self.kind.from_numpy(particles.kind)
+        self.boundary.from_numpy(particles.boundary)
+        self.dummy_wall.from_numpy(particles.dummy_wall)
+        self.pressure.fill(0.0)
+        self.time = 0.0
+        self.step_count = 0
+        self.last_cg_iterations = 0
+        self.last_cg_residual = 0.0
+        self.last_floating_groups = 0
+        self.update_neighbours()
+        self.compute_number_density()
+        self.detect_surface()
+
+    # ------------------------------------------------------------------ neighbour search (cell list)
+    @ti.func
+    def cell_index(self, p):
+        cx = int(ti.floor((p[0] - self.grid_x0) / self.cell_size))
+        cy = int(ti.floor((p[1] - self.grid_y0) / self.cell_size))
+        inside = 1
+        if cx < 0 or cx >= self.ncx or cy < 0 or cy >= self.ncy:
+            inside = 0
+        cx = ti.max(0, ti.min(self.ncx - 1, cx))
+        cy = ti.max(0, ti.min(self.ncy - 1, cy))
+        return cx, cy, inside
+
+    @ti.kernel
+    def count_cells(self):
+        ti.loop_config(serialize=self.serial)
+        for c in range(self.ncx * self.ncy):
+            self.cell_count[c] = 0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            cx, cy, inside = self.cell_index(self.position[i])
+            if inside == 0:
+                self.flags[1] += 1
+            c = cx * self.ncy + cy
+            self.cell_of[i] = c
+            ti.atomic_add(self.cell_count[c], 1)
+
+    @ti.kernel
+    def sort_into_cells(self):
+        """Counting sort: serial prefix sum and serial scatter, so the order within a cell is the
+        particle order (deterministic neighbour lists)."""
+        ti.loop_config(serialize=True)
+        for c in range(self.ncx * self.ncy):
+            if c == 0:
+                self.cell_start[0] = 0
+            self.cell_start[c + 1] = self.cell_start[c] + self.cell_count[c]
+            self.cell_count[c] = 0
+        ti.loop_config(serialize=True)
+        for i in range(self.n):
+            c = self.cell_of[i]
+            self.cell_sorted[self.cell_start[c] + self.cell_count[c]] = i
+            self.cell_count[c] += 1
+
+    @ti.kernel
+    def build_neighbour_lists(self):
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            count = 0
+            if self.kind[i] != DUMMY:
+                cx, cy, inside = self.cell_index(self.position[i])
+                for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+                    nx, ny = cx + ox, cy + oy
+                    if 0 <= nx < self.ncx and 0 <= ny < self.ncy:
+                        c = nx * self.ncy + ny
+                        for s in range(self.cell_start[c], self.cell_start[c + 1]):
+                            j = self.cell_sorted[s]
+                            if j != i and (self.position[j] - self.position[i]).norm() < self.re:
+                                if count < MAX_NEIGHBOURS:
+                                    self.neighbour[i, count] = j
+                                    count += 1
+                                else:
+                                    self.flags[0] += 1
+            self.neighbour_count[i] = count
+
+    def update_neighbours(self):
+        self.count_cells()
+        self.sort_into_cells()
+        self.build_neighbour_lists()
+
+    # ------------------------------------------------------------------ explicit stage (eqs. 13-14)
+    @ti.kernel
+    def viscous_and_body_forces(self):
+        """a_i = nu lap(u)_i + g, with the standard Laplacian of eqs. 7-8."""
+        coeff = 2.0 * DIM / (self.n0 * self.lam)
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                lap = ti.Vector([0.0, 0.0])
+                for k in range(self.neighbour_count[i]):
+                    j = self.neighbour[i, k]
+                    r = (self.position[j] - self.position[i]).norm()
+                    lap += (self.velocity[j] - self.velocity[i]) * kernel_weight(r, self.re)
+                self.acceleration[i] = self.nu * coeff * lap + ti.Vector([0.0, self.gravity_y])
+
+    @ti.kernel
+    def advance_explicit(self, dt: ti.f64):
+        """u* = u + dt a;  r* = r + dt u*  (fluid only)."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            self.position_n[i] = self.position[i]
+            if self.kind[i] == FLUID:
+                self.velocity[i] += dt * self.acceleration[i]
+                self.position[i] += dt * self.velocity[i]
+
+    # ------------------------------------------------------------------ number density and free surface
+    @ti.kernel
+    def compute_number_density(self):
+        """n_i = sum_j W(r_ij), eq. 6."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            n = 0.0
+            for k in range(self.neighbour_count[i]):
+                j = self.neighbour[i, k]
+                n += kernel_weight((self.position[j] - self.position[i]).norm(), self.re)
+            self.number_density[i] = n
+
+    @ti.kernel
+    def detect_surface(self):
+        """Eqs. 17-19: n < beta_low n0 surface; n > beta n0 interior; between, surface if |F| > alpha |F|0."""
+        low = self.surface_low
+        high = self.surface_high
+        f_limit = self.surface_f_limit
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            surface = 0
+            if self.kind[i] != DUMMY:
+                n = self.number_density[i]
+                if n < low:
+                    surface = 1
+                elif n <= high:
+                    F = ti.Vector([0.0, 0.0])
+                    for k in range(self.neighbour_count[i]):
+                        j = self.neighbour[i, k]
+                        dx = self.position[i] - self.position[j]
+                        r = dx.norm()
+                        F += dx / r * kernel_weight(r, self.re)
+                    F *= DIM / self.n0
+                    if F.norm() > f_limit:
+                        surface = 1
+            self.is_surface[i] = surface
+            self.is_unknown[i] = 1 if (self.kind[i] != DUMMY and surface == 0) else 0
+
+    # ------------------------------------------------------------------ pressure Poisson equation (eq. 12)
+    @ti.kernel
+    def assemble_pressure_equation(self, dt: ti.f64):
+        """Rows of -lap(P) = -[(1-gamma) rho/dt div(u*) - gamma rho/dt^2 (n*-n0)/n0] for each unknown.
+
+        Off-diagonal entries are stored only for unknown neighbours (compact rows); Dirichlet (surface)
+        neighbours contribute to the diagonal alone; dummies are left out.
+        """
+        scale = self.laplacian_scale
+        div_coeff = DIM / self.n0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            m = 0
+            diag = 0.0
+            offsum = 0.0
+            b = 0.0
+            if self.is_unknown[i] == 1:
+                div = 0.0
+                for k in range(self.neighbour_count[i]):
+                    j = self.neighbour[i, k]
+                    if self.kind[j] != DUMMY:
+                        dx = self.position[j] - self.position[i]
+                        r = dx.norm()
+                        c = scale * laplacian_weight(r, self.re, ti.static(self.paper_laplacian))
+                        diag += c
+                        if self.is_unknown[j] == 1:
+                            self.matrix_col[i, m] = j
+                            self.matrix_val[i, m] = c
+                            offsum += c
+                            m += 1
+                        if self.kind[j] == FLUID:
+                            div += (self.velocity[j] - self.velocity[i]).dot(dx) / (r * r) * kernel_weight(r, self.re)
+                div *= div_coeff
+                compression = (self.number_density[i] - self.n0) / self.n0
+                source = (1.0 - self.gamma) * self.rho / dt * div - self.gamma * self.rho / (dt * dt) * compression
+                b = -source
+            self.matrix_len[i] = m
+            self.diag[i] = diag
+            self.dirichlet_weight[i] = diag - offsum
+            self.rhs[i] = b
+            if self.is_unknown[i] == 0 and self.kind[i] != DUMMY:
+                self.pressure[i] = 0.0
+
+    # --- groups of unknowns with no Dirichlet neighbour (the matrix would be singular there)
+    @ti.kernel
+    def init_groups(self):
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            self.group[i] = i if self.is_unknown[i] == 1 else -1
+            self.grounded[i] = 0
+
+    @ti.kernel
+    def propagate_groups(self) -> ti.i32:
+        """Min-label propagation along matrix edges plus pointer jumping (labels only decrease)."""
+        changed = 0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                g = self.group[i]
+                for m in range(self.matrix_len[i]):
+                    g = ti.min(g, self.group[self.matrix_col[i, m]])
+                g = ti.min(g, self.group[g])
+                if g < self.group[i]:
+                    self.group[i] = g
+                    changed += 1
+        return changed
+
+    @ti.kernel
+    def pin_floating_groups(self) -> ti.i32:
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1 and self.dirichlet_weight[i] > 1e-12 * self.diag[i]:
+                self.grounded[self.group[i]] = 1
+        pinned = 0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1 and self.grounded[self.group[i]] == 0:
+                # a small compressibility term: makes the block's rows definite, P ~ 0 offset
+                self.diag[i] *= 1.0 + 1e-3
+                pinned += 1
+        return pinned
+
+    def handle_floating_groups(self) -> int:
+        self.init_groups()
+        while self.propagate_groups() > 0:
+            pass
+        return self.pin_floating_groups()
+
+    # --- Jacobi-preconditioned conjugate gradients
+    @ti.func
+    def matvec_row(self, x: ti.template(), i):
+        y = self.diag[i] * x[i]
+        for m in range(self.matrix_len[i]):
+            y -= self.matrix_val[i, m] * x[self.matrix_col[i, m]]
+        return y
+
+    # CG scalars live in ``self.cg_scalar``: 0 r.z, 1 r.r, 2 target r.r, 3 beta, 4 converged, 5 iterations
+    @ti.kernel
+    def cg_start(self, tolerance: ti.f64) -> ti.f64:
+        """r = b - A x0 (warm start: x0 is the previous pressure), z = r / diag, p = 0; returns ||b||."""
+        rz = 0.0
+        rr = 0.0
+        bb = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            self.cg_p[i] = 0.0
+            if self.is_unknown[i] == 1:
+                r = self.rhs[i] - self.matvec_row(self.pressure, i)
+                z = r / self.diag[i]
+                self.cg_r[i] = r
+                self.cg_z[i] = z
+                rz += r * z
+                rr += r * r
+                bb += self.rhs[i] * self.rhs[i]
+        target = tolerance * tolerance * bb
+        self.cg_scalar[0] = rz
+        self.cg_scalar[1] = rr
+        self.cg_scalar[2] = target
+        self.cg_scalar[3] = 0.0
+        self.cg_scalar[4] = 1.0 if rr <= target else 0.0
+        self.cg_scalar[5] = 0.0
+        return ti.sqrt(bb)
+
+    @ti.kernel
+    def cg_iterations(self, count: ti.template()) -> ti.f64:
+        """``count`` Jacobi-PCG iterations in one launch (statically unrolled; each pass is a parallel
+        loop).  Iterations after convergence do nothing.  Returns r.r."""
+        for _ in ti.static(range(count)):
+            active = self.cg_scalar[4] == 0.0
+            beta = self.cg_scalar[3]
+            ti.loop_config(serialize=self.serial)
+            for i in range(self.n):
+                if active and self.is_unknown[i] == 1:
+                    self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
+            pAp = 0.0
+            ti.loop_config(serialize=self.serial)
+            for i in range(self.n):
+                if active and self.is_unknown[i] == 1:
+                    ap = self.matvec_row(self.cg_p, i)
+                    self.cg_Ap[i] = ap
+                    pAp += self.cg_p[i] * ap
+            if active and pAp <= 0.0:
+                self.cg_scalar[4] = 2.0     # breakdown: the matrix is not definite
+            update = self.cg_scalar[4] == 0.0
+            alpha = 0.0
+            if update:
+                alpha = self.cg_scalar[0] / pAp
+            rz = 0.0
+            rr = 0.0
+            ti.loop_config(serialize=self.serial)
+            for i in range(self.n):
+                if update and self.is_unknown[i] == 1:
+                    self.pressure[i] += alpha * self.cg_p[i]
+                    r = self.cg_r[i] - alpha * self.cg_Ap[i]
+                    self.cg_r[i] = r
+                    z = r / self.diag[i]
+                    self.cg_z[i] = z
+                    rz += r * z
+                    rr += r * r
+            if update:
+                self.cg_scalar[3] = rz / self.cg_scalar[0]
+                self.cg_scalar[0] = rz
+                self.cg_scalar[1] = rr
+                self.cg_scalar[5] += 1.0
+                if rr <= self.cg_scalar[2]:
+                    self.cg_scalar[4] = 1.0
+        return self.cg_scalar[1]
+
+    @ti.kernel
+    def cg_status(self) -> ti.types.vector(3, ti.f64):
+        return ti.Vector([self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]])
+
+    def solve_pressure(self) -> tuple[int, float]:
+        """Jacobi-preconditioned CG on A P = b, warm-started from the previous pressure, to
+        ``||r|| <= tolerance ||b||`` (relative to the right-hand side, not to the first residual, which a
+        warm start makes small).  Returns (iterations, relative residual)."""
+        bnorm = self.cg_start(self.scene.solver.tolerance)
+        if bnorm == 0.0:
+            return 0, 0.0
+        max_it = self.scene.solver.max_iterations
+        done = 0
+        while done < max_it:
+            self.cg_iterations(CG_BLOCK)
+            done += CG_BLOCK
+            rr, state, its = self.cg_status()
+            if state != 0.0:
+                break
+        return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+
+    @ti.kernel
+    def extrapolate_dummy_pressure(self):
+        """P_d = max(0, P_w - rho g.(r_w - r_d)) from the nearest wall particle w (DESIGN 3.1)."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == DUMMY:
+                w = self.dummy_wall[i]
+                p = self.pressure[w] - self.rho * self.gravity_y * (self.position[w][1] - self.position[i][1])
+
+                self.pressure[i] = ti.max(p, 0.0)
+
+    # ------------------------------------------------------------------ correction (eqs. 15-16)
+    @ti.kernel
+    def pressure_acceleration(self):
+        """-grad(P)/rho with eq. 5 (conservative) or the P_j - P_hat_i form; pressures clipped at 0.
+
+        ``gradient_density: local`` divides by the particle's own ``n_i`` instead of eq. 5's ``n0``
+        (measured: halves the near-wall spurious speed of still water at 0.2 s, README "Stability")."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                pi = ti.max(self.pressure[i], 0.0)
+                p_ref = pi
+                if ti.static(not self.conservative_gradient):
+                    for k in range(self.neighbour_count[i]):
+                        j = self.neighbour[i, k]
+                        p_ref = ti.min(p_ref, ti.max(self.pressure[j], 0.0))
+                grad = ti.Vector([0.0, 0.0])
+                for k in range(self.neighbour_count[i]):
+                    j = self.neighbour[i, k]
+                    dx = self.position[j] - self.position[i]
+                    r = dx.norm()
+                    pj = ti.max(self.pressure[j], 0.0)
+                    pair = pj + pi if ti.static(self.conservative_gradient) else pj - p_ref
+                    grad += pair / (r * r) * dx * kernel_weight(r, self.re)
+                density = self.n0
+                if ti.static(self.local_gradient_density):
+                    density = ti.max(self.number_density[i], 0.5 * self.n0)
+                self.acceleration[i] = -DIM / density * grad / self.rho
+
+    @ti.kernel
+    def correct(self, dt: ti.f64) -> ti.f64:
+        """u = u* - dt/rho grad P;  r = r_n + dt u."""
+        speed = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                self.velocity[i] += dt * self.acceleration[i]
+                self.position[i] = self.position_n[i] + dt * self.velocity[i]
+                speed = ti.max(speed, self.velocity[i].norm())
+        return speed
+
+    @ti.kernel
+    def count_escaped(self, length: ti.f64, tolerance: ti.f64) -> ti.i32:
+        """Fluid particles through a wall layer (more than ``tolerance`` outside the inner region)."""
+        count = 0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                p = self.position[i]
+                if p[0] < -tolerance or p[0] > length + tolerance or p[1] < -tolerance:
+                    count += 1
+        return count
+
+    @ti.kernel
+    def read_flags(self) -> ti.types.vector(2, ti.i32):
+        return ti.Vector([self.flags[0], self.flags[1]])
+
+    # ------------------------------------------------------------------ one step
+    def step(self, dt: float):
+        """Advance by ``dt`` in the order of DESIGN 3.4; raises :class:`DivergenceError`."""
+        self.viscous_and_body_forces()
+        self.advance_explicit(dt)
+        self.flags.fill(0)
+        self.update_neighbours()
+        self.compute_number_density()
+        self.detect_surface()
+        self.assemble_pressure_equation(dt)
+        self.last_floating_groups = self.handle_floating_groups()
+        its, res = self.solve_pressure()
+        self.last_cg_iterations, self.last_cg_residual = its, res
+        self.extrapolate_dummy_pressure()
+        self.pressure_acceleration()
+        self.max_speed = self.correct(dt)
+        self.time += dt
+        self.step_count += 1
+        self.check_state(dt)
+
+    def check_state(self, dt: float):
+        speed = self.max_speed
+        courant = speed * dt / self.dp
+        self.last_courant = courant
+        if not math.isfinite(speed) or not math.isfinite(self.last_cg_residual):
+            raise DivergenceError(self._locate_bad("non-finite velocity or pressure"))
+        if courant > 1.0:
+            raise DivergenceError(self._locate_bad(f"Courant number {courant:.3g} > 1 (max speed {speed:.3g} m/s)"))
+        overflow, out_of_grid = self.read_flags()
+        if overflow > 0:
+            raise DivergenceError(f"step {self.step_count}, t = {self.time:.5g} s: {overflow} neighbours beyond "
+                                  f"the list capacity {MAX_NEIGHBOURS}: particles are clustering")
+        escaped = self.count_escaped(self.scene.tank.length, 0.5 * self.dp)
+        if escaped > 0 or out_of_grid > 0:
+            raise DivergenceError(self._locate_bad(f"{max(escaped, out_of_grid)} fluid particle(s) left the tank"))
+
+    def _locate_bad(self, what: str) -> str:
+        pos = self.position.to_numpy()
+        vel = self.velocity.to_numpy()
+        kind = self.particles.kind
+        fl = np.flatnonzero(kind == FLUID)
+        speed = np.linalg.norm(vel[fl], axis=1)
+        bad = ~np.isfinite(speed) | ~np.all(np.isfinite(pos[fl]), axis=1)
+        L = self.scene.tank.length
+        out = (pos[fl, 0] < -0.5 * self.dp) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
+        if bad.any():
+            idx = fl[bad][:5]
+        elif out.any():
+            idx = fl[out][:5]
+        else:
+            idx = fl[np.argsort(-np.nan_to_num(speed, nan=np.inf))[:5]]
+        where = ", ".join(f"#{i} at ({pos[i, 0]:.4g}, {pos[i, 1]:.4g}) speed {np.linalg.norm(vel[i]):.3g}" for i in idx)
+        return f"step {self.step_count}, t = {self.time:.5g} s: {what}; particles {where}"
+
+    # ------------------------------------------------------------------ state access (numpy copies)
+    def state(self) -> dict:
+        return {
+            "position": self.position.to_numpy(),
+            "velocity": self.velocity.to_numpy(),
+            "pressure": self.pressure.to_numpy(),
+            "number_density": self.number_density.to_numpy(),
+            "surface": self.is_surface.to_numpy(),
+            "kind": self.particles.kind,
+        }
