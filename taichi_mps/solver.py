@@ -21,6 +21,7 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
 """
 
 import math
+from typing import Optional
 
 import numpy as np
 import taichi as ti
@@ -34,6 +35,15 @@ MAX_NEIGHBOURS = 48
 CG_BLOCK = 8
 #: particle count from which kernels run their loops in parallel
 PARALLEL_THRESHOLD = 30000
+
+
+def field_bytes_per_particle() -> int:
+    """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted)."""
+    per_slot = 4 + 4 + 8                      # neighbour index, matrix column, matrix value
+    vectors = 4 * 2 * 8                       # position, position_n, velocity, acceleration
+    scalars_f64 = 9 * 8                       # number density, pressure, rhs, diag, dirichlet weight, 4 CG vectors
+    scalars_i32 = 11 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, groups
+    return MAX_NEIGHBOURS * per_slot + vectors + scalars_f64 + scalars_i32
 
 
 class DivergenceError(RuntimeError):
@@ -577,6 +587,64 @@ class MPSModel:
             idx = fl[np.argsort(-np.nan_to_num(speed, nan=np.inf))[:5]]
         where = ", ".join(f"#{i} at ({pos[i, 0]:.4g}, {pos[i, 1]:.4g}) speed {np.linalg.norm(vel[i]):.3g}" for i in idx)
         return f"step {self.step_count}, t = {self.time:.5g} s: {what}; particles {where}"
+
+    # ------------------------------------------------------------------ operator access (tests, tools)
+    @ti.kernel
+    def _set_unknowns(self, dirichlet: ti.types.ndarray()):
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            self.is_surface[i] = dirichlet[i]
+            self.is_unknown[i] = 1 if (self.kind[i] != DUMMY and dirichlet[i] == 0) else 0
+
+    @ti.kernel
+    def _apply_matrix(self, x: ti.types.ndarray(), y: ti.types.ndarray()):
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            self.cg_p[i] = x[i]
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            y[i] = self.matvec_row(self.cg_p, i) if self.is_unknown[i] == 1 else 0.0
+
+    def assemble(self, dirichlet: np.ndarray, dt: float = 1.0):
+        """Assemble the PPE with the given Dirichlet mask (1 = P fixed at 0) at the current positions."""
+        self._set_unknowns(np.ascontiguousarray(dirichlet, dtype=np.int32))
+        self.assemble_pressure_equation(dt)
+
+    def laplacian(self, phi: np.ndarray) -> np.ndarray:
+        """The assembled PPE Laplacian applied to ``phi`` (``-A phi``; zero on non-unknowns).  With every
+        non-dummy particle an unknown this is ``L0 sum_j c(r_ij) (phi_j - phi_i)`` over non-dummy ``j``."""
+        y = np.zeros(self.n)
+        self._apply_matrix(np.ascontiguousarray(phi, dtype=np.float64), y)
+        return -y
+
+    def pressure_gradient(self, p: np.ndarray) -> np.ndarray:
+        """grad(P) at fluid particles from the solver's own gradient stencil (eq. 5 family)."""
+        self.pressure.from_numpy(np.ascontiguousarray(p, dtype=np.float64))
+        self.pressure_acceleration()
+        return -self.rho * self.acceleration.to_numpy()
+
+    def export_matrix(self):
+        """(scipy.sparse.csr_matrix A over the unknowns, b, index of each unknown) of the assembled PPE."""
+        import scipy.sparse as sp
+
+        unknown = np.flatnonzero(self.is_unknown.to_numpy() == 1)
+        pos = np.full(self.n, -1)
+        pos[unknown] = np.arange(unknown.size)
+        lengths = self.matrix_len.to_numpy()[unknown]
+        cols = self.matrix_col.to_numpy()[unknown]
+        vals = self.matrix_val.to_numpy()[unknown]
+        mask = np.arange(cols.shape[1])[None, :] < lengths[:, None]
+        rows = np.repeat(np.arange(unknown.size), lengths)
+        A = sp.csr_matrix((-vals[mask], (rows, pos[cols[mask]])), shape=(unknown.size, unknown.size))
+        A = A + sp.diags(self.diag.to_numpy()[unknown])
+        return A.tocsr(), self.rhs.to_numpy()[unknown], unknown
+
+    def solve_with_rhs(self, rhs: np.ndarray, initial: Optional[np.ndarray] = None) -> tuple[np.ndarray, int, float]:
+        """Solve the assembled matrix with a given right-hand side (``A P = rhs``) by the solver's CG."""
+        self.rhs.from_numpy(np.ascontiguousarray(rhs, dtype=np.float64))
+        self.pressure.from_numpy(np.zeros(self.n) if initial is None else np.ascontiguousarray(initial, dtype=np.float64))
+        its, res = self.solve_pressure()
+        return self.pressure.to_numpy(), its, res
 
     # ------------------------------------------------------------------ state access (numpy copies)
     def state(self) -> dict:

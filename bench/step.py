@@ -1,0 +1,62 @@
+"""Time of each phase of a step for the paper-size still-water tank.
+
+Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N]
+"""
+import argparse
+import collections
+import time
+
+from common import paper_tank
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--threads", type=int, default=2)
+ap.add_argument("--spacing", type=float, default=0.004)
+ap.add_argument("--steps", type=int, default=20)
+args = ap.parse_args()
+
+import taichi as ti  # noqa: E402
+
+from taichi_mps.scene import build_particles  # noqa: E402
+from taichi_mps.simulation import init_taichi  # noqa: E402
+from taichi_mps.solver import MPSModel  # noqa: E402
+
+scene = paper_tank(args.spacing)
+init_taichi("cpu", args.threads)
+t = time.perf_counter()
+particles = build_particles(scene)
+t_build = time.perf_counter() - t
+t = time.perf_counter()
+model = MPSModel(scene, particles)
+dt = scene.time.dt
+model.step(dt)
+ti.sync()
+t_first = time.perf_counter() - t
+print(f"particles: {particles.count}; scene build {t_build:.2f} s; model + first step (compile) {t_first:.2f} s")
+
+phases = collections.OrderedDict((k, 0.0) for k in
+                                 ["explicit", "neighbours", "density+surface", "assembly", "groups", "cg", "correction"])
+iterations = 0
+
+
+def timed(name, fn):
+    t0 = time.perf_counter()
+    out = fn()
+    ti.sync()
+    phases[name] += time.perf_counter() - t0
+    return out
+
+
+for _ in range(args.steps):
+    timed("explicit", lambda: (model.viscous_and_body_forces(), model.advance_explicit(dt)))
+    timed("neighbours", model.update_neighbours)
+    timed("density+surface", lambda: (model.compute_number_density(), model.detect_surface()))
+    timed("assembly", lambda: model.assemble_pressure_equation(dt))
+    timed("groups", model.handle_floating_groups)
+    its, _ = timed("cg", model.solve_pressure)
+    iterations += its
+    timed("correction", lambda: (model.extrapolate_dummy_pressure(), model.pressure_acceleration(), model.correct(dt)))
+total = sum(phases.values())
+print(f"{'phase':18s} {'ms/step':>9s} {'share':>6s}")
+for k, v in phases.items():
+    print(f"{k:18s} {v / args.steps * 1e3:9.2f} {v / total * 100:5.1f}%")
+print(f"{'total':18s} {total / args.steps * 1e3:9.2f}   ({iterations / args.steps:.0f} CG iterations per step, warm start)")

@@ -1,0 +1,98 @@
+"""Command line: ``taichi-mps run | check`` (DESIGN.md section 5).
+
+Exit codes: 0 completed, 2 invalid input (nothing run, nothing written), 3 diverged (outputs kept),
+130 interrupted.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from .config import ConfigError, load_scene, parse_set_arguments
+
+EXIT_OK, EXIT_INVALID, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+def _add_scene_args(p):
+    p.add_argument("scene", help="scene YAML file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scalar, e.g. --set discretisation.spacing=0.01 (repeatable)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="taichi-mps", description="2D modified-MPS numerical wave tank")
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a scene")
+    _add_scene_args(run)
+    run.add_argument("--out", help="run directory (default renders/<scene name>/)")
+    run.add_argument("--threads", type=int, help="CPU threads for Taichi")
+    run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
+    run.add_argument("--no-frames", action="store_true", help="do not render frames (no renderer yet)")
+    run.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    check = sub.add_parser("check", help="validate a scene and print derived quantities; runs nothing")
+    _add_scene_args(check)
+    return parser
+
+
+def _load(args):
+    return load_scene(args.scene, parse_set_arguments(args.overrides))
+
+
+def cmd_check(args) -> int:
+    from .operators import LatticeConstants
+    from .scene import build_particles
+
+    scene = _load(args)
+    particles = build_particles(scene)
+    c = particles.count
+    k = LatticeConstants.compute(scene.spacing, scene.discretisation.re_ratio, scene.discretisation.laplacian)
+    dp, dt = scene.spacing, scene.time.dt
+    steps = int(round(scene.time.end / dt))
+    print(f"scene {scene.name}: valid")
+    print(f"  particles        fluid {c['fluid']}, wall {c['wall']}, dummy {c['dummy']}, total {c['total']}")
+    print(f"  spacing          {dp} m, cutoff radius {scene.cutoff_radius:.4g} m, n0 = {k.n0:.5g}")
+    print(f"  steps            {steps} of dt = {dt} s to t = {scene.time.end} s")
+    if scene.water.depth is not None:
+        c0 = math.sqrt(scene.physics.gravity * scene.water.depth)
+        print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")
+    print(f"  viscous number   {scene.physics.viscosity * dt / dp**2:.3g}")
+    from .solver import field_bytes_per_particle
+    per = field_bytes_per_particle()
+    print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
+    return EXIT_OK
+
+
+def cmd_run(args) -> int:
+    from .simulation import Simulation
+
+    scene = _load(args)
+    out = Path(args.out) if args.out else Path("renders") / scene.name
+    sim = Simulation(scene, out_dir=out, arch=args.arch, threads=args.threads, echo=not args.quiet)
+    try:
+        status = sim.run()
+    finally:
+        sim.close()
+    print(f"{status}: t = {sim.time:.4g} s, {sim.steps} steps, outputs in {out}", file=sys.stderr)
+    if status == "diverged":
+        print(f"diagnosis: {sim.diagnosis}", file=sys.stderr)
+        return EXIT_DIVERGED
+    if status == "interrupted":
+        return EXIT_INTERRUPTED
+    return EXIT_OK
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "check":
+            return cmd_check(args)
+        return cmd_run(args)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return EXIT_INVALID
+
+
+if __name__ == "__main__":
+    sys.exit(main())

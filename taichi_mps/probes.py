@@ -1,0 +1,141 @@
+"""Wave gauges, diagnostics and the run directory's writers (DESIGN.md section 5).
+
+Gauges are evaluated in numpy on the state copied at output intervals (never per step).
+
+* ``elevation`` / ``column_height`` at ``x``: fluid particles whose centre lies within one spacing of
+  ``x`` are sorted by height and walked upward from the lowest; the walk stops at the first vertical gap
+  wider than 2.5 spacings, so drops and splashes above the water column are ignored.  The surface is
+  the last particle centre plus ``dp/2`` (a still surface at ``depth`` reads exactly ``depth``).
+  ``elevation`` reports it minus the still-water depth; ``column_height`` reports it as is.
+* ``front``: fluid particles within two spacings of the floor, sorted by ``x`` and walked from the
+  leftmost with the same gap rule; the front is the last centre plus ``dp/2``.
+* ``pressure``: mean pressure of fluid particles within ``radius`` (default two spacings) of ``point``.
+A gauge with no particle to read reports NaN.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from .scene import FLUID
+
+GAP = 2.5
+
+
+def _walk(values: np.ndarray, dp: float) -> Optional[float]:
+    if values.size == 0:
+        return None
+    v = np.sort(values)
+    gaps = np.flatnonzero(np.diff(v) > GAP * dp)
+    return float(v[gaps[0]] if gaps.size else v[-1])
+
+
+def surface_height(fluid_pos: np.ndarray, x: float, dp: float) -> float:
+    band = np.abs(fluid_pos[:, 0] - x) < dp
+    top = _walk(fluid_pos[band, 1], dp)
+    return np.nan if top is None else top + 0.5 * dp
+
+
+def front_position(fluid_pos: np.ndarray, dp: float) -> float:
+    floor = fluid_pos[:, 1] < 2.0 * dp
+    right = _walk(fluid_pos[floor, 0], dp)
+    return np.nan if right is None else right + 0.5 * dp
+
+
+def mean_pressure(fluid_pos: np.ndarray, fluid_p: np.ndarray, point, radius: float) -> float:
+    d = np.hypot(fluid_pos[:, 0] - point[0], fluid_pos[:, 1] - point[1])
+    sel = d < radius
+    return float(fluid_p[sel].mean()) if sel.any() else np.nan
+
+
+def evaluate_gauges(scene, state: dict) -> dict:
+    dp = scene.spacing
+    fluid = state["kind"] == FLUID
+    pos = state["position"][fluid]
+    out = {}
+    for g in scene.gauges:
+        if g.type == "elevation":
+            level = scene.still_water_level or 0.0
+            out[g.name] = surface_height(pos, g.x, dp) - level
+        elif g.type == "column_height":
+            out[g.name] = surface_height(pos, g.x, dp)
+        elif g.type == "front":
+            out[g.name] = front_position(pos, dp)
+        elif g.type == "pressure":
+            out[g.name] = mean_pressure(pos, state["pressure"][fluid], g.point, g.radius or 2.0 * dp)
+    return out
+
+
+def diagnostics(scene, model, state: dict) -> dict:
+    """Row of ``diagnostics.csv``.  ``fluid_volume`` is ``dp^2 sum_i min(1, n0/n_i)``: the lattice
+    area of the fluid, reduced where particles are compressed (surface particles count fully)."""
+    dp = scene.spacing
+    rho = scene.physics.density
+    fluid = state["kind"] == FLUID
+    pos = state["position"][fluid]
+    vel = state["velocity"][fluid]
+    n = state["number_density"][fluid]
+    volume = dp * dp * float(np.minimum(1.0, model.n0 / np.maximum(n, 1e-12)).sum())
+    return {
+        "fluid_count": int(fluid.sum()),
+        "fluid_volume": volume,
+        "kinetic_energy": 0.5 * rho * dp * dp * float((vel**2).sum()),
+        "potential_energy": rho * dp * dp * scene.physics.gravity * float(pos[:, 1].sum()),
+        "surface_count": int(state["surface"][fluid].sum()),
+        "cg_iterations": model.last_cg_iterations,
+        "cg_residual": model.last_cg_residual,
+        "courant": getattr(model, "last_courant", 0.0),
+    }
+
+
+class CsvWriter:
+    """Appends rows and flushes each one, so a killed run keeps every row written so far."""
+
+    def __init__(self, path: Path, columns: list[str]):
+        self.path = Path(path)
+        self.columns = columns
+        self._file = open(self.path, "w", newline="")
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(columns)
+        self._file.flush()
+
+    def write(self, row: dict):
+        self._writer.writerow([_fmt(row.get(c, "")) for c in self.columns])
+        self._file.flush()
+
+    def close(self):
+        if not self._file.closed:
+            self._file.close()
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return repr(v) if np.isfinite(v) else "nan"
+    return v
+
+
+def write_json_atomic(path: Path, data: dict):
+    """Write then rename, so readers never see a half-written file."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=2, default=_json_default)
+        f.write("\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _json_default(o):
+    if isinstance(o, (np.floating,)):
+        return float(o)
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)

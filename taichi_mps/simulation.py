@@ -1,0 +1,242 @@
+"""A run: a model advanced with a fixed ``dt`` to ``time.end``, with writers and callbacks on schedules.
+
+``Simulation`` owns the output side (run directory, progress line, summary); ``MPSModel`` owns the
+physics.  Use it from scripts::
+
+    sim = Simulation.from_file("scenes/still_water.yaml", overrides={"time.end": 0.5})
+    sim.add_callback(lambda s: print(s.time), interval=0.1)
+    sim.run()
+    state = sim.state()            # numpy copies: position, velocity, pressure, ...
+"""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import time as _time
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+import taichi as ti
+
+from . import __version__
+from .config import Scene, load_scene
+from .probes import CsvWriter, diagnostics, evaluate_gauges, write_json_atomic
+from .scene import build_particles
+from .solver import DivergenceError, MPSModel
+
+DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
+                      "surface_count", "cg_iterations", "cg_residual", "courant"]
+
+_ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
+
+
+def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
+    """(Re)initialise Taichi in float64 with the offline kernel cache on."""
+    kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN)
+    if threads:
+        kwargs["cpu_max_num_threads"] = int(threads)
+    ti.init(**kwargs)
+
+
+def _git_commit() -> Optional[str]:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None
+    except Exception:
+        return None
+
+
+class Simulation:
+    """Advance ``scene`` with its fixed ``dt``; write the run directory if ``out_dir`` is given."""
+
+    def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
+                 threads: Optional[int] = None, echo: bool = False):
+        self.scene = scene
+        self.arch = arch
+        self.threads = threads
+        self.echo = echo
+        init_taichi(arch, threads)
+        self.particles = build_particles(scene)
+        self.model = MPSModel(scene, self.particles)
+        self.dt = scene.time.dt
+        self.stop_time = scene.time.end
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.status = "created"
+        self.warnings: list[str] = []
+        self.diagnosis: Optional[str] = None
+        self.history: dict[str, list] = {"t": []}
+        self.callbacks: list[tuple[Callable, int]] = []
+        self._cg_iterations: list[int] = []
+        self._cg_residual_max = 0.0
+        self._wall_time = 0.0
+        self._output_every = max(1, int(round(scene.output.interval / self.dt)))
+        self._courant_warned = False
+        self._log = None
+        self._gauge_writer = None
+        self._diag_writer = None
+        if self.out_dir is not None:
+            self._open_outputs()
+        self._record_outputs()
+
+    @classmethod
+    def from_file(cls, path: str | Path, overrides: Optional[dict] = None, **kwargs) -> "Simulation":
+        return cls(load_scene(path, overrides), **kwargs)
+
+    # ------------------------------------------------------------------ state and schedules
+    @property
+    def time(self) -> float:
+        return self.model.time
+
+    @property
+    def steps(self) -> int:
+        return self.model.step_count
+
+    def state(self) -> dict:
+        """Numpy copies of the particle state (positions, velocities, pressure, number density, ...)."""
+        return self.model.state()
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """Gauge histories sampled at the output interval, as numpy arrays keyed by gauge name."""
+        return {k: np.asarray(v, dtype=float) for k, v in self.history.items()}
+
+    def add_callback(self, fn: Callable[["Simulation"], None], interval: Optional[float] = None):
+        """Call ``fn(sim)`` every ``interval`` seconds of simulated time (every step if None)."""
+        every = 1 if interval is None else max(1, int(round(interval / self.dt)))
+        self.callbacks.append((fn, every))
+
+    # ------------------------------------------------------------------ outputs
+    def log(self, message: str):
+        if self.echo:
+            print(message, file=sys.stderr, flush=True)
+        if self._log is not None:
+            self._log.write(message + "\n")
+            self._log.flush()
+
+    def _open_outputs(self):
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self._log = open(self.out_dir / "run.log", "w")
+        names = [g.name for g in self.scene.gauges]
+        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names)
+        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS)
+        c = self.particles.count
+        self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
+                 f"dt = {self.dt}, end = {self.stop_time}")
+        self.write_summary()
+
+    def _record_outputs(self):
+        state = self.model.state()
+        gauges = evaluate_gauges(self.scene, state)
+        self.history["t"].append(self.time)
+        for k, v in gauges.items():
+            self.history.setdefault(k, []).append(v)
+        if self._gauge_writer is not None:
+            self._gauge_writer.write({"t": self.time, **gauges})
+            self._diag_writer.write({"t": self.time, **diagnostics(self.scene, self.model, state)})
+
+    def summary(self) -> dict:
+        its = self._cg_iterations
+        return {
+            "scene": self.scene.name,
+            "status": self.status,
+            "diagnosis": self.diagnosis,
+            "parameters": self.scene.model_dump(mode="json"),
+            "particles": self.particles.count,
+            "dt": self.dt,
+            "steps": self.steps,
+            "t_end": self.time,
+            "wall_time_s": self._wall_time,
+            "cg_iterations_mean": float(np.mean(its)) if its else 0.0,
+            "cg_iterations_max": int(np.max(its)) if its else 0,
+            "cg_residual_max": self._cg_residual_max,
+            "warnings": self.warnings,
+            "resumed_from": None,
+            "derived": {
+                "n0": self.model.n0,
+                "lambda": self.model.constants.lam,
+                "laplacian_scale": self.model.constants.laplacian_scale,
+                "surface_asymmetry0": self.model.constants.surface_asymmetry0,
+                "cutoff_radius": self.scene.cutoff_radius,
+            },
+            "provenance": {
+                "package_version": __version__,
+                "git_commit": _git_commit(),
+                "float_precision": "float64",
+                "arch": self.arch,
+                "threads": self.threads,
+                "serial_loops": self.model.serial,
+                "deterministic": False,
+                "taichi_version": ".".join(map(str, ti.__version__)),
+            },
+        }
+
+    def write_summary(self):
+        if self.out_dir is not None:
+            write_json_atomic(self.out_dir / "summary.json", self.summary())
+
+    def close(self):
+        for w in (self._gauge_writer, self._diag_writer):
+            if w is not None:
+                w.close()
+        if self._log is not None:
+            self._log.close()
+            self._log = None
+
+    # ------------------------------------------------------------------ the loop
+    def _warn(self, message: str):
+        self.warnings.append(message)
+        self.log("warning: " + message)
+
+    def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
+        """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
+        (``completed``, ``diverged`` or ``interrupted``).  May be called again to continue."""
+        if steps is None:
+            target = self.stop_time if until is None else until
+            steps = max(0, int(round((target - self.time) / self.dt)))
+        self.status = "running"
+        start = _time.perf_counter()
+        last_progress = start
+        progress_every = self.scene.output.progress_interval_s
+        steps_at_progress = self.steps
+        total_steps = self.steps + steps
+        try:
+            for _ in range(steps):
+                self.model.step(self.dt)
+                self._cg_iterations.append(self.model.last_cg_iterations)
+                self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
+                if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
+                    self._warn(f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
+                               f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
+                if self.model.last_courant > 0.2 and not self._courant_warned:
+                    self._courant_warned = True
+                    self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above 0.2")
+                if self.model.last_floating_groups:
+                    self._warn(f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
+                               "free-surface neighbour were pinned")
+                if self.steps % self._output_every == 0:
+                    self._record_outputs()
+                for fn, every in self.callbacks:
+                    if self.steps % every == 0:
+                        fn(self)
+                now = _time.perf_counter()
+                if now - last_progress >= progress_every:
+                    rate = (self.steps - steps_at_progress) / (now - last_progress)
+                    eta = (total_steps - self.steps) / rate if rate > 0 else math.inf
+                    self.log(f"t = {self.time:8.4f} s  step {self.steps:7d}/{total_steps}  {rate:7.1f} steps/s  "
+                             f"CG {self.model.last_cg_iterations:4d} it  Courant {self.model.last_courant:.3f}  "
+                             f"ETA {eta:7.0f} s")
+                    last_progress, steps_at_progress = now, self.steps
+            self.status = "completed"
+        except DivergenceError as exc:
+            self.status = "diverged"
+            self.diagnosis = exc.diagnosis
+            self.log("diverged: " + exc.diagnosis)
+        except KeyboardInterrupt:
+            self.status = "interrupted"
+            self.log(f"interrupted at t = {self.time:.5g} s")
+        finally:
+            self._wall_time += _time.perf_counter() - start
+            self.write_summary()
+        return self.status

@@ -1,0 +1,37 @@
+"""Shared builders for the tests: small scenes and models at coarse spacings."""
+import numpy as np
+
+from taichi_mps.config import load_scene
+from taichi_mps.scene import DUMMY, FLUID, build_particles
+from taichi_mps.simulation import init_taichi
+from taichi_mps.solver import MPSModel
+
+
+def box_scene(spacing, length=0.4, height=0.4, depth=0.4, dt=1e-3, end=1.0, **over):
+    data = {"name": "box", "discretisation": {"spacing": spacing}, "time": {"dt": dt, "end": end},
+            "tank": {"length": length, "height": height}, "water": {"depth": depth}}
+    return load_scene(data, overrides=over or None)
+
+
+def model_for(scene, jitter=0.0, seed=0):
+    init_taichi("cpu")
+    particles = build_particles(scene)
+    if jitter:
+        rng = np.random.default_rng(seed)
+        fl = particles.kind == FLUID
+        particles.position[fl] += rng.uniform(-jitter, jitter, size=(fl.sum(), 2)) * scene.spacing
+    model = MPSModel(scene, particles)
+    return model, particles
+
+
+def interior(particles, scene, margin):
+    """Fluid particles at least ``margin`` spacings from every wall and from the top of the water."""
+    p = particles.position
+    dp = scene.spacing
+    m = margin * dp
+    return ((particles.kind == FLUID) & (p[:, 0] > m) & (p[:, 0] < scene.tank.length - m)
+            & (p[:, 1] > m) & (p[:, 1] < scene.water.depth - m))
+
+
+def all_unknown(particles):
+    return np.zeros(particles.kind.size, dtype=np.int32)

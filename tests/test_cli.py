@@ -1,0 +1,62 @@
+"""The run directory contract and exit codes of ``taichi-mps run``."""
+import csv
+import json
+import subprocess
+import sys
+
+import yaml
+
+SCENE = {"name": "tiny", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.03},
+         "tank": {"length": 0.4, "height": 0.3}, "water": {"depth": 0.2},
+         "gauges": [{"name": "eta", "type": "elevation", "x": 0.2},
+                    {"name": "p", "type": "pressure", "point": [0.2, 0.02]}],
+         "output": {"interval": 0.01}}
+
+
+def _run(tmp_path, scene, *extra):
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "run", str(path), "--out", str(out), "--quiet", *extra],
+                       capture_output=True, text=True, timeout=300)
+    return r, out
+
+
+def test_run_writes_the_run_directory(tmp_path):
+    r, out = _run(tmp_path, SCENE)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["steps"] == 30
+    for key in ("scene", "parameters", "particles", "dt", "t_end", "wall_time_s", "cg_iterations_mean",
+                "cg_iterations_max", "cg_residual_max", "warnings", "resumed_from", "provenance"):
+        assert key in summary
+    assert summary["particles"]["total"] == sum(summary["particles"][k] for k in ("fluid", "wall", "dummy"))
+    assert summary["provenance"]["float_precision"] == "float64"
+    assert summary["cg_residual_max"] <= 1e-8
+    rows = list(csv.DictReader(open(out / "gauges.csv")))
+    assert list(rows[0]) == ["t", "eta", "p"] and len(rows) == 4
+    assert abs(float(rows[0]["eta"])) < 1e-12          # a still surface reads 0
+    p_ref = 1000 * 9.81 * (0.2 - 0.01 - 0.01)
+    assert abs(float(rows[-1]["p"]) / p_ref - 1) < 0.1
+    diag = list(csv.DictReader(open(out / "diagnostics.csv")))
+    assert len(diag) == 4 and int(diag[-1]["fluid_count"]) == summary["particles"]["fluid"]
+    assert (out / "run.log").read_text().startswith("scene tiny")
+
+
+def test_check_prints_derived_quantities(tmp_path):
+    path = tmp_path / "scene.yaml"
+    path.write_text(yaml.safe_dump(SCENE))
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", str(path)], capture_output=True, text=True)
+    assert r.returncode == 0 and "fluid 200" in r.stdout and "Courant" in r.stdout
+
+
+def test_diverging_run_exits_3_and_keeps_outputs(tmp_path):
+    scene = dict(SCENE, water={"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},
+                 time={"dt": 0.02, "end": 2.0})
+    r, out = _run(tmp_path, scene)
+    assert r.returncode == 3, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "diverged" and summary["diagnosis"]
+    assert "step" in summary["diagnosis"]
+    rows = list(csv.DictReader(open(out / "gauges.csv")))
+    assert len(rows) >= 1

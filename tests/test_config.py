@@ -1,0 +1,83 @@
+"""Scene loading, overrides and bad input: each error names its key; nothing runs."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from taichi_mps.config import ConfigError, load_scene, parse_set_arguments
+
+BASE = {"name": "t", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.1},
+        "tank": {"length": 0.8, "height": 0.6}, "water": {"depth": 0.4}}
+
+
+def _keys(exc):
+    return [k for k, _, _ in exc.problems]
+
+
+def test_defaults_and_overrides():
+    s = load_scene(BASE, {"physics.gravity": "9.8", "discretisation.gamma": 0.05, "time.end": "0.2"})
+    assert s.physics.gravity == 9.8 and s.discretisation.gamma == 0.05 and s.time.end == 0.2
+    assert s.physics.density == 1000.0 and s.discretisation.re_ratio == 2.3
+    blocks = dict(BASE, water={"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]})
+    s = load_scene(blocks, {"water.blocks[0].x": "[0.0, 0.2]"})
+    assert s.water.blocks[0].x == (0.0, 0.2)
+
+
+@pytest.mark.parametrize("override,key", [
+    ({"physics.colour": "1"}, "physics.colour"),                    # unknown key
+    ({"discretisation.spacing": "-0.01"}, "discretisation.spacing"),  # non-positive spacing
+    ({"discretisation.spacing": "abc"}, "discretisation.spacing"),    # wrong type
+    ({"water.depth": "0.7"}, "water.depth"),                          # water above the tank
+    ({"time.dt": "0"}, "time.dt"),
+    ({"tank.length": "-1"}, "tank.length"),
+    ({"nosuch.section": "1"}, "nosuch"),
+])
+def test_bad_input_names_the_key(override, key):
+    with pytest.raises(ConfigError) as exc:
+        load_scene(BASE, override)
+    assert key in _keys(exc.value)
+    assert key in str(exc.value)
+
+
+def test_water_block_outside_the_tank():
+    bad = dict(BASE, water={"blocks": [{"x": [0.5, 0.9], "y": [0.0, 0.2]}]})
+    with pytest.raises(ConfigError) as exc:
+        load_scene(bad)
+    assert "water.blocks[0].x" in _keys(exc.value)
+
+
+def test_every_problem_reported_at_once():
+    with pytest.raises(ConfigError) as exc:
+        load_scene(dict(BASE, gauges=[{"name": "g", "type": "elevation", "x": 5.0},
+                                      {"name": "g", "type": "pressure"}]))
+    keys = _keys(exc.value)
+    assert "gauges[0].x" in keys and "gauges[1].name" in keys and "gauges[1].point" in keys
+
+
+def test_missing_required_and_depth_or_blocks():
+    with pytest.raises(ConfigError) as exc:
+        load_scene({k: v for k, v in BASE.items() if k != "time"})
+    assert "time" in _keys(exc.value)
+    with pytest.raises(ConfigError):
+        load_scene(dict(BASE, water={"depth": 0.3, "blocks": [{"x": [0, 0.1], "y": [0, 0.1]}]}))
+
+
+def test_set_arguments_need_an_equals_sign():
+    assert parse_set_arguments(["a.b=1"]) == {"a.b": "1"}
+    with pytest.raises(ConfigError):
+        parse_set_arguments(["a.b"])
+
+
+def test_cli_bad_input_exit_code_2_and_nothing_written(tmp_path):
+    scene = tmp_path / "s.yaml"
+    scene.write_text(yaml.safe_dump(BASE))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "run", str(scene), "--out", str(out),
+                        "--set", "discretisation.spacing=-1"], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "discretisation.spacing" in r.stderr and "-1" in r.stderr
+    assert not out.exists()
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", str(tmp_path / "missing.yaml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "no such scene file" in r.stderr

@@ -1,0 +1,100 @@
+"""Physics at coarse resolution: hydrostatics, still water, dam break, the CG solver against scipy."""
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+from helpers import box_scene
+from taichi_mps.scene import FLUID
+from taichi_mps.simulation import Simulation
+
+
+def _still(spacing, end):
+    scene = box_scene(spacing, length=0.8, height=0.6, depth=0.4, end=end)
+    return Simulation(scene), scene
+
+
+def _bottom_pressure_error(sim, scene):
+    st = sim.state()
+    dp = scene.spacing
+    fl = (st["kind"] == FLUID) & (st["position"][:, 1] < 1.5 * dp)
+    fl &= (st["position"][:, 0] > 0.2) & (st["position"][:, 0] < 0.6)
+    ref = scene.physics.density * scene.physics.gravity * (scene.water.depth - dp / 2 - st["position"][fl, 1])
+    return st["pressure"][fl].mean() / ref.mean() - 1.0, st
+
+
+@pytest.mark.parametrize("spacing", [0.02, 0.01])
+def test_still_water_is_hydrostatic_over_the_first_fifth_of_a_second(spacing):
+    """Bottom pressure against the discrete hydrostatic rho g (depth - dp/2 - y), time-averaged over
+    0.1-0.2 s, within 2 %; maximum speed at 0.2 s below 1 % of sqrt(g h); no particle lost."""
+    sim, scene = _still(spacing, 0.2)
+    errors = []
+    sim.add_callback(lambda s: errors.append(_bottom_pressure_error(s, scene)[0]), interval=0.02)
+    assert sim.run(until=0.1) == "completed"
+    errors.clear()
+    assert sim.run(until=0.2) == "completed"
+    assert abs(np.mean(errors)) < 0.02
+    assert np.std(errors) < 0.01
+    st = sim.state()
+    fl = st["kind"] == FLUID
+    speed = np.linalg.norm(st["velocity"][fl], axis=1)
+    assert speed.max() < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)
+    top = st["position"][fl, 1].max() + spacing / 2
+    assert abs(top - scene.water.depth) < spacing / 2
+
+
+@pytest.mark.xfail(strict=True, reason="known side-wall shear instability (README 'Stability'): still water "
+                   "diverges after about 1.7 s at dp = 0.02; this test must start passing when it is fixed")
+def test_still_water_stays_still_for_ten_seconds():
+    sim, scene = _still(0.02, 10.0)
+    speeds = []
+    sim.add_callback(lambda s: speeds.append(s.model.max_speed), interval=0.1)
+    assert sim.run() == "completed"
+    assert max(speeds[2:]) < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)
+
+
+def test_pcg_matches_scipy_on_the_still_water_system():
+    sim, scene = _still(0.02, 0.05)
+    sim.run(until=0.05)
+    model = sim.model
+    model.viscous_and_body_forces()
+    model.advance_explicit(scene.time.dt)
+    model.update_neighbours()
+    model.compute_number_density()
+    model.detect_surface()
+    model.assemble_pressure_equation(scene.time.dt)
+    A, b, unknown = model.export_matrix()
+    assert abs(A - A.T).max() < 1e-9 * abs(A).max()       # symmetric
+    p, its, res = model.solve_with_rhs(model.rhs.to_numpy())
+    tol = scene.solver.tolerance
+    x = p[unknown]
+    assert np.linalg.norm(b - A @ x) <= 1.001 * tol * np.linalg.norm(b)
+    inv_diag = 1.0 / A.diagonal()
+    M = spla.LinearOperator(A.shape, matvec=lambda v: inv_diag * v)
+    ref, info = spla.cg(A, b, rtol=tol, atol=0.0, M=M, maxiter=5000)
+    assert info == 0
+    # both residuals are below tol ||b||: the solutions agree to the conditioning times the tolerance
+    assert np.linalg.norm(x - ref) / np.linalg.norm(ref) < 1e-5
+
+
+def test_dam_break_front_advances_monotonically():
+    """Column 0.1 m x 0.2 m at dp = 0.005 up to t = 0.18 s (before it reaches the far wall at 0.4 m).
+    The front gauge resolves one particle spacing, so 'monotonic' allows one spacing back."""
+    from taichi_mps.config import load_scene
+    scene = load_scene("scenes/dam_break.yaml", {"discretisation.spacing": 0.005, "time.dt": 0.0005,
+                                                  "time.end": 0.18})
+    sim = Simulation(scene)
+    n_fluid = sim.particles.count["fluid"]
+    assert sim.run() == "completed"
+    h = sim.histories()
+    front = h["front"]
+    assert np.all(np.diff(front) > -1.0 * scene.spacing)
+    assert front[-1] > front[0] + 0.1
+    assert np.all(np.diff(h["h_wall"]) < 0.5 * scene.spacing)      # the column only falls
+    st = sim.state()
+    fl = st["kind"] == FLUID
+    assert fl.sum() == n_fluid
+    p = st["position"][fl]
+    assert p[:, 0].min() > -0.5 * scene.spacing and p[:, 0].max() < scene.tank.length + 0.5 * scene.spacing
+    assert p[:, 1].min() > -0.5 * scene.spacing
