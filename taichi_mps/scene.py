@@ -15,14 +15,13 @@ Particle kinds:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .config import Scene
 
 FLUID, WALL, DUMMY = 0, 1, 2
-KIND_NAMES = {FLUID: "fluid", WALL: "wall", DUMMY: "dummy"}
 
 #: boundary ids: -1 for fluid, 0 for the fixed tank; later ids for moving boundaries and bodies
 TANK = 0
@@ -36,7 +35,6 @@ class ParticleSet:
     boundary: np.ndarray          # (N,) int32, -1 for fluid
     dummy_wall: np.ndarray        # (N,) int32, index of the nearest wall particle for dummies, else -1
     spacing: float
-    boundary_names: list = field(default_factory=lambda: ["tank"])
 
     @property
     def count(self) -> dict:

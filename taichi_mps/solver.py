@@ -28,7 +28,7 @@ import taichi as ti
 
 from .config import Scene
 from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
-from .scene import DUMMY, FLUID, WALL, ParticleSet, boundary_layers
+from .scene import DUMMY, FLUID, ParticleSet, boundary_layers
 
 MAX_NEIGHBOURS = 48
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
@@ -94,7 +94,6 @@ class MPSModel:
         self.surface_f_limit = d.surface_alpha * self.constants.surface_asymmetry0
         ncell = self.ncx * self.ncy
 
-        vec = ti.types.vector(2, ti.f64)
         self.position = ti.Vector.field(2, ti.f64, n)
         self.position_n = ti.Vector.field(2, ti.f64, n)
         self.velocity = ti.Vector.field(2, ti.f64, n)
@@ -127,7 +126,7 @@ class MPSModel:
         self.cg_scalar = ti.field(ti.f64, 8)
         self.group = ti.field(ti.i32, n)
         self.grounded = ti.field(ti.i32, n)
-        self.flags = ti.field(ti.i32, 4)    # 0: neighbour overflow, 1: out of grid, 2: label changed
+        self.flags = ti.field(ti.i32, 2)    # 0: neighbour overflow, 1: particles outside the grid
         self.max_speed = 0.0
 
         self.position.from_numpy(particles.position)

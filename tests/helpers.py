@@ -2,7 +2,7 @@
 import numpy as np
 
 from taichi_mps.config import load_scene
-from taichi_mps.scene import DUMMY, FLUID, build_particles
+from taichi_mps.scene import FLUID, build_particles
 from taichi_mps.simulation import init_taichi
 from taichi_mps.solver import MPSModel
 
