@@ -3,7 +3,7 @@
 name: dam_break
 discretisation: {spacing: 0.005}
 time: {dt: 0.0005, end: 0.6}
-tank: {length: 0.4, height: 0.3}
+tank: {length: 0.4, height: 0.6}
 water:
   blocks: [{x: [0.0, 0.1], y: [0.0, 0.2]}]
 gauges:

@@ -41,6 +41,11 @@ class Discretisation(_Section):
         "normalised", description="PPE Laplacian: exact eq.-9 weight normalised on the lattice, or eq. 10 as printed")
     pressure_gradient: Literal["min_reference", "conservative"] = Field(
         "min_reference", description="gradient stencil: (P_j - P_hat_i) or the momentum-conservative (P_i + P_j) of eq. 5")
+    gradient_weight: Literal["inverse_distance", "inverse_square"] = Field(
+        "inverse_distance", description="pair weight of the gradient: W/r (stable shear), or eq. 5's W/r^2")
+    collision_distance: float = Field(
+        0.95, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
+    collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
     gradient_density: Literal["local", "n0"] = Field(
         "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")

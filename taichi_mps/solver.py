@@ -14,8 +14,11 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
 * **Pressure gradient.**  Eq. 5's momentum-conservative form ``(P_i + P_j)`` is kept selectable
   (``discretisation.pressure_gradient: conservative``); the default subtracts the neighbourhood minimum
   ``P_hat_i`` (Koshizuka's form, ``P_j - P_hat_i``), which is exact for a uniform field next to a free
-  surface and measured the calmer of the two (README, "Stability").  Negative pressures are clipped to
-  zero in the gradient (water does not pull).
+  surface and measured the calmer of the two; its pair weight is ``W/r`` rather than eq. 5's ``W/r^2``
+  (see :meth:`MPSModel.pressure_acceleration` for the shear-stiffness argument).  Negative pressures are
+  clipped to zero in the gradient (water does not pull).
+* **Collision model** (Lee et al. 2011) on pairs closer than ``collision_distance`` dp, after the
+  correction: the only thing that keeps fluid out of a dry (zero-pressure) wall.
 * **Neighbour lists** are built once per step at the temporary positions ``r*``; the viscous term of the
   next step reuses them with current distances (particles move a small fraction of ``dp`` per step).
 """
@@ -74,6 +77,9 @@ class MPSModel:
         self.paper_laplacian = d.laplacian == "paper"
         self.conservative_gradient = d.pressure_gradient == "conservative"
         self.local_gradient_density = d.gradient_density == "local"
+        self.inverse_distance_gradient = d.gradient_weight == "inverse_distance"
+        self.collision_distance = d.collision_distance
+        self.collision_restitution = d.collision_restitution
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
         self.serial = bool(serial) if serial is not None else n < PARALLEL_THRESHOLD
@@ -88,6 +94,7 @@ class MPSModel:
         self.ncx = int(math.ceil((hi_x - self.grid_x0) / self.cell_size))
         self.ncy = int(math.ceil((hi_y - self.grid_y0) / self.cell_size))
         self.lam = self.constants.lam
+        self.gradient_norm = self.constants.gradient_norm_inverse_distance if self.inverse_distance_gradient else self.n0
         self.laplacian_scale = self.constants.laplacian_scale
         self.surface_low = d.surface_beta_low * self.n0
         self.surface_high = d.surface_beta * self.n0
@@ -151,8 +158,8 @@ class MPSModel:
         cx = int(ti.floor((p[0] - self.grid_x0) / self.cell_size))
         cy = int(ti.floor((p[1] - self.grid_y0) / self.cell_size))
         inside = 1
-        if cx < 0 or cx >= self.ncx or cy < 0 or cy >= self.ncy:
-            inside = 0
+        if cx < 0 or cx >= self.ncx or cy < 0:
+            inside = 0          # above the grid is allowed: a droplet over an open tank, clamped to the top row
         cx = ti.max(0, ti.min(self.ncx - 1, cx))
         cy = ti.max(0, ti.min(self.ncy - 1, cy))
         return cx, cy, inside
@@ -479,10 +486,17 @@ class MPSModel:
     # ------------------------------------------------------------------ correction (eqs. 15-16)
     @ti.kernel
     def pressure_acceleration(self):
-        """-grad(P)/rho with eq. 5 (conservative) or the P_j - P_hat_i form; pressures clipped at 0.
+        """-grad(P)/rho: ``sum_j dP_ij (r_j - r_i) w(r_ij)`` normalised to be exact for linear fields on
+        the lattice; ``dP_ij = P_j - P_hat_i`` (default) or ``P_i + P_j`` (eq. 5); pressures clipped at 0.
 
-        ``gradient_density: local`` divides by the particle's own ``n_i`` instead of eq. 5's ``n0``
-        (measured: halves the near-wall spurious speed of still water at 0.2 s, README "Stability")."""
+        Pair weight ``w``: eq. 5's ``W/r^2`` (``gradient_weight: inverse_square``, normaliser ``n0``) or
+        ``W/r`` (``inverse_distance``, the default, normaliser ``N = sum_j W r_j``).  Why: sliding one
+        column of a square lattice vertically by ``delta`` under a pair pressure ``C > 0`` changes its
+        acceleration by ``(D C / n rho) sum_j [g + g' dy^2 / r] delta`` (``g = w / r``, sum over the other
+        columns' bonds).  On the re = 2.3 dp lattice that sum is +0.063 for ``W/r^2``: a negative shear
+        stiffness, the side-wall column-sliding mode that blew still water up; it is -0.479 for ``W/r``
+        (restoring).  ``gradient_density: local`` divides by the particle's own sum instead of the
+        lattice's, which makes a surface particle's support closer to right (README, "Stability")."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -493,17 +507,55 @@ class MPSModel:
                         j = self.neighbour[i, k]
                         p_ref = ti.min(p_ref, ti.max(self.pressure[j], 0.0))
                 grad = ti.Vector([0.0, 0.0])
+                local_norm = 0.0
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
                     dx = self.position[j] - self.position[i]
                     r = dx.norm()
                     pj = ti.max(self.pressure[j], 0.0)
                     pair = pj + pi if ti.static(self.conservative_gradient) else pj - p_ref
-                    grad += pair / (r * r) * dx * kernel_weight(r, self.re)
-                density = self.n0
+                    w = kernel_weight(r, self.re)
+                    if ti.static(self.inverse_distance_gradient):
+                        grad += pair / r * dx * w
+                        local_norm += w * r
+                    else:
+                        grad += pair / (r * r) * dx * w
+                        local_norm += w
+                norm = self.gradient_norm
                 if ti.static(self.local_gradient_density):
-                    density = ti.max(self.number_density[i], 0.5 * self.n0)
-                self.acceleration[i] = -DIM / density * grad / self.rho
+                    norm = ti.max(local_norm, 0.5 * self.gradient_norm)
+                self.acceleration[i] = -DIM / norm * grad / self.rho
+
+    @ti.kernel
+    def collision_impulses(self, restitution: ti.f64):
+        """Collision model (Lee et al. 2011): a fluid pair closer than ``collision_distance`` dp that
+        is still approaching loses (1 + e)/2 of its normal relative velocity each (a boundary
+        particle counts as infinitely heavy, so the fluid one loses all of it).  It is what stops fluid
+        entering a dry wall, where both pressures are zero and the pressure term exerts no force."""
+        limit = self.collision_distance * self.dp
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            du = ti.Vector([0.0, 0.0])
+            if self.kind[i] == FLUID:
+                for k in range(self.neighbour_count[i]):
+                    j = self.neighbour[i, k]
+                    dx = self.position[j] - self.position[i]
+                    r = dx.norm()
+                    if r < limit:
+                        e = dx / r
+                        approach = (self.velocity[i] - self.velocity[j]).dot(e)
+                        if approach > 0.0:
+                            share = 0.5 if self.kind[j] == FLUID else 1.0
+                            du -= share * (1.0 + restitution) * approach * e
+            self.acceleration[i] = du
+
+    @ti.kernel
+    def apply_collisions(self, dt: ti.f64):
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                self.velocity[i] += self.acceleration[i]
+                self.position[i] = self.position_n[i] + dt * self.velocity[i]
 
     @ti.kernel
     def correct(self, dt: ti.f64) -> ti.f64:
@@ -549,6 +601,9 @@ class MPSModel:
         self.extrapolate_dummy_pressure()
         self.pressure_acceleration()
         self.max_speed = self.correct(dt)
+        if self.collision_distance > 0.0:
+            self.collision_impulses(self.collision_restitution)
+            self.apply_collisions(dt)
         self.time += dt
         self.step_count += 1
         self.check_state(dt)

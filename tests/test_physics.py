@@ -44,8 +44,8 @@ def test_still_water_is_hydrostatic_over_the_first_fifth_of_a_second(spacing):
     assert abs(top - scene.water.depth) < spacing / 2
 
 
-@pytest.mark.xfail(strict=True, reason="known side-wall shear instability (README 'Stability'): still water "
-                   "diverges after about 1.7 s at dp = 0.02; this test must start passing when it is fixed")
+@pytest.mark.xfail(strict=True, reason="known spurious flow (README 'Stability'): still water completes 10 s at "
+                   "dp = 0.02 but settles at ~0.1 m/s (5 % of sqrt(gh)); this test must start passing when it is fixed")
 def test_still_water_stays_still_for_ten_seconds():
     sim, scene = _still(0.02, 10.0)
     speeds = []
@@ -79,18 +79,17 @@ def test_pcg_matches_scipy_on_the_still_water_system():
 
 
 def test_dam_break_front_advances_monotonically():
-    """Column 0.1 m x 0.2 m at dp = 0.005 up to t = 0.18 s (before it reaches the far wall at 0.4 m).
+    """Column 0.1 m x 0.2 m at dp = 0.005 through the impact on the far wall (0.4 m) to t = 0.6 s.
     The front gauge resolves one particle spacing, so 'monotonic' allows one spacing back."""
     from taichi_mps.config import load_scene
-    scene = load_scene("scenes/dam_break.yaml", {"discretisation.spacing": 0.005, "time.dt": 0.0005,
-                                                  "time.end": 0.18})
+    scene = load_scene("scenes/dam_break.yaml")
     sim = Simulation(scene)
     n_fluid = sim.particles.count["fluid"]
     assert sim.run() == "completed"
     h = sim.histories()
     front = h["front"]
     assert np.all(np.diff(front) > -1.0 * scene.spacing)
-    assert front[-1] > front[0] + 0.1
+    assert front[-1] > scene.tank.length - scene.spacing          # it reached the far wall
     assert np.all(np.diff(h["h_wall"]) < 0.5 * scene.spacing)      # the column only falls
     st = sim.state()
     fl = st["kind"] == FLUID
