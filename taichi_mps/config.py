@@ -43,6 +43,8 @@ class Discretisation(_Section):
         "min_reference", description="gradient stencil: (P_j - P_hat_i) or the momentum-conservative (P_i + P_j) of eq. 5")
     gradient_weight: Literal["inverse_distance", "inverse_square"] = Field(
         "inverse_distance", description="pair weight of the gradient: W/r (stable shear), or eq. 5's W/r^2")
+    gradient_correction: bool = Field(
+        True, description="correct the gradient with each particle's moment matrix (exact for linear fields)")
     collision_distance: float = Field(
         0.95, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")

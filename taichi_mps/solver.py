@@ -15,7 +15,8 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
   (``discretisation.pressure_gradient: conservative``); the default subtracts the neighbourhood minimum
   ``P_hat_i`` (Koshizuka's form, ``P_j - P_hat_i``), which is exact for a uniform field next to a free
   surface and measured the calmer of the two; its pair weight is ``W/r`` rather than eq. 5's ``W/r^2``
-  (see :meth:`MPSModel.pressure_acceleration` for the shear-stiffness argument).  Negative pressures are
+  (see :meth:`MPSModel.pressure_acceleration` for the shear-stiffness argument), and it is corrected by
+  each particle's moment matrix so that it is exact for linear fields next to the surface.  Negative pressures are
   clipped to zero in the gradient (water does not pull).
 * **Collision model** (Lee et al. 2011) on pairs closer than ``collision_distance`` dp, after the
   correction: the only thing that keeps fluid out of a dry (zero-pressure) wall.
@@ -78,6 +79,7 @@ class MPSModel:
         self.conservative_gradient = d.pressure_gradient == "conservative"
         self.local_gradient_density = d.gradient_density == "local"
         self.inverse_distance_gradient = d.gradient_weight == "inverse_distance"
+        self.gradient_correction = bool(d.gradient_correction)
         self.collision_distance = d.collision_distance
         self.collision_restitution = d.collision_restitution
         self.n = n = particles.kind.size
@@ -495,8 +497,15 @@ class MPSModel:
         acceleration by ``(D C / n rho) sum_j [g + g' dy^2 / r] delta`` (``g = w / r``, sum over the other
         columns' bonds).  On the re = 2.3 dp lattice that sum is +0.063 for ``W/r^2``: a negative shear
         stiffness, the side-wall column-sliding mode that blew still water up; it is -0.479 for ``W/r``
-        (restoring).  ``gradient_density: local`` divides by the particle's own sum instead of the
-        lattice's, which makes a surface particle's support closer to right (README, "Stability")."""
+        (restoring).
+
+        ``gradient_correction`` (default on) replaces the scalar normaliser by the inverse of the
+        particle's own moment matrix ``M_i = sum_j w (r_j - r_i)(r_j - r_i)^T``, which equals
+        ``(N/2) I`` on the full lattice (so nothing changes in the interior) and makes the gradient of
+        a linear field exact on any support: a surface particle then feels exactly ``rho g`` in still
+        water instead of 75 % of it, the top row no longer sinks, and the surface waves that sinking
+        excited at the walls never start.  Without it, ``gradient_density: local`` divides by the
+        particle's own sum instead of the lattice's (README, "Stability")."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -507,6 +516,7 @@ class MPSModel:
                         j = self.neighbour[i, k]
                         p_ref = ti.min(p_ref, ti.max(self.pressure[j], 0.0))
                 grad = ti.Vector([0.0, 0.0])
+                moment = ti.Matrix([[0.0, 0.0], [0.0, 0.0]])
                 local_norm = 0.0
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
@@ -515,16 +525,22 @@ class MPSModel:
                     pj = ti.max(self.pressure[j], 0.0)
                     pair = pj + pi if ti.static(self.conservative_gradient) else pj - p_ref
                     w = kernel_weight(r, self.re)
-                    if ti.static(self.inverse_distance_gradient):
-                        grad += pair / r * dx * w
-                        local_norm += w * r
-                    else:
-                        grad += pair / (r * r) * dx * w
-                        local_norm += w
+                    g = w / r if ti.static(self.inverse_distance_gradient) else w / (r * r)
+                    grad += pair * g * dx
+                    local_norm += g * r * r
+                    if ti.static(self.gradient_correction):
+                        moment += g * dx.outer_product(dx)
                 norm = self.gradient_norm
                 if ti.static(self.local_gradient_density):
                     norm = ti.max(local_norm, 0.5 * self.gradient_norm)
-                self.acceleration[i] = -DIM / norm * grad / self.rho
+                corrected = False
+                if ti.static(self.gradient_correction):
+                    # a particle with too few or collinear neighbours keeps the scalar normalisation
+                    if moment.determinant() > 0.05 * (0.5 * self.gradient_norm) ** 2:
+                        self.acceleration[i] = -(moment.inverse() @ grad) / self.rho
+                        corrected = True
+                if not corrected:
+                    self.acceleration[i] = -DIM / norm * grad / self.rho
 
     @ti.kernel
     def collision_impulses(self, restitution: ti.f64):

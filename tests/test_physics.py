@@ -44,14 +44,49 @@ def test_still_water_is_hydrostatic_over_the_first_fifth_of_a_second(spacing):
     assert abs(top - scene.water.depth) < spacing / 2
 
 
-@pytest.mark.xfail(strict=True, reason="known spurious flow (README 'Stability'): still water completes 10 s at "
-                   "dp = 0.02 but settles at ~0.1 m/s (5 % of sqrt(gh)); this test must start passing when it is fixed")
-def test_still_water_stays_still_for_ten_seconds():
+@pytest.fixture(scope="module")
+def ten_seconds_of_still_water():
+    """dp = 0.02, 0.8 m x 0.4 m of water, 10 s; samples every 0.1 s after the first 0.2 s."""
+    from taichi_mps.probes import surface_height
     sim, scene = _still(0.02, 10.0)
-    speeds = []
-    sim.add_callback(lambda s: speeds.append(s.model.max_speed), interval=0.1)
-    assert sim.run() == "completed"
-    assert max(speeds[2:]) < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)
+    dp = scene.spacing
+    samples = {"vmax": [], "v99": [], "bottom": [], "surface": [], "volume": []}
+
+    def sample(s):
+        if s.time < 0.2 - 1e-9:
+            return
+        err, st = _bottom_pressure_error(s, scene)
+        fl = st["kind"] == FLUID
+        speed = np.linalg.norm(st["velocity"][fl], axis=1)
+        samples["vmax"].append(speed.max())
+        samples["v99"].append(np.percentile(speed, 99))
+        samples["bottom"].append(err)
+        pos = st["position"][fl]
+        samples["surface"].append([surface_height(pos, x, dp) for x in np.arange(0.05, 0.8, 0.1)])
+        n = st["number_density"][fl]
+        samples["volume"].append(dp * dp * np.minimum(1.0, s.model.n0 / n).sum())
+
+    sim.add_callback(sample, interval=0.1)
+    status = sim.run()
+    return status, scene, {k: np.asarray(v) for k, v in samples.items()}
+
+
+def test_still_water_stays_hydrostatic_and_flat_for_ten_seconds(ten_seconds_of_still_water):
+    status, scene, s = ten_seconds_of_still_water
+    assert status == "completed"                                   # no particle lost or out of the tank
+    c = math.sqrt(scene.physics.gravity * scene.water.depth)
+    assert abs(s["bottom"].mean()) < 0.02                          # time-averaged bottom pressure
+    assert s["bottom"].std() < 0.01                                 # and its fluctuation
+    assert np.abs(s["surface"] - scene.water.depth).max() < scene.spacing / 2
+    assert abs(s["volume"][-1] / s["volume"][0] - 1) < 0.005
+    assert s["v99"].max() < 0.02 * c                               # measured 0.016 c at worst
+
+
+@pytest.mark.xfail(strict=True, reason="open (README 'Stability'): the maximum speed of still water at dp = 0.02 "
+                   "reaches 1.0-1.6 % of sqrt(gh) after 1 s; this test must start passing when it is fixed")
+def test_still_water_maximum_speed_below_one_percent(ten_seconds_of_still_water):
+    status, scene, s = ten_seconds_of_still_water
+    assert s["vmax"].max() < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)
 
 
 def test_pcg_matches_scipy_on_the_still_water_system():
