@@ -34,7 +34,8 @@ t_first = time.perf_counter() - t
 print(f"particles: {particles.count}; scene build {t_build:.2f} s; model + first step (compile) {t_first:.2f} s")
 
 phases = collections.OrderedDict((k, 0.0) for k in
-                                 ["explicit", "neighbours", "density+surface", "assembly", "groups", "cg", "correction"])
+                                 ["explicit", "neighbours", "density+surface", "assembly", "groups", "cg", "correction",
+                                  "collisions"])
 iterations = 0
 
 
@@ -55,6 +56,7 @@ for _ in range(args.steps):
     its, _ = timed("cg", model.solve_pressure)
     iterations += its
     timed("correction", lambda: (model.extrapolate_dummy_pressure(), model.pressure_acceleration(), model.correct(dt)))
+    timed("collisions", lambda: (model.collision_impulses(model.collision_restitution), model.apply_collisions(dt)))
 total = sum(phases.values())
 print(f"{'phase':18s} {'ms/step':>9s} {'share':>6s}")
 for k, v in phases.items():
