@@ -46,7 +46,7 @@ class Discretisation(_Section):
     gradient_correction: bool = Field(
         True, description="correct the gradient with each particle's moment matrix (exact for linear fields)")
     collision_distance: float = Field(
-        0.95, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
+        0.98, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
     gradient_density: Literal["local", "n0"] = Field(
         "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")

@@ -79,7 +79,7 @@ def test_still_water_stays_hydrostatic_and_flat_for_ten_seconds(ten_seconds_of_s
     assert s["bottom"].std() < 0.01                                 # and its fluctuation
     assert np.abs(s["surface"] - scene.water.depth).max() < scene.spacing / 2
     assert abs(s["volume"][-1] / s["volume"][0] - 1) < 0.005
-    assert s["v99"].max() < 0.02 * c                               # measured 0.016 c at worst
+    assert s["v99"].max() < 0.02 * c                               # measured 0.0163 c at worst (README)
 
 
 @pytest.mark.xfail(strict=True, reason="open (README 'Stability'): the maximum speed of still water at dp = 0.02 "
