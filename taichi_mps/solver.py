@@ -124,9 +124,12 @@ class MPSModel:
         self.cell_sorted = ti.field(ti.i32, n)
         self.neighbour = ti.field(ti.i32, (n, MAX_NEIGHBOURS))
         self.neighbour_count = ti.field(ti.i32, n)
-        self.matrix_col = ti.field(ti.i32, (n, MAX_NEIGHBOURS))
-        self.matrix_val = ti.field(ti.f64, (n, MAX_NEIGHBOURS))
+        # the PPE matrix in packed CSR rows (row_start from a prefix sum of matrix_len): rows of ~21
+        # entries stored back to back stream through the cache, unlike (n, MAX_NEIGHBOURS) slots
         self.matrix_len = ti.field(ti.i32, n)
+        self.row_start = ti.field(ti.i32, n + 1)
+        self.matrix_col = ti.field(ti.i32, n * MAX_NEIGHBOURS)
+        self.matrix_val = ti.field(ti.f64, n * MAX_NEIGHBOURS)
 
         self.cg_r = ti.field(ti.f64, n)
         self.cg_z = ti.field(ti.f64, n)
@@ -287,7 +290,28 @@ class MPSModel:
 
     # ------------------------------------------------------------------ pressure Poisson equation (eq. 12)
     @ti.kernel
-    def assemble_pressure_equation(self, dt: ti.f64):
+    def count_matrix_entries(self):
+        """Off-diagonal entries of each unknown's row (its unknown neighbours), then their prefix sum."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            m = 0
+            if self.is_unknown[i] == 1:
+                for k in range(self.neighbour_count[i]):
+                    if self.is_unknown[self.neighbour[i, k]] == 1:
+                        m += 1
+            self.matrix_len[i] = m
+        ti.loop_config(serialize=True)
+        for i in range(self.n):
+            if i == 0:
+                self.row_start[0] = 0
+            self.row_start[i + 1] = self.row_start[i] + self.matrix_len[i]
+
+    def assemble_pressure_equation(self, dt: float):
+        self.count_matrix_entries()
+        self.fill_pressure_equation(dt)
+
+    @ti.kernel
+    def fill_pressure_equation(self, dt: ti.f64):
         """Rows of -lap(P) = -[(1-gamma) rho/dt div(u*) - gamma rho/dt^2 (n*-n0)/n0] for each unknown.
 
         Off-diagonal entries are stored only for unknown neighbours (compact rows); Dirichlet (surface)
@@ -297,7 +321,7 @@ class MPSModel:
         div_coeff = DIM / self.n0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
-            m = 0
+            m = self.row_start[i]
             diag = 0.0
             offsum = 0.0
             b = 0.0
@@ -311,8 +335,8 @@ class MPSModel:
                         c = scale * laplacian_weight(r, self.re, ti.static(self.paper_laplacian))
                         diag += c
                         if self.is_unknown[j] == 1:
-                            self.matrix_col[i, m] = j
-                            self.matrix_val[i, m] = c
+                            self.matrix_col[m] = j
+                            self.matrix_val[m] = c
                             offsum += c
                             m += 1
                         if self.kind[j] == FLUID:
@@ -321,7 +345,6 @@ class MPSModel:
                 compression = (self.number_density[i] - self.n0) / self.n0
                 source = (1.0 - self.gamma) * self.rho / dt * div - self.gamma * self.rho / (dt * dt) * compression
                 b = -source
-            self.matrix_len[i] = m
             self.diag[i] = diag
             self.dirichlet_weight[i] = diag - offsum
             self.rhs[i] = b
@@ -344,8 +367,8 @@ class MPSModel:
         for i in range(self.n):
             if self.is_unknown[i] == 1:
                 g = self.group[i]
-                for m in range(self.matrix_len[i]):
-                    g = ti.min(g, self.group[self.matrix_col[i, m]])
+                for m in range(self.row_start[i], self.row_start[i + 1]):
+                    g = ti.min(g, self.group[self.matrix_col[m]])
                 g = ti.min(g, self.group[g])
                 if g < self.group[i]:
                     self.group[i] = g
@@ -377,8 +400,8 @@ class MPSModel:
     @ti.func
     def matvec_row(self, x: ti.template(), i):
         y = self.diag[i] * x[i]
-        for m in range(self.matrix_len[i]):
-            y -= self.matrix_val[i, m] * x[self.matrix_col[i, m]]
+        for m in range(self.row_start[i], self.row_start[i + 1]):
+            y -= self.matrix_val[m] * x[self.matrix_col[m]]
         return y
 
     # CG scalars live in ``self.cg_scalar``: 0 r.z, 1 r.r, 2 target r.r, 3 beta, 4 converged, 5 iterations
@@ -701,11 +724,12 @@ class MPSModel:
         pos = np.full(self.n, -1)
         pos[unknown] = np.arange(unknown.size)
         lengths = self.matrix_len.to_numpy()[unknown]
-        cols = self.matrix_col.to_numpy()[unknown]
-        vals = self.matrix_val.to_numpy()[unknown]
-        mask = np.arange(cols.shape[1])[None, :] < lengths[:, None]
+        start = self.row_start.to_numpy()
+        take = np.concatenate([np.arange(start[i], start[i + 1]) for i in unknown]) if unknown.size else np.zeros(0, int)
+        cols = self.matrix_col.to_numpy()[take]
+        vals = self.matrix_val.to_numpy()[take]
         rows = np.repeat(np.arange(unknown.size), lengths)
-        A = sp.csr_matrix((-vals[mask], (rows, pos[cols[mask]])), shape=(unknown.size, unknown.size))
+        A = sp.csr_matrix((-vals, (rows, pos[cols])), shape=(unknown.size, unknown.size))
         A = A + sp.diags(self.diag.to_numpy()[unknown])
         return A.tocsr(), self.rhs.to_numpy()[unknown], unknown
 
