@@ -31,6 +31,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
     run.add_argument("--no-frames", action="store_true", help="do not render frames (no renderer yet)")
     run.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    run.add_argument("--deterministic", action="store_true",
+                     help="serial loops and ordered reductions: bit-identical histories run after run")
+    run.add_argument("--resume", metavar="RUN_DIR",
+                     help="continue the run in RUN_DIR from its checkpoint, appending to its outputs")
     check = sub.add_parser("check", help="validate a scene and print derived quantities; runs nothing")
     _add_scene_args(check)
     return parser
@@ -68,8 +72,12 @@ def cmd_run(args) -> int:
     from .simulation import Simulation
 
     scene = _load(args)
-    out = Path(args.out) if args.out else Path("renders") / scene.name
-    sim = Simulation(scene, out_dir=out, arch=args.arch, threads=args.threads, echo=not args.quiet)
+    if args.resume:
+        out = Path(args.resume)
+    else:
+        out = Path(args.out) if args.out else Path("renders") / scene.name
+    sim = Simulation(scene, out_dir=out, arch=args.arch, threads=args.threads, echo=not args.quiet,
+                     deterministic=args.deterministic, resume=bool(args.resume))
     try:
         status = sim.run()
     finally:

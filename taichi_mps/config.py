@@ -284,6 +284,8 @@ def load_scene(source: str | Path | dict, overrides: Optional[dict[str, Any]] = 
     """Load a scene from a YAML path (or an already-parsed mapping) and apply dotted overrides."""
     if isinstance(source, dict):
         data = source
+    elif not isinstance(source, (str, Path)):
+        raise ConfigError([("<scene>", type(source).__name__, "a scene is a YAML file path or a mapping")])
     else:
         path = Path(source)
         if not path.is_file():

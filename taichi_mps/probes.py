@@ -96,13 +96,14 @@ def diagnostics(scene, model, state: dict) -> dict:
 class CsvWriter:
     """Appends rows and flushes each one, so a killed run keeps every row written so far."""
 
-    def __init__(self, path: Path, columns: list[str]):
+    def __init__(self, path: Path, columns: list[str], append: bool = False):
         self.path = Path(path)
         self.columns = columns
-        self._file = open(self.path, "w", newline="")
+        self._file = open(self.path, "a" if append else "w", newline="")
         self._writer = csv.writer(self._file)
-        self._writer.writerow(columns)
-        self._file.flush()
+        if not append:
+            self._writer.writerow(columns)
+            self._file.flush()
 
     def write(self, row: dict):
         self._writer.writerow([_fmt(row.get(c, "")) for c in self.columns])
@@ -111,6 +112,24 @@ class CsvWriter:
     def close(self):
         if not self._file.closed:
             self._file.close()
+
+
+def truncate_csv(path: Path, t_max: float) -> list[dict]:
+    """Keep the header and the rows with ``t <= t_max`` (atomically); returns the kept rows.  Used on
+    resume, so rows written after the checkpoint by the killed run are not duplicated."""
+    path = Path(path)
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], [r for r in rows[1:] if r and float(r[0]) <= t_max]
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(body)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    return [dict(zip(header, r)) for r in body]
 
 
 def _fmt(v):

@@ -21,8 +21,9 @@ import numpy as np
 import taichi as ti
 
 from . import __version__
-from .config import Scene, load_scene
-from .probes import CsvWriter, diagnostics, evaluate_gauges, write_json_atomic
+from . import checkpoint
+from .config import ConfigError, Scene, load_scene
+from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
 from .scene import build_particles
 from .solver import DivergenceError, MPSModel
 
@@ -53,14 +54,17 @@ class Simulation:
     """Advance ``scene`` with its fixed ``dt``; write the run directory if ``out_dir`` is given."""
 
     def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
-                 threads: Optional[int] = None, echo: bool = False):
+                 threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
+                 resume: bool = False):
         self.scene = scene
         self.arch = arch
         self.threads = threads
         self.echo = echo
+        self.deterministic = deterministic
         init_taichi(arch, threads)
         self.particles = build_particles(scene)
-        self.model = MPSModel(scene, self.particles)
+        # deterministic: every loop (reductions included) runs serially, in particle order
+        self.model = MPSModel(scene, self.particles, serial=True if deterministic else None)
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
         self.out_dir = Path(out_dir) if out_dir is not None else None
@@ -77,9 +81,19 @@ class Simulation:
         self._log = None
         self._gauge_writer = None
         self._diag_writer = None
-        if self.out_dir is not None:
-            self._open_outputs()
-        self._record_outputs()
+        self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
+        self._last_good = None
+        self._stop_requested = None
+        self.resumed_from = None
+        if resume:
+            if self.out_dir is None:
+                raise ConfigError([("--resume", None, "needs the run directory to resume")])
+            self._resume()
+        else:
+            if self.out_dir is not None:
+                self._open_outputs()
+            self._record_outputs()
+        self._last_good = checkpoint.capture(self)
 
     @classmethod
     def from_file(cls, path: str | Path, overrides: Optional[dict] = None, **kwargs) -> "Simulation":
@@ -126,6 +140,36 @@ class Simulation:
                  f"dt = {self.dt}, end = {self.stop_time}")
         self.write_summary()
 
+    def _resume(self):
+        try:
+            state = checkpoint.read(self.out_dir)
+        except (FileNotFoundError, ValueError) as exc:
+            raise ConfigError([("--resume", str(self.out_dir), str(exc))]) from None
+        mismatch = checkpoint.scene_mismatch(self, state)
+        if mismatch:
+            raise ConfigError([("--resume", str(self.out_dir), "the scene differs from the checkpoint's: "
+                                + "; ".join(mismatch[:5]))])
+        checkpoint.restore(self, state)
+        self.resumed_from = self.time
+        half = 0.5 * self.dt
+        rows = truncate_csv(self.out_dir / "gauges.csv", self.time + half)
+        truncate_csv(self.out_dir / "diagnostics.csv", self.time + half)
+        for row in rows:
+            for k, v in row.items():
+                self.history.setdefault(k, []).append(float(v))
+        self._log = open(self.out_dir / "run.log", "a")
+        names = [g.name for g in self.scene.gauges]
+        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names, append=True)
+        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS, append=True)
+        self.log(f"resumed from the checkpoint at t = {self.time:.6g} s (step {self.steps})")
+        self.write_summary()
+
+    def write_checkpoint(self, state: Optional[dict] = None):
+        """Write ``checkpoints/latest.npz`` (the current state, or a captured one)."""
+        if self.out_dir is not None:
+            path = checkpoint.write(self.out_dir, state if state is not None else checkpoint.capture(self))
+            self.log(f"checkpoint at t = {float((state or {}).get('time', self.time)):.6g} s: {path}")
+
     def _record_outputs(self):
         state = self.model.state()
         gauges = evaluate_gauges(self.scene, state)
@@ -152,7 +196,7 @@ class Simulation:
             "cg_iterations_max": int(np.max(its)) if its else 0,
             "cg_residual_max": self._cg_residual_max,
             "warnings": self.warnings,
-            "resumed_from": None,
+            "resumed_from": self.resumed_from,
             "derived": {
                 "n0": self.model.n0,
                 "lambda": self.model.constants.lam,
@@ -167,7 +211,7 @@ class Simulation:
                 "arch": self.arch,
                 "threads": self.threads,
                 "serial_loops": self.model.serial,
-                "deterministic": False,
+                "deterministic": self.deterministic,
                 "taichi_version": ".".join(map(str, ti.__version__)),
             },
         }
@@ -201,8 +245,11 @@ class Simulation:
         progress_every = self.scene.output.progress_interval_s
         steps_at_progress = self.steps
         total_steps = self.steps + steps
+        previous_handlers = self._install_signal_handlers()
         try:
             for _ in range(steps):
+                if self._stop_requested:
+                    raise KeyboardInterrupt
                 self.model.step(self.dt)
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
@@ -217,6 +264,9 @@ class Simulation:
                                "free-surface neighbour were pinned")
                 if self.steps % self._output_every == 0:
                     self._record_outputs()
+                    self._last_good = checkpoint.capture(self)
+                if self.steps % self._checkpoint_every == 0:
+                    self.write_checkpoint(self._last_good if self.steps % self._output_every == 0 else None)
                 for fn, every in self.callbacks:
                     if self.steps % every == 0:
                         fn(self)
@@ -233,10 +283,39 @@ class Simulation:
             self.status = "diverged"
             self.diagnosis = exc.diagnosis
             self.log("diverged: " + exc.diagnosis)
+            if self._last_good is not None:
+                self.write_checkpoint(self._last_good)      # the last good state, at the last output
         except KeyboardInterrupt:
             self.status = "interrupted"
             self.log(f"interrupted at t = {self.time:.5g} s")
+            self.write_checkpoint()
         finally:
+            self._restore_signal_handlers(previous_handlers)
+            self._stop_requested = None
             self._wall_time += _time.perf_counter() - start
             self.write_summary()
         return self.status
+
+    def _install_signal_handlers(self):
+        """SIGINT and SIGTERM finish the current step, then stop with a checkpoint (main thread only)."""
+        import signal
+        import threading
+
+        if threading.current_thread() is not threading.main_thread():
+            return None
+        self._stop_requested = None
+
+        def request_stop(signum, frame):
+            self._stop_requested = signum
+
+        previous = {}
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, request_stop)
+        return previous
+
+    @staticmethod
+    def _restore_signal_handlers(previous):
+        import signal
+
+        for sig, handler in (previous or {}).items():
+            signal.signal(sig, handler)

@@ -1,0 +1,100 @@
+"""Save and restore the full state of a run (``checkpoints/latest.npz`` in the run directory).
+
+A checkpoint holds everything the next step reads: positions, velocities, the pressure (the CG warm
+start) and the neighbour lists built during the last step (the viscous term of the next step uses them),
+plus the run's clock and statistics.  Restoring it and stepping on is bit-identical to never stopping
+when the model runs its loops serially (``--deterministic``).  Files are written to a temporary name and
+renamed, so a kill at any moment leaves the previous checkpoint intact.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+FORMAT_VERSION = 1
+
+
+def checkpoint_path(run_dir: Path) -> Path:
+    return Path(run_dir) / "checkpoints" / "latest.npz"
+
+
+def capture(sim) -> dict:
+    """Numpy copies of the state (used for checkpoints and for the 'last good state')."""
+    m = sim.model
+    return {
+        "position": m.position.to_numpy(),
+        "velocity": m.velocity.to_numpy(),
+        "pressure": m.pressure.to_numpy(),
+        "neighbour": m.neighbour.to_numpy(),
+        "neighbour_count": m.neighbour_count.to_numpy(),
+        "time": np.float64(m.time),
+        "step": np.int64(m.step_count),
+        "cg_iterations": np.asarray(sim._cg_iterations, dtype=np.int64),
+        "cg_residual_max": np.float64(sim._cg_residual_max),
+        "wall_time_s": np.float64(sim._wall_time),
+        "n_particles": np.int64(m.n),
+        "format_version": np.int64(FORMAT_VERSION),
+        "parameters": np.asarray(json.dumps(sim.scene.model_dump(mode="json"), sort_keys=True)),
+    }
+
+
+def write(run_dir: Path, state: dict) -> Path:
+    path = checkpoint_path(run_dir)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name("latest.tmp.npz")
+    with open(tmp, "wb") as f:
+        np.savez(f, **state)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def read(run_dir: Path) -> dict:
+    path = checkpoint_path(run_dir)
+    if not path.is_file():
+        raise FileNotFoundError(f"no checkpoint in {run_dir} (expected {path})")
+    with np.load(path) as data:
+        state = {k: data[k] for k in data.files}
+    if int(state["format_version"]) != FORMAT_VERSION:
+        raise ValueError(f"checkpoint {path} has format {int(state['format_version'])}, expected {FORMAT_VERSION}")
+    return state
+
+
+def restore(sim, state: dict):
+    """Load ``state`` into the simulation's model and clock."""
+    m = sim.model
+    if int(state["n_particles"]) != m.n:
+        raise ValueError(f"checkpoint has {int(state['n_particles'])} particles, the scene builds {m.n}")
+    m.position.from_numpy(state["position"])
+    m.position_n.from_numpy(state["position"])
+    m.velocity.from_numpy(state["velocity"])
+    m.pressure.from_numpy(state["pressure"])
+    m.neighbour.from_numpy(state["neighbour"])
+    m.neighbour_count.from_numpy(state["neighbour_count"])
+    m.time = float(state["time"])
+    m.step_count = int(state["step"])
+    sim._cg_iterations = [int(v) for v in state["cg_iterations"]]
+    sim._cg_residual_max = float(state["cg_residual_max"])
+    sim._wall_time = float(state["wall_time_s"])
+
+
+def scene_mismatch(sim, state: dict) -> list[str]:
+    """Dotted keys whose value differs between the checkpoint's scene and this one (``time.end`` and
+    ``output.*`` may change on resume)."""
+    old = json.loads(str(state["parameters"]))
+    new = sim.scene.model_dump(mode="json")
+    out = []
+
+    def walk(a, b, prefix):
+        if isinstance(a, dict) and isinstance(b, dict):
+            for k in sorted(set(a) | set(b)):
+                walk(a.get(k), b.get(k), f"{prefix}.{k}" if prefix else k)
+        elif a != b and prefix != "time.end" and not prefix.startswith("output"):
+            out.append(f"{prefix}: checkpoint {a!r}, scene {b!r}")
+
+    walk(old, new, "")
+    return out

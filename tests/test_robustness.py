@@ -1,0 +1,121 @@
+"""Deterministic mode, checkpoints, kill-and-resume, signals (issue 6)."""
+import csv
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+import yaml
+
+SCENE = {"name": "db", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.0005, "end": 0.6},
+         "tank": {"length": 0.4, "height": 0.6}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},
+         "gauges": [{"name": "front", "type": "front"}, {"name": "h_wall", "type": "column_height", "x": 0.005}],
+         "output": {"interval": 0.01, "checkpoint_interval": 0.02}}
+
+
+def _scene(tmp_path, **changes):
+    data = json.loads(json.dumps(SCENE))
+    for k, v in changes.items():
+        section, key = k.split(".")
+        data[section][key] = v
+    path = tmp_path / f"scene_{abs(hash(json.dumps(data))) % 10**8}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def _cmd(scene, *extra):
+    return [sys.executable, "-m", "taichi_mps", "run", str(scene), "--quiet", "--deterministic", *extra]
+
+
+def _digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _rows(path):
+    return list(csv.reader(open(path)))
+
+
+@pytest.fixture(scope="module")
+def reference_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("reference")
+    scene = _scene(tmp)
+    out = tmp / "run"
+    r = subprocess.run(_cmd(scene, "--out", str(out)), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return scene, out
+
+
+def test_two_deterministic_runs_are_bit_identical(reference_run, tmp_path):
+    scene, ref = reference_run
+    out = tmp_path / "again"
+    r = subprocess.run(_cmd(scene, "--out", str(out)), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    for name in ("gauges.csv", "diagnostics.csv"):
+        assert _digest(out / name) == _digest(ref / name)
+    assert json.loads((out / "summary.json").read_text())["provenance"]["deterministic"] is True
+
+
+def test_sigkill_then_resume_equals_an_uninterrupted_run(reference_run, tmp_path):
+    scene, ref = reference_run
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(_cmd(scene, "--out", str(out)), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    try:
+        while time.time() < deadline:
+            ck = out / "checkpoints" / "latest.npz"
+            rows = _rows(out / "gauges.csv") if (out / "gauges.csv").exists() else []
+            if ck.exists() and len(rows) > 12:
+                break
+            if proc.poll() is not None:
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, "the run finished before it could be killed"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    killed_rows = len(_rows(out / "gauges.csv"))
+    assert 1 < killed_rows < len(_rows(ref / "gauges.csv"))
+    r = subprocess.run(_cmd(scene, "--resume", str(out)), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    for name in ("gauges.csv", "diagnostics.csv"):
+        assert _rows(out / name) == _rows(ref / name)       # no duplicated or missing rows, same values
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "completed" and summary["resumed_from"] > 0
+
+
+def test_sigterm_stops_with_a_checkpoint_and_exit_130(tmp_path):
+    scene = _scene(tmp_path, **{"time.end": 5.0})
+    out = tmp_path / "term"
+    proc = subprocess.Popen(_cmd(scene, "--out", str(out)), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.time() + 300
+    while time.time() < deadline and not (out / "checkpoints" / "latest.npz").exists():
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=120)
+    assert proc.returncode == 130
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert (out / "checkpoints" / "latest.npz").exists()
+
+
+def test_resume_refuses_a_different_scene(reference_run, tmp_path):
+    scene, ref = reference_run
+    other = _scene(tmp_path, **{"discretisation.gamma": 0.05})
+    r = subprocess.run(_cmd(other, "--resume", str(ref)), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2
+    assert "discretisation.gamma" in r.stderr
+
+
+def test_divergence_keeps_the_last_good_state(tmp_path):
+    scene = _scene(tmp_path, **{"time.dt": 0.02, "time.end": 2.0})
+    out = tmp_path / "bad"
+    r = subprocess.run(_cmd(scene, "--out", str(out)), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 3
+    assert (out / "checkpoints" / "latest.npz").exists()
+    assert json.loads((out / "summary.json").read_text())["status"] == "diverged"
