@@ -18,7 +18,7 @@ $(VENV)/.installed-test: pyproject.toml | $(BIN)/python
 	touch $@
 
 demo: $(VENV)/.installed
-	$(BIN)/taichi-mps run scenes/dam_break.yaml --set time.end=0.2 --out renders/dam_break
+	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break
 
 test: $(VENV)/.installed-test
 	$(BIN)/python -m pytest -q

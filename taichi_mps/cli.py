@@ -29,7 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", help="run directory (default renders/<scene name>/)")
     run.add_argument("--threads", type=int, help="CPU threads for Taichi")
     run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
-    run.add_argument("--no-frames", action="store_true", help="do not render frames (no renderer yet)")
+    run.add_argument("--no-frames", action="store_true", help="no frames or video (snapshots are still saved)")
     run.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     run.add_argument("--deterministic", action="store_true",
                      help="serial loops and ordered reductions: bit-identical histories run after run")
@@ -37,6 +37,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="continue the run in RUN_DIR from its checkpoint, appending to its outputs")
     check = sub.add_parser("check", help="validate a scene and print derived quantities; runs nothing")
     _add_scene_args(check)
+    render = sub.add_parser("render", help="re-render frames, video and plots of a run from its snapshots")
+    render.add_argument("run_dir")
+    render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure"], default="speed")
+    render.add_argument("--width", type=int, help="frame width in pixels (default: the scene's)")
+    render.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), help="fixed colour range")
     return parser
 
 
@@ -77,9 +82,10 @@ def cmd_run(args) -> int:
     else:
         out = Path(args.out) if args.out else Path("renders") / scene.name
     sim = Simulation(scene, out_dir=out, arch=args.arch, threads=args.threads, echo=not args.quiet,
-                     deterministic=args.deterministic, resume=bool(args.resume))
+                     deterministic=args.deterministic, resume=bool(args.resume), frames=not args.no_frames)
     try:
         status = sim.run()
+        sim.finish()
     finally:
         sim.close()
     print(f"{status}: t = {sim.time:.4g} s, {sim.steps} steps, outputs in {out}", file=sys.stderr)
@@ -91,11 +97,36 @@ def cmd_run(args) -> int:
     return EXIT_OK
 
 
+def cmd_render(args) -> int:
+    import json
+
+    from .config import validate
+    from .plots import plot_run
+    from .render import render_run
+    from .simulation import init_taichi
+
+    run_dir = Path(args.run_dir)
+    summary = run_dir / "summary.json"
+    if not summary.is_file():
+        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+    scene = validate(json.loads(summary.read_text())["parameters"])
+    init_taichi("cpu")
+    try:
+        result = render_run(run_dir, scene, args.colour_by, args.width, tuple(args.range) if args.range else None)
+    except FileNotFoundError as exc:
+        raise ConfigError([("run_dir", str(run_dir), str(exc))]) from None
+    plot_run(run_dir, scene)
+    print(f"rendered {result['frames']} frames; video {result['video']}")
+    return EXIT_OK
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.command == "check":
             return cmd_check(args)
+        if args.command == "render":
+            return cmd_render(args)
         return cmd_run(args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -55,7 +55,7 @@ class Simulation:
 
     def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
                  threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
-                 resume: bool = False):
+                 resume: bool = False, frames: bool = True):
         self.scene = scene
         self.arch = arch
         self.threads = threads
@@ -82,9 +82,23 @@ class Simulation:
         self._gauge_writer = None
         self._diag_writer = None
         self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
+        self._frame_every = max(1, int(round(scene.output.frames.interval / self.dt)))
+        self.frames = frames and out_dir is not None
+        self.renderer = None
+        self.frame_time_s = 0.0
+        self.frame_count = 0
         self._last_good = None
         self._stop_requested = None
         self.resumed_from = None
+        if self.out_dir is not None:
+            (self.out_dir / "snapshots").mkdir(parents=True, exist_ok=True)
+            if self.frames:
+                from .render import Renderer, default_view
+                from .scene import boundary_layers
+
+                (self.out_dir / "frames").mkdir(parents=True, exist_ok=True)
+                self.renderer = Renderer(self.model.n, default_view(scene, boundary_layers(scene.discretisation.re_ratio)),
+                                         scene.output.frames.width, scene.spacing)
         if resume:
             if self.out_dir is None:
                 raise ConfigError([("--resume", None, "needs the run directory to resume")])
@@ -93,6 +107,7 @@ class Simulation:
             if self.out_dir is not None:
                 self._open_outputs()
             self._record_outputs()
+            self._write_frame()
         self._last_good = checkpoint.capture(self)
 
     @classmethod
@@ -164,6 +179,53 @@ class Simulation:
         self.log(f"resumed from the checkpoint at t = {self.time:.6g} s (step {self.steps})")
         self.write_summary()
 
+    def render_frame(self, colour_by: str = "speed", width: Optional[int] = None) -> np.ndarray:
+        """The current state as an RGB array (height, width, 3), as the frames are drawn."""
+        from .render import Renderer, annotate, colour_range, default_view, quantity
+        from .scene import boundary_layers
+
+        renderer = self.renderer
+        if renderer is None or (width and width != renderer.width):
+            renderer = Renderer(self.model.n, default_view(self.scene, boundary_layers(self.scene.discretisation.re_ratio)),
+                                width or self.scene.output.frames.width, self.scene.spacing)
+            if self.renderer is None:
+                self.renderer = renderer
+        st = self.model.state()
+        v = quantity(st, colour_by)
+        lo, hi = colour_range(v, st["kind"], None)
+        return annotate(renderer.draw(st["position"], v, st["kind"], lo, hi), self.time, colour_by, lo, hi)
+
+    def _write_frame(self):
+        """Snapshot (always, with a run directory) and frame (unless frames are off) at the frame interval."""
+        if self.out_dir is None:
+            return
+        from .render import save_png, save_snapshot
+
+        t0 = _time.perf_counter()
+        index = int(round(self.steps / self._frame_every))
+        save_snapshot(self.out_dir / "snapshots" / f"snapshot_{index:05d}.npz", self.model.state(), self.time)
+        if self.frames:
+            save_png(self.out_dir / "frames" / f"frame_{index:05d}.png", self.render_frame())
+        self.frame_time_s += _time.perf_counter() - t0
+        self.frame_count += 1
+
+    def finish(self):
+        """Video and plots from what the run wrote (called by the CLI at the end of a run)."""
+        if self.out_dir is None:
+            return
+        from .plots import plot_run
+        from .render import write_video
+
+        if self.frames:
+            video = write_video(self.out_dir, 1.0 / self.scene.output.frames.interval)
+            if video:
+                self.log(f"video: {video}")
+        for path in plot_run(self.out_dir, self.scene):
+            self.log(f"plot: {path}")
+        if self.frame_count:
+            self.log(f"frames: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
+                     f"(snapshot + render + PNG); steps: {self._wall_time / max(self.steps, 1) * 1e3:.2f} ms each")
+
     def write_checkpoint(self, state: Optional[dict] = None):
         """Write ``checkpoints/latest.npz`` (the current state, or a captured one)."""
         if self.out_dir is not None:
@@ -197,6 +259,8 @@ class Simulation:
             "cg_residual_max": self._cg_residual_max,
             "warnings": self.warnings,
             "resumed_from": self.resumed_from,
+            "frames": {"count": self.frame_count, "ms_per_frame": self.frame_time_s / self.frame_count * 1e3
+                       if self.frame_count else None},
             "derived": {
                 "n0": self.model.n0,
                 "lambda": self.model.constants.lam,
@@ -265,6 +329,8 @@ class Simulation:
                 if self.steps % self._output_every == 0:
                     self._record_outputs()
                     self._last_good = checkpoint.capture(self)
+                if self.steps % self._frame_every == 0:
+                    self._write_frame()
                 if self.steps % self._checkpoint_every == 0:
                     self.write_checkpoint(self._last_good if self.steps % self._output_every == 0 else None)
                 for fn, every in self.callbacks:

@@ -1,0 +1,70 @@
+"""Plots of a run's time series, written beside the data (matplotlib, Agg backend: no display)."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+UNITS = {"elevation": "m", "front": "m", "column_height": "m", "pressure": "Pa"}
+
+
+def _read(path: Path) -> dict:
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {k: np.array([float(r[k]) if r[k] not in ("", "nan") else np.nan for r in rows]) for k in rows[0]}
+
+
+def plot_run(run_dir: Path, scene) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    run_dir = Path(run_dir)
+    written = []
+    g = _read(run_dir / "gauges.csv") if (run_dir / "gauges.csv").exists() else {}
+    if g and len(g) > 1:
+        gauges = scene.gauges
+        fig, axes = plt.subplots(len(gauges), 1, figsize=(8, 2.2 * len(gauges) + 0.6), sharex=True, squeeze=False)
+        for ax, gauge in zip(axes[:, 0], gauges):
+            ax.plot(g["t"], g[gauge.name], lw=1.2, label=gauge.name)
+            ax.set_ylabel(f"{gauge.type} ({UNITS[gauge.type]})")
+            ax.legend(loc="best", fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[-1, 0].set_xlabel("t (s)")
+        fig.suptitle(f"{scene.name}: gauges")
+        fig.tight_layout()
+        path = run_dir / "gauges.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    d = _read(run_dir / "diagnostics.csv") if (run_dir / "diagnostics.csv").exists() else {}
+    if d:
+        fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+        axes[0, 0].plot(d["t"], d["cg_iterations"], lw=1)
+        axes[0, 0].set_ylabel("CG iterations")
+        axes[0, 1].semilogy(d["t"], np.maximum(d["cg_residual"], 1e-300), lw=1)
+        axes[0, 1].axhline(scene.solver.tolerance, color="k", ls="--", lw=0.8, label="tolerance")
+        axes[0, 1].set_ylabel("CG residual / ||b||")
+        axes[0, 1].legend(fontsize=8)
+        axes[1, 0].plot(d["t"], d["courant"], lw=1)
+        axes[1, 0].axhline(0.2, color="k", ls="--", lw=0.8, label="warning level")
+        axes[1, 0].set_ylabel("Courant number")
+        axes[1, 0].legend(fontsize=8)
+        v0 = d["fluid_volume"][0]
+        axes[1, 1].plot(d["t"], (d["fluid_volume"] / v0 - 1) * 100, lw=1)
+        axes[1, 1].set_ylabel("fluid volume change (%)")
+        for ax in axes.ravel():
+            ax.grid(alpha=0.3)
+        for ax in axes[1]:
+            ax.set_xlabel("t (s)")
+        fig.suptitle(f"{scene.name}: solver diagnostics")
+        fig.tight_layout()
+        path = run_dir / "diagnostics.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        written.append(path)
+    return written

@@ -1,0 +1,67 @@
+"""Offscreen rendering: pixels of a few particles, frames and video of a run, re-rendering."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import yaml
+from PIL import Image
+
+from taichi_mps.render import BACKGROUND, WALL_COLOUR, Renderer, _RAMP
+from taichi_mps.scene import FLUID, WALL
+from taichi_mps.simulation import init_taichi
+
+
+def test_renderer_draws_particles_at_their_positions():
+    init_taichi("cpu")
+    # view 1 m x 0.5 m at 200 px: 200 px per metre; spacing 0.05 m -> discs of radius 5 px
+    r = Renderer(4, (0.0, 0.0, 1.0, 0.5), 200, 0.05)
+    pos = np.array([[0.2525, 0.25], [0.75, 0.1], [0.5, 0.4]])     # first disc centred at (50.5, 50) px
+    rgb = r.draw(pos, np.array([0.0, 1.0, 0.0]), np.array([FLUID, FLUID, WALL]), 0.0, 1.0)
+    assert rgb.shape == (100, 200, 3) and rgb.dtype == np.uint8
+
+    def pixel(x, y):                       # metres -> image row (top = y max) and column
+        return rgb[int(100 - y * 200), int(x * 200)].astype(int)
+
+    low, high = (np.array(_RAMP[0]) * 255).round(), (np.array(_RAMP[-1]) * 255).round()
+    assert np.abs(pixel(0.25, 0.25) - low).max() <= 2            # value 0: start of the ramp
+    assert np.abs(pixel(0.75, 0.1) - high).max() <= 2            # value 1: end of the ramp
+    assert np.abs(pixel(0.5, 0.4) - np.array(WALL_COLOUR) * 255).max() <= 2
+    assert np.all(pixel(0.05, 0.45) == np.array(BACKGROUND) * 255)    # background elsewhere
+    assert np.all(pixel(0.25 + 0.04, 0.25) == np.array(BACKGROUND) * 255)  # 8 px away: outside the disc
+    edge = rgb[100 - 1 - 50, 55].astype(int)      # pixel centre (55.5, 50.5): 5.02 px from the centre
+    assert edge.min() < 250 and edge.max() > np.abs(low).max() + 20   # between disc and background
+
+
+def test_run_writes_frames_video_plots_and_render_reproduces_a_frame(tmp_path):
+    scene = {"name": "frames", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.1},
+             "tank": {"length": 0.4, "height": 0.3}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},
+             "gauges": [{"name": "front", "type": "front"}],
+             "output": {"interval": 0.01, "frames": {"interval": 0.02, "width": 320}}}
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(scene))
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "run", str(path), "--out", str(out), "--quiet",
+                        "--deterministic"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    frames = sorted((out / "frames").glob("frame_*.png"))
+    assert len(frames) == 6 and len(list((out / "snapshots").glob("snapshot_*.npz"))) == 6   # t = 0 .. 0.1
+    w, h = Image.open(frames[0]).size
+    assert w == 320 and abs(h - round(320 * (0.3 + 0.01 + 0.07) / (0.4 + 0.14))) <= 1
+    video = out / "animation.mp4" if (out / "animation.mp4").exists() else out / "animation.gif"
+    assert video.stat().st_size > 1000
+    assert (out / "gauges.png").exists() and (out / "diagnostics.png").exists()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["frames"]["count"] == 6
+    before = np.asarray(Image.open(frames[3]))
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "render", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    after = np.asarray(Image.open(out / "frames" / "frame_00003.png"))
+    # snapshots are float32, frames were drawn from float64 state: identical but for a few rim pixels
+    assert before.shape == after.shape
+    assert np.mean(np.any(before != after, axis=2)) < 0.002
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "render", str(out), "--colour-by", "pressure",
+                        "--width", "160"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert Image.open(out / "frames" / "frame_00000.png").size[0] == 160
