@@ -87,6 +87,24 @@ class Water(_Section):
         return self
 
 
+class Wavemaker(_Section):
+    type: Literal["piston"] = "piston"
+    period: float = Field(gt=0, description="target wave period, s")
+    height: float = Field(gt=0, description="target wave height, m")
+    ramp_periods: float = Field(2.0, ge=0, description="periods over which the stroke ramps up")
+
+
+class Beach(_Section):
+    start: float = Field(gt=0, description="x where the slope leaves the bottom, m")
+    slope: float = Field(gt=0, description="rise over run")
+
+
+class Sponge(_Section):
+    side: Literal["left", "right"]
+    length: float = Field(gt=0)
+    strength: float = Field(ge=0, description="phi at the outer end, 1/s (eq. 21)")
+
+
 class Gauge(_Section):
     name: str
     type: Literal["elevation", "front", "column_height", "pressure"]
@@ -115,6 +133,9 @@ class Scene(_Section):
     time: Time
     tank: Tank
     water: Water
+    wavemaker: Optional[Wavemaker] = None
+    beach: Optional[Beach] = None
+    sponges: list[Sponge] = []
     gauges: list[Gauge] = []
     output: Output = Output()
 
@@ -228,6 +249,34 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append((key, [lo, hi], f"must satisfy 0 <= lo < hi <= {top} (inside the tank)"))
             elif hi - lo < dp:
                 problems.append((key, [lo, hi], f"narrower than one spacing ({dp})"))
+    if scene.wavemaker is not None:
+        from .wavemaker import wavenumber
+
+        w = scene.wavemaker
+        if scene.water.depth is None:
+            problems.append(("wavemaker", "piston", "a wave-maker needs water.depth (a still water level)"))
+        else:
+            k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
+            limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k     # Miche's breaking limit
+            if w.height >= limit:
+                problems.append(("wavemaker.height", w.height, f"at or above the breaking limit {limit:.4g} m "
+                                 f"(H/L = 0.142 tanh kh) for period {w.period} s at depth {scene.water.depth} m"))
+            if w.height < 2 * dp:
+                problems.append(("wavemaker.height", w.height, f"less than two spacings ({2 * dp} m): "
+                                 "the wave would not be resolved"))
+    if scene.beach is not None:
+        if not 0.0 < scene.beach.start < L:
+            problems.append(("beach.start", scene.beach.start, f"must lie inside the tank, 0 < start < {L}"))
+    total = 0.0
+    for i, sp in enumerate(scene.sponges):
+        total += sp.length
+        if sp.length > L:
+            problems.append((f"sponges[{i}].length", sp.length, f"longer than the tank ({L})"))
+        if sp.strength * scene.time.dt >= 1.0:
+            problems.append((f"sponges[{i}].strength", sp.strength,
+                             f"strength x dt must be below 1 (dt = {scene.time.dt}); use strength < {1 / scene.time.dt:.4g}"))
+    if total > L:
+        problems.append(("sponges", total, f"sponge layers overlap: total length above the tank's {L}"))
     names = set()
     for i, g in enumerate(scene.gauges):
         if g.name in names or g.name in ("t",):

@@ -23,8 +23,9 @@ from .config import Scene
 
 FLUID, WALL, DUMMY = 0, 1, 2
 
-#: boundary ids: -1 for fluid, 0 for the fixed tank; later ids for moving boundaries and bodies
+#: boundary ids: -1 for fluid, 0 for the fixed tank (walls and beach), 1 for the piston wave-maker
 TANK = 0
+PISTON = 1
 
 
 @dataclass
@@ -79,24 +80,82 @@ def fluid_lattice(scene: Scene) -> np.ndarray:
     return p[np.sort(first)]
 
 
-def tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
-    """Left, right and bottom walls of the open-topped tank: positions and kinds (WALL / DUMMY)."""
+def piston_reach(scene: Scene) -> int:
+    """Extra bottom columns under the piston's retreat (half its stroke), in spacings."""
+    if scene.wavemaker is None or scene.water.depth is None:
+        return 0
+    from .wavemaker import PistonMotion
+
+    w = scene.wavemaker
+    stroke = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity).stroke
+    return int(math.ceil(0.5 * stroke / scene.spacing)) + 1
+
+
+def tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Left, right and bottom walls of the open-topped tank: positions, kinds (WALL / DUMMY) and
+    boundary ids.  With a wave-maker the left wall is the piston (above the bottom), and the bottom
+    runs on under its retreat."""
     dp = scene.spacing
     nl = boundary_layers(scene.discretisation.re_ratio)
     nx = int(round(scene.tank.length / dp))
     ny = int(round(scene.tank.height / dp))
-    i = np.arange(-nl, nx + nl)
+    reach = piston_reach(scene)
+    i = np.arange(-nl - reach, nx + nl)
     j = np.arange(-nl, ny)
     I, J = np.meshgrid(i, j, indexing="ij")
     I, J = I.ravel(), J.ravel()
-    outside = (I < 0) | (I >= nx) | (J < 0)
-    I, J = I[outside], J[outside]
+    piston = reach > 0
+    if piston:     # the left wall is the piston, nl columns thick above the bottom; the bottom runs on
+        keep = ((I >= -nl) & (I < 0) & (J >= 0)) | (I >= nx) | (J < 0)
+    else:
+        keep = (I >= -nl) & ((I < 0) | (I >= nx) | (J < 0))
+    I, J = I[keep], J[keep]
     # Chebyshev layer index: 0 for the wall layer touching the inner region
-    layer_x = np.where(I < 0, -I - 1, np.where(I >= nx, I - nx, -1))
+    if piston:
+        layer_x = np.where((I < 0) & (J >= 0), -I - 1, np.where(I >= nx, I - nx, -1))
+    else:
+        layer_x = np.where(I < 0, -I - 1, np.where(I >= nx, I - nx, -1))
     layer_y = np.where(J < 0, -J - 1, -1)
     layer = np.maximum(layer_x, layer_y)
     pos = np.column_stack([(I + 0.5) * dp, (J + 0.5) * dp])
     kind = np.where(layer == 0, WALL, DUMMY).astype(np.int32)
+    boundary = np.where(piston & (I < 0) & (J >= 0), PISTON, TANK).astype(np.int32)
+    return pos, kind, boundary
+
+
+def beach_particles(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """A slope y = slope (x - start) from the bottom to the right wall: lattice sites below the line,
+    the first layer (a fluid-side lattice neighbour) WALL, the next ones DUMMY, deeper ones dropped."""
+    if scene.beach is None:
+        return np.zeros((0, 2)), np.zeros(0, np.int32)
+    dp = scene.spacing
+    nl = boundary_layers(scene.discretisation.re_ratio)
+    nx = int(round(scene.tank.length / dp))
+    ny = int(round(scene.tank.height / dp))
+    b = scene.beach
+    I, J = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    x, y = (I + 0.5) * dp, (J + 0.5) * dp
+    surface = b.slope * (x - b.start)
+    solid = y < surface
+    # depth below the line in lattice layers (Chebyshev distance to the nearest fluid-side site)
+    depth = np.full(solid.shape, nl + 1)
+    fluid_side = ~solid
+    for layer in range(nl):
+        grown = np.zeros_like(fluid_side)
+        grown[1:, :] |= fluid_side[:-1, :]
+        grown[:-1, :] |= fluid_side[1:, :]
+        grown[:, 1:] |= fluid_side[:, :-1]
+        grown[:, :-1] |= fluid_side[:, 1:]
+        grown[1:, 1:] |= fluid_side[:-1, :-1]
+        grown[:-1, :-1] |= fluid_side[1:, 1:]
+        grown[1:, :-1] |= fluid_side[:-1, 1:]
+        grown[:-1, 1:] |= fluid_side[1:, :-1]
+        newly = grown & solid & (depth > nl)
+        depth[newly] = layer
+        fluid_side = fluid_side | grown
+    sel = solid & (depth < nl)
+    pos = np.column_stack([x[sel], y[sel]])
+    kind = np.where(depth[sel] == 0, WALL, DUMMY).astype(np.int32)
     return pos, kind
 
 
@@ -121,10 +180,14 @@ def nearest_wall(position: np.ndarray, kind: np.ndarray, boundary: np.ndarray) -
 def build_particles(scene: Scene) -> ParticleSet:
     """All particles of the scene, fluid first, then boundaries."""
     fluid = fluid_lattice(scene)
-    wall_pos, wall_kind = tank_walls(scene)
-    position = np.concatenate([fluid, wall_pos]).astype(np.float64)
-    kind = np.concatenate([np.full(len(fluid), FLUID, np.int32), wall_kind])
-    boundary = np.concatenate([np.full(len(fluid), -1, np.int32), np.full(len(wall_pos), TANK, np.int32)])
+    if scene.beach is not None:
+        fluid = fluid[fluid[:, 1] > scene.beach.slope * (fluid[:, 0] - scene.beach.start)]
+    wall_pos, wall_kind, wall_boundary = tank_walls(scene)
+    beach_pos, beach_kind = beach_particles(scene)
+    position = np.concatenate([fluid, wall_pos, beach_pos]).astype(np.float64)
+    kind = np.concatenate([np.full(len(fluid), FLUID, np.int32), wall_kind, beach_kind])
+    boundary = np.concatenate([np.full(len(fluid), -1, np.int32), wall_boundary,
+                               np.full(len(beach_pos), TANK, np.int32)])
     dummy_wall = nearest_wall(position, kind, boundary)
     return ParticleSet(
         position=position,

@@ -32,7 +32,7 @@ import taichi as ti
 
 from .config import Scene
 from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
-from .scene import DUMMY, FLUID, ParticleSet, boundary_layers
+from .scene import DUMMY, FLUID, PISTON, ParticleSet, boundary_layers, piston_reach
 
 MAX_NEIGHBOURS = 48
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
@@ -88,7 +88,8 @@ class MPSModel:
 
         # background grid of cells of size re for the neighbour search
         nl = boundary_layers(d.re_ratio)
-        self.grid_x0 = -(nl + 1) * dp
+        reach = piston_reach(scene)
+        self.grid_x0 = -(nl + reach + 1) * dp
         self.grid_y0 = -(nl + 1) * dp
         hi_x = scene.tank.length + (nl + 1) * dp
         hi_y = 1.5 * scene.tank.height + (nl + 1) * dp
@@ -106,6 +107,8 @@ class MPSModel:
         self.position = ti.Vector.field(2, ti.f64, n)
         self.position_n = ti.Vector.field(2, ti.f64, n)
         self.velocity = ti.Vector.field(2, ti.f64, n)
+        self.rest_position = ti.Vector.field(2, ti.f64, n)
+        self.sponge_rate = ti.field(ti.f64, n)       # phi(x) of eq. 21 at the particle, 1/s
         self.acceleration = ti.Vector.field(2, ti.f64, n)
         self.kind = ti.field(ti.i32, n)
         self.boundary = ti.field(ti.i32, n)
@@ -142,12 +145,22 @@ class MPSModel:
         self.max_speed = 0.0
 
         self.position.from_numpy(particles.position)
+        self.rest_position.from_numpy(particles.position)
         self.position_n.from_numpy(particles.position)
         self.velocity.from_numpy(particles.velocity)
         self.kind.from_numpy(particles.kind)
         self.boundary.from_numpy(particles.boundary)
         self.dummy_wall.from_numpy(particles.dummy_wall)
         self.pressure.fill(0.0)
+        self.piston = None
+        if scene.wavemaker is not None:
+            from .wavemaker import PistonMotion
+
+            w = scene.wavemaker
+            self.piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+        self.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
+        self.has_sponges = any(strength > 0 for _, _, strength in self.sponges)
+        self.escape_left = -0.5 * dp - (0.5 * self.piston.stroke if self.piston else 0.0)
         self.time = 0.0
         self.step_count = 0
         self.last_cg_iterations = 0
@@ -225,6 +238,31 @@ class MPSModel:
         self.sort_into_cells()
         self.build_neighbour_lists()
 
+    # ------------------------------------------------------------------ prescribed boundaries
+    @ti.kernel
+    def move_piston(self, displacement: ti.f64, speed: ti.f64):
+        """Piston particles at rest position + X(t), velocity X'(t) (DESIGN 3.4 step 1)."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.boundary[i] == PISTON:
+                self.position[i] = self.rest_position[i] + ti.Vector([displacement, 0.0])
+                self.velocity[i] = ti.Vector([speed, 0.0])
+
+    @ti.kernel
+    def sponge_rates(self, side: ti.i32, length: ti.f64, strength: ti.f64, tank_length: ti.f64):
+        """Add phi(x) = strength |x - x0| / length inside a layer (eq. 21) to each fluid particle."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                x = self.position[i][0]
+                depth_in = 0.0
+                if side == 0:
+                    depth_in = length - x
+                else:
+                    depth_in = x - (tank_length - length)
+                if depth_in > 0.0:
+                    self.sponge_rate[i] += strength * ti.min(depth_in, length) / length
+
     # ------------------------------------------------------------------ explicit stage (eqs. 13-14)
     @ti.kernel
     def viscous_and_body_forces(self):
@@ -242,12 +280,16 @@ class MPSModel:
 
     @ti.kernel
     def advance_explicit(self, dt: ti.f64):
-        """u* = u + dt a;  r* = r + dt u*  (fluid only)."""
+        """u* = (u + dt a) / (1 + dt phi);  r* = r + dt u*  (fluid only).
+
+        The sponge term of eq. 21, written with the damping sign ``du/dt = ... - phi u`` (the paper's
+        ``-phi V`` on the left-hand side would amplify), is taken implicitly: for ``phi dt`` small it is
+        ``u* = u + dt (a - phi u)`` and it can never overshoot."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             self.position_n[i] = self.position[i]
             if self.kind[i] == FLUID:
-                self.velocity[i] += dt * self.acceleration[i]
+                self.velocity[i] = (self.velocity[i] + dt * self.acceleration[i]) / (1.0 + dt * self.sponge_rate[i])
                 self.position[i] += dt * self.velocity[i]
 
     # ------------------------------------------------------------------ number density and free surface
@@ -609,14 +651,14 @@ class MPSModel:
         return speed
 
     @ti.kernel
-    def count_escaped(self, length: ti.f64, tolerance: ti.f64) -> ti.i32:
-        """Fluid particles through a wall layer (more than ``tolerance`` outside the inner region)."""
+    def count_escaped(self, left: ti.f64, right: ti.f64, bottom: ti.f64) -> ti.i32:
+        """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``)."""
         count = 0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
                 p = self.position[i]
-                if p[0] < -tolerance or p[0] > length + tolerance or p[1] < -tolerance:
+                if p[0] < left or p[0] > right or p[1] < bottom:
                     count += 1
         return count
 
@@ -625,8 +667,19 @@ class MPSModel:
         return ti.Vector([self.flags[0], self.flags[1]])
 
     # ------------------------------------------------------------------ one step
+    def update_sponges(self):
+        self.sponge_rate.fill(0.0)
+        for side, length, strength in self.sponges:
+            if strength > 0:
+                self.sponge_rates(0 if side == "left" else 1, length, strength, self.scene.tank.length)
+
     def step(self, dt: float):
         """Advance by ``dt`` in the order of DESIGN 3.4; raises :class:`DivergenceError`."""
+        if self.piston is not None:
+            t1 = self.time + dt
+            self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
+        if self.has_sponges:
+            self.update_sponges()
         self.viscous_and_body_forces()
         self.advance_explicit(dt)
         self.flags.fill(0)
@@ -659,7 +712,7 @@ class MPSModel:
         if overflow > 0:
             raise DivergenceError(f"step {self.step_count}, t = {self.time:.5g} s: {overflow} neighbours beyond "
                                   f"the list capacity {MAX_NEIGHBOURS}: particles are clustering")
-        escaped = self.count_escaped(self.scene.tank.length, 0.5 * self.dp)
+        escaped = self.count_escaped(self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
         if escaped > 0 or out_of_grid > 0:
             raise DivergenceError(self._locate_bad(f"{max(escaped, out_of_grid)} fluid particle(s) left the tank"))
 
@@ -671,7 +724,7 @@ class MPSModel:
         speed = np.linalg.norm(vel[fl], axis=1)
         bad = ~np.isfinite(speed) | ~np.all(np.isfinite(pos[fl]), axis=1)
         L = self.scene.tank.length
-        out = (pos[fl, 0] < -0.5 * self.dp) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
+        out = (pos[fl, 0] < self.escape_left) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
         if bad.any():
             idx = fl[bad][:5]
         elif out.any():

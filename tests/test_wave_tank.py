@@ -1,0 +1,90 @@
+"""The numerical wave tank at coarse resolution: piston, sponge, beach, waves against linear theory.
+
+Condition (not the paper's): T = 1.0 s, h = 0.3 m (kh = 1.37, intermediate depth), H = 0.04 m,
+dp = 0.01 (H/dp = 4), tank 1.6 m with a 0.4 slope from 1.1 m and a 0.4 m sponge, 3.5 s.
+Tolerances: the period within 2 % (one to two zero-up-crossing intervals sampled at 0.01 s); the
+height within 15 % (the surface is read from particle centres, about dp/4 = 2.5 mm on crest and
+trough each at this spacing: 12.5 % of H).  Measured when written: T = 1.003 / 1.006 s, H = 0.0383 /
+0.0403 m at 0.5 / 0.8 m.
+"""
+import numpy as np
+import pytest
+
+from taichi_mps.analysis import wave_statistics
+from taichi_mps.config import load_scene
+from taichi_mps.scene import FLUID, PISTON
+from taichi_mps.simulation import Simulation
+
+SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 3.5},
+         "tank": {"length": 1.6, "height": 0.45}, "water": {"depth": 0.3},
+         "wavemaker": {"period": 1.0, "height": 0.04, "ramp_periods": 1},
+         "beach": {"start": 1.1, "slope": 0.4}, "sponges": [{"side": "right", "length": 0.4, "strength": 10}],
+         "gauges": [{"name": "g05", "type": "elevation", "x": 0.5}, {"name": "g08", "type": "elevation", "x": 0.8}]}
+
+
+@pytest.fixture(scope="module")
+def tank_run():
+    sim = Simulation(load_scene(SCENE))
+    n_fluid = sim.particles.count["fluid"]
+    status = sim.run()
+    return sim, status, n_fluid
+
+
+def test_waves_have_the_target_period_and_height(tank_run):
+    sim, status, n_fluid = tank_run
+    assert status == "completed"
+    h = sim.histories()
+    for name in ("g05", "g08"):
+        s = wave_statistics(h["t"], h[name], t0=1.5)
+        assert s["waves"] >= 1
+        assert s["period"] == pytest.approx(1.0, rel=0.02)
+        assert s["height"] == pytest.approx(0.04, rel=0.15)
+
+
+def test_paddle_follows_its_prescribed_motion(tank_run):
+    sim, status, _ = tank_run
+    m = sim.model
+    piston = sim.particles.boundary == PISTON
+    x = m.position.to_numpy()[piston, 0] - sim.particles.position[piston, 0]
+    u = m.velocity.to_numpy()[piston, 0]
+    assert np.allclose(x, m.piston.displacement(m.time), atol=1e-12)
+    assert np.allclose(u, m.piston.velocity(m.time), atol=1e-12)
+    kh = m.piston.kh
+    assert m.piston.stroke == pytest.approx(0.04 * (np.sinh(2 * kh) + 2 * kh) / (2 * (np.cosh(2 * kh) - 1)), rel=1e-12)
+
+
+def test_no_fluid_lost_and_none_below_the_beach(tank_run):
+    sim, _, n_fluid = tank_run
+    st = sim.state()
+    fl = st["kind"] == FLUID
+    assert fl.sum() == n_fluid
+    p = st["position"][fl]
+    beach = SCENE["beach"]
+    assert np.all(p[:, 1] > beach["slope"] * (p[:, 0] - beach["start"]) - 0.5 * SCENE["discretisation"]["spacing"])
+
+
+def test_sponge_damps_velocity_at_its_rate():
+    """One explicit stage in a sponge: u* = (u + dt a) / (1 + dt phi), phi = strength |x - x0| / length."""
+    from taichi_mps.simulation import init_taichi
+    from taichi_mps.scene import build_particles
+    from taichi_mps.solver import MPSModel
+
+    scene = load_scene({"name": "s", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 1},
+                        "tank": {"length": 1.0, "height": 0.5}, "water": {"depth": 0.3}, "physics": {"viscosity": 0.0},
+                        "sponges": [{"side": "right", "length": 0.4, "strength": 20.0}]})
+    init_taichi("cpu")
+    ps = build_particles(scene)
+    m = MPSModel(scene, ps)
+    fl = ps.kind == FLUID
+    v = np.zeros_like(ps.position)
+    v[fl, 0] = 1.0
+    m.velocity.from_numpy(v)
+    m.update_sponges()
+    m.viscous_and_body_forces()
+    m.advance_explicit(scene.time.dt)
+    got = m.velocity.to_numpy()[fl, 0]
+    x = ps.position[fl, 0]
+    phi = 20.0 * np.clip(x - 0.6, 0, None) / 0.4
+    assert np.allclose(got, 1.0 / (1.0 + 0.001 * phi), rtol=1e-12)
+    # energy removed per unit time where phi = 20/s: 1 - 1/(1+0.02)^2 = 3.9 % per step of 1 ms
+    assert got[np.argmax(x)] < 0.985

@@ -1,0 +1,75 @@
+"""Wave-maker theory against REFERENCE.md section 2, and the wave analyses on synthetic signals."""
+import math
+
+import numpy as np
+import pytest
+
+from taichi_mps.analysis import phase_lag, reflection_two_gauges, wave_statistics
+from taichi_mps.wavemaker import PistonMotion, biesel_ratio, group_velocity, wavenumber
+
+# REFERENCE.md section 2: depth 0.9 m, g = 9.81
+TABLE = [  # T, k, L, kh, H/S, S (mm) for H = 0.029, group speed
+    (0.7, 8.213, 0.765, 7.39, 2.0000, 14.50, 0.547),
+    (0.8, 6.288, 0.999, 5.66, 1.9994, 14.50, 0.625),
+    (0.9, 4.970, 1.264, 4.47, 1.9948, 14.54, 0.704),
+    (1.0, 4.030, 1.559, 3.63, 1.9769, 14.67, 0.788),
+    (1.2, 2.829, 2.221, 2.55, 1.8593, 15.60, 0.983),
+]
+
+
+@pytest.mark.parametrize("T,k,L,kh,ratio,stroke_mm,cg", TABLE)
+def test_dispersion_and_biesel_match_the_reference_table(T, k, L, kh, ratio, stroke_mm, cg):
+    got = wavenumber(T, 0.9)
+    assert got == pytest.approx(k, abs=6e-4)
+    assert 2 * math.pi / got == pytest.approx(L, abs=6e-4)
+    assert got * 0.9 == pytest.approx(kh, abs=6e-3)
+    assert biesel_ratio(got * 0.9) == pytest.approx(ratio, abs=6e-5)
+    assert PistonMotion(T, 0.029, 0.9).stroke * 1000 == pytest.approx(stroke_mm, abs=6e-3)
+    assert group_velocity(T, 0.9) == pytest.approx(cg, abs=6e-4)
+
+
+@pytest.mark.parametrize("T,h", [(0.3, 5.0), (1.0, 0.05), (5.0, 0.5), (20.0, 10.0), (0.6, 0.9), (1.5, 0.4)])
+def test_dispersion_solver_is_robust_from_shallow_to_deep_water(T, h):
+    k = wavenumber(T, h)
+    omega = 2 * math.pi / T
+    assert 9.81 * k * math.tanh(k * h) == pytest.approx(omega**2, rel=1e-12)
+
+
+def test_paddle_ramp_starts_at_rest_and_reaches_the_stroke():
+    p = PistonMotion(0.8, 0.029, 0.9, ramp_periods=2.0)
+    assert p.displacement(0.0) == 0.0 and p.velocity(0.0) == 0.0
+    t = np.linspace(2 * 0.8, 6 * 0.8, 4001)
+    x = np.array([p.displacement(s) for s in t])
+    assert x.max() == pytest.approx(p.stroke / 2, rel=1e-4)
+    # velocity is the derivative of the displacement (ramp included)
+    for s in (0.13, 0.77, 1.31, 2.5):
+        h = 1e-6
+        assert p.velocity(s) == pytest.approx((p.displacement(s + h) - p.displacement(s - h)) / (2 * h), rel=1e-6)
+
+
+def test_analysis_recovers_height_period_and_phase_from_synthetic_signals():
+    rng = np.random.default_rng(1)
+    T, H = 0.8, 0.029
+    omega = 2 * math.pi / T
+    t = np.arange(0, 20, 0.01)
+    eta = 0.5 * H * np.cos(omega * t - 0.7) + 0.05 * 0.5 * H * np.cos(2 * omega * t) + rng.normal(0, 2e-5, t.size)
+    s = wave_statistics(t, eta, t0=2.0)
+    assert s["period"] == pytest.approx(T, rel=0.01)
+    assert s["height"] == pytest.approx(H, rel=0.01)
+    ref = 0.5 * H * np.cos(omega * t)
+    assert phase_lag(t, eta, ref, omega, t0=2.0) == pytest.approx(0.7 / (2 * math.pi), abs=0.01)
+
+
+@pytest.mark.parametrize("kr", [0.0, 0.08, 0.3])
+def test_goda_suzuki_recovers_the_reflection_coefficient(kr):
+    T, h, a = 1.0, 0.9, 0.015
+    omega, k = 2 * math.pi / T, wavenumber(T, h)
+    t = np.arange(0, 30, 0.01)
+    x1, x2 = 2.0, 2.0 + 0.2 * 2 * math.pi / k
+
+    def eta(x):
+        return a * np.cos(omega * t - k * x) + kr * a * np.cos(omega * t + k * x + 0.4)
+
+    r = reflection_two_gauges(t, eta(x1), eta(x2), x1, x2, k, omega, t0=2.0)
+    assert r["reflection_coefficient"] == pytest.approx(kr, abs=0.01 * max(kr, 0.1))
+    assert r["incident_amplitude"] == pytest.approx(a, rel=0.01)
