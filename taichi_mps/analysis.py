@@ -89,3 +89,78 @@ def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> 
     a_i, a_r = np.linalg.solve(M, np.array([c1, c2]))
     return {"incident_amplitude": float(abs(a_i)), "reflected_amplitude": float(abs(a_r)),
             "reflection_coefficient": float(abs(a_r) / abs(a_i))}
+
+
+def analyze_run(run_dir, scene, start=None, end=None) -> dict:
+    """Wave statistics of every elevation gauge of a run, phase against linear theory, and the
+    reflection coefficient from the pair of elevation gauges whose spacing is nearest a quarter
+    wavelength.  Writes ``analysis.json`` and ``gauges_theory.png`` into the run directory."""
+    import csv
+    import json
+    from pathlib import Path
+
+    from .probes import write_json_atomic
+    from .wavemaker import PistonMotion, group_velocity
+
+    run_dir = Path(run_dir)
+    with open(run_dir / "gauges.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    t = np.array([float(r["t"]) for r in rows])
+    gauges = [g for g in scene.gauges if g.type == "elevation"]
+    result = {"window": {}, "gauges": {}}
+    if scene.wavemaker is None or not gauges:
+        write_json_atomic(run_dir / "analysis.json", result)
+        return result
+    w = scene.wavemaker
+    piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+    cg = group_velocity(w.period, scene.water.depth, scene.physics.gravity)
+    t_end = end if end is not None else float(t[-1])
+    series = {}
+    for g in gauges:
+        eta = np.array([float(r[g.name]) if r[g.name] not in ("", "nan") else np.nan for r in rows])
+        series[g.name] = eta
+        t0 = start if start is not None else piston.ramp_time + g.x / cg + w.period
+        stats = wave_statistics(t, eta, t0, t_end)
+        entry = {"x": g.x, "window": [t0, t_end], **stats,
+                 "height_error": (stats["height"] - w.height) / w.height if stats["waves"] else None,
+                 "period_error": (stats["period"] - w.period) / w.period if stats["waves"] else None}
+        if stats["waves"]:
+            theory = np.array([piston.linear_elevation(g.x, s) for s in t])
+            entry["phase_lag_periods"] = phase_lag(t, eta, theory, piston.omega, t0, t_end)
+        result["gauges"][g.name] = entry
+    if len(gauges) >= 2:
+        quarter = 0.25 * 2 * math.pi / piston.k
+        pairs = [(a, b) for i, a in enumerate(gauges) for b in gauges[i + 1:]]
+        a, b = min(pairs, key=lambda p: abs(abs(p[1].x - p[0].x) - quarter))
+        t0 = start if start is not None else piston.ramp_time + max(a.x, b.x) / cg + w.period
+        try:
+            r = reflection_two_gauges(t, series[a.name], series[b.name], a.x, b.x, piston.k, piston.omega, t0, t_end)
+            result["reflection"] = {"gauges": [a.name, b.name], "window": [t0, t_end], **r}
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
+    result["theory"] = {"period": w.period, "height": w.height, "k": piston.k, "kh": piston.kh,
+                        "stroke": piston.stroke, "group_velocity": cg}
+    write_json_atomic(run_dir / "analysis.json", result)
+    _plot_against_theory(run_dir, t, series, gauges, piston)
+    return json.loads(json.dumps(result))
+
+
+def _plot_against_theory(run_dir, t, series, gauges, piston):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(gauges), 1, figsize=(9, 2.3 * len(gauges) + 0.6), sharex=True, squeeze=False)
+    for ax, g in zip(axes[:, 0], gauges):
+        theory = np.array([piston.linear_elevation(g.x, s) for s in t])
+        ax.plot(t, series[g.name] * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
+        ax.plot(t, theory * 1000, "k--", lw=0.9, label="linear theory (no ramp)")
+        ax.set_ylabel("elevation (mm)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"wave gauges against linear theory: T = {piston.period} s, H = {piston.height} m")
+    fig.tight_layout()
+    fig.savefig(run_dir / "gauges_theory.png", dpi=110)
+    plt.close(fig)

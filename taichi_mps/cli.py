@@ -37,6 +37,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="continue the run in RUN_DIR from its checkpoint, appending to its outputs")
     check = sub.add_parser("check", help="validate a scene and print derived quantities; runs nothing")
     _add_scene_args(check)
+    analyze = sub.add_parser("analyze", help="wave analyses of a run: analysis.json and gauges_theory.png")
+    analyze.add_argument("run_dir")
+    analyze.add_argument("--start", type=float, help="start of the analysis window, s (default: after the ramp "
+                         "and the wave's arrival at each gauge)")
+    analyze.add_argument("--end", type=float, help="end of the window, s (default: the end of the record)")
     render = sub.add_parser("render", help="re-render frames, video and plots of a run from its snapshots")
     render.add_argument("run_dir")
     render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure"], default="speed")
@@ -67,6 +72,15 @@ def cmd_check(args) -> int:
         c0 = math.sqrt(scene.physics.gravity * scene.water.depth)
         print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")
     print(f"  viscous number   {scene.physics.viscosity * dt / dp**2:.3g}")
+    if scene.wavemaker is not None:
+        from .wavemaker import PistonMotion
+
+        w = scene.wavemaker
+        p = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+        wl = 2 * math.pi / p.k
+        print(f"  wave             T = {w.period} s, H = {w.height} m, L = {wl:.4g} m, kh = {p.kh:.3g}, "
+              f"H/L = {w.height / wl:.3g}, H/dp = {w.height / dp:.3g}, L/dp = {wl / dp:.0f}")
+        print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
     from .solver import field_bytes_per_particle
     per = field_bytes_per_particle()
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
@@ -120,6 +134,27 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
+def cmd_analyze(args) -> int:
+    import json
+
+    from .analysis import analyze_run
+    from .config import validate
+
+    run_dir = Path(args.run_dir)
+    summary = run_dir / "summary.json"
+    if not summary.is_file():
+        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+    scene = validate(json.loads(summary.read_text())["parameters"])
+    result = analyze_run(run_dir, scene, args.start, args.end)
+    for name, g in result["gauges"].items():
+        print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
+              + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
+    if "reflection" in result:
+        print(f"reflection coefficient {result['reflection']['reflection_coefficient']:.3f} "
+              f"(gauges {', '.join(result['reflection']['gauges'])})")
+    return EXIT_OK
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
@@ -127,6 +162,8 @@ def main(argv=None) -> int:
             return cmd_check(args)
         if args.command == "render":
             return cmd_render(args)
+        if args.command == "analyze":
+            return cmd_analyze(args)
         return cmd_run(args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

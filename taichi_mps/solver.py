@@ -44,9 +44,9 @@ PARALLEL_THRESHOLD = 30000
 def field_bytes_per_particle() -> int:
     """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted)."""
     per_slot = 4 + 4 + 8                      # neighbour index, matrix column, matrix value
-    vectors = 4 * 2 * 8                       # position, position_n, velocity, acceleration
-    scalars_f64 = 9 * 8                       # number density, pressure, rhs, diag, dirichlet weight, 4 CG vectors
-    scalars_i32 = 11 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, groups
+    vectors = 5 * 2 * 8                       # position, position_n, velocity, acceleration, rest position
+    scalars_f64 = 10 * 8                      # density, pressure, rhs, diag, dirichlet weight, sponge, 4 CG vectors
+    scalars_i32 = 12 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, rows, groups
     return MAX_NEIGHBOURS * per_slot + vectors + scalars_f64 + scalars_i32
 
 

@@ -75,7 +75,7 @@ class PistonMotion:
         return dr * a * math.sin(self.omega * t) + r * a * self.omega * math.cos(self.omega * t)
 
     def linear_elevation(self, x: float, t: float) -> float:
-        """Progressive linear wave ``(H/2) cos(k x - omega t + pi/2)`` for the paddle's ``sin(omega t)``:
-        the paddle at rest position x = 0 pushes fluid forward (crest) a quarter period after its
-        motion starts; no ramp, no evanescent modes."""
-        return 0.5 * self.height * math.cos(self.k * x - self.omega * t + 0.5 * math.pi)
+        """Progressive linear wave ``(H/2) cos(k x - omega t)`` for the paddle's ``(S/2) sin(omega t)``
+        (REFERENCE.md 2): the crest leaves the paddle when its forward velocity ``(S/2) omega cos(omega t)``
+        peaks (in shallow water ``u = (c/h) eta``, in phase).  No ramp, no evanescent modes."""
+        return 0.5 * self.height * math.cos(self.k * x - self.omega * t)

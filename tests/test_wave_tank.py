@@ -5,7 +5,7 @@ dp = 0.01 (H/dp = 4), tank 1.6 m with a 0.4 slope from 1.1 m and a 0.4 m sponge,
 Tolerances: the period within 2 % (one to two zero-up-crossing intervals sampled at 0.01 s); the
 height within 15 % (the surface is read from particle centres, about dp/4 = 2.5 mm on crest and
 trough each at this spacing: 12.5 % of H).  Measured when written: T = 1.003 / 1.006 s, H = 0.0383 /
-0.0403 m at 0.5 / 0.8 m.
+0.0403 m, phase -0.000 / -0.013 T against linear theory at 0.5 / 0.8 m, reflection 0.070.
 """
 import numpy as np
 import pytest
@@ -23,11 +23,32 @@ SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"d
 
 
 @pytest.fixture(scope="module")
-def tank_run():
-    sim = Simulation(load_scene(SCENE))
+def tank_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("tank") / "run"
+    sim = Simulation(load_scene(SCENE), out_dir=out, frames=False)
     n_fluid = sim.particles.count["fluid"]
     status = sim.run()
+    sim.close()
+    sim.run_dir = out
     return sim, status, n_fluid
+
+
+def test_analyze_writes_wave_quality_against_theory(tank_run):
+    import json
+    import subprocess
+    import sys
+
+    sim, status, _ = tank_run
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "analyze", str(sim.run_dir), "--start", "1.5"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    result = json.loads((sim.run_dir / "analysis.json").read_text())
+    for name in ("g05", "g08"):
+        g = result["gauges"][name]
+        assert abs(g["period_error"]) < 0.02 and abs(g["height_error"]) < 0.15
+        assert abs(g["phase_lag_periods"]) < 0.1           # within 10 % of a period of linear theory
+    assert "reflection_coefficient" in result["reflection"]
+    assert (sim.run_dir / "gauges_theory.png").exists()
 
 
 def test_waves_have_the_target_period_and_height(tank_run):
