@@ -81,9 +81,19 @@ def cmd_check(args) -> int:
         print(f"  wave             T = {w.period} s, H = {w.height} m, L = {wl:.4g} m, kh = {p.kh:.3g}, "
               f"H/L = {w.height / wl:.3g}, H/dp = {w.height / dp:.3g}, L/dp = {wl / dp:.0f}")
         print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
-    from .solver import field_bytes_per_particle
+    from .config import scene_warnings
+    from .solver import PARALLEL_THRESHOLD, field_bytes_per_particle
     per = field_bytes_per_particle()
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
+    # run-time estimate from bench/step.py and the demo on this machine: CG dominates, about
+    # 1.5 sqrt(N) warm-started iterations a step, 1.4e-8 s per particle-iteration in parallel
+    # (136,788 particles: 1.08 s a step), about 5e-8 s serially (1,418 particles: 5.7 ms a step)
+    n = c["total"]
+    per_step = (1.4e-8 if n >= PARALLEL_THRESHOLD else 5e-8) * n * 1.5 * math.sqrt(n)
+    print(f"  run time (rough) {per_step:.3g} s a step, {per_step * steps / 3600:.3g} h in all on 2 cores "
+          f"(from this machine's benchmarks; within a factor of two)")
+    for w in scene_warnings(scene):
+        print(f"  warning: {w}")
     return EXIT_OK
 
 

@@ -304,6 +304,29 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
     return problems
 
 
+def scene_warnings(scene: Scene) -> list[str]:
+    """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
+    out = []
+    dp = scene.spacing
+    if scene.wavemaker is not None and scene.water.depth is not None:
+        from .wavemaker import wavenumber
+
+        w = scene.wavemaker
+        k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
+        limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k
+        if w.height > 0.8 * limit:
+            out.append(f"wavemaker.height = {w.height}: {w.height / limit:.0%} of the breaking limit {limit:.4g} m")
+        if w.height < 5 * dp:
+            out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
+        if 2 * math.pi / k < 20 * dp:
+            out.append(f"wavemaker.period = {w.period}: the wavelength is only {2 * math.pi / k / dp:.3g} spacings")
+    if scene.water.depth is not None:
+        courant = math.sqrt(scene.physics.gravity * scene.water.depth) * scene.time.dt / dp
+        if courant > 0.5:
+            out.append(f"time.dt = {scene.time.dt}: long-wave Courant number {courant:.3g} above 0.5")
+    return out
+
+
 def validate(data: Any) -> Scene:
     """Validate a scene mapping; raise :class:`ConfigError` listing every problem."""
     if not isinstance(data, dict):

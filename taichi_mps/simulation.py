@@ -69,7 +69,9 @@ class Simulation:
         self.stop_time = scene.time.end
         self.out_dir = Path(out_dir) if out_dir is not None else None
         self.status = "created"
-        self.warnings: list[str] = []
+        from .config import scene_warnings
+
+        self.warnings: list[str] = list(scene_warnings(scene))
         self.diagnosis: Optional[str] = None
         self.history: dict[str, list] = {"t": []}
         self.callbacks: list[tuple[Callable, int]] = []

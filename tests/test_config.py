@@ -81,3 +81,40 @@ def test_cli_bad_input_exit_code_2_and_nothing_written(tmp_path):
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", str(tmp_path / "missing.yaml")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "no such scene file" in r.stderr
+
+
+WAVES = dict(BASE, tank={"length": 3.0, "height": 0.6}, water={"depth": 0.4},
+             wavemaker={"period": 1.0, "height": 0.03}, sponges=[{"side": "right", "length": 0.5, "strength": 10}])
+
+
+@pytest.mark.parametrize("override,key", [
+    ({"wavemaker.height": "0.2"}, "wavemaker.height"),        # above Miche's breaking limit
+    ({"wavemaker.height": "0.02"}, "wavemaker.height"),       # less than two spacings (dp = 0.02)
+    ({"sponges[0].strength": "2000"}, "sponges[0].strength"),  # strength x dt >= 1
+    ({"sponges[0].length": "4.0"}, "sponges[0].length"),      # longer than the tank
+    ({"wavemaker.type": "flap"}, "wavemaker.type"),
+])
+def test_wave_tank_validation(override, key):
+    with pytest.raises(ConfigError) as exc:
+        load_scene(WAVES, override)
+    assert key in _keys(exc.value)
+
+
+def test_beach_outside_and_wavemaker_without_depth():
+    with pytest.raises(ConfigError) as exc:
+        load_scene(dict(WAVES, beach={"start": 5.0, "slope": 0.5}))
+    assert "beach.start" in _keys(exc.value)
+    with pytest.raises(ConfigError) as exc:
+        load_scene(dict(WAVES, water={"blocks": [{"x": [0.0, 1.0], "y": [0.0, 0.3]}]}))
+    assert "wavemaker" in _keys(exc.value)
+
+
+def test_near_breaking_wave_warns_in_check(tmp_path):
+    from taichi_mps.config import scene_warnings
+
+    scene = load_scene(WAVES, {"wavemaker.height": "0.17"})     # limit 0.195 m at T = 1 s, h = 0.4 m
+    assert any("breaking limit" in w for w in scene_warnings(scene))
+    path = tmp_path / "w.yaml"
+    path.write_text(yaml.safe_dump(dict(WAVES, wavemaker={"period": 1.0, "height": 0.17})))
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", str(path)], capture_output=True, text=True)
+    assert r.returncode == 0 and "warning: wavemaker.height" in r.stdout and "stroke" in r.stdout
