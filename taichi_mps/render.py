@@ -143,6 +143,14 @@ def default_view(scene, layers: int) -> tuple:
     return (-m, -m, scene.tank.length + m, scene.tank.height + 0.5 * dp)
 
 
+def renderer_for(scene, capacity: int, width: Optional[int] = None) -> "Renderer":
+    """A renderer of the whole tank and its walls at ``width`` (default: the scene's frame width)."""
+    from .scene import boundary_layers
+
+    return Renderer(capacity, default_view(scene, boundary_layers(scene.discretisation.re_ratio)),
+                    width or scene.output.frames.width, scene.spacing)
+
+
 def save_png(path: Path, rgb: np.ndarray):
     """Write then rename; fast zlib level (frames are many and large)."""
     from PIL import Image
@@ -211,16 +219,11 @@ def colour_range(values: np.ndarray, kind: np.ndarray, fixed: Optional[tuple]) -
 def render_run(run_dir: Path, scene, colour_by: str = "speed", width: Optional[int] = None,
                fixed_range: Optional[tuple] = None) -> dict:
     """Re-render frames and the video of a run directory from its snapshots."""
-    from .scene import boundary_layers
-
     run_dir = Path(run_dir)
     snaps = sorted(glob.glob(str(run_dir / "snapshots" / "snapshot_*.npz")))
     if not snaps:
         raise FileNotFoundError(f"no snapshots in {run_dir / 'snapshots'}")
-    first = load_snapshot(snaps[0])
-    width = width or scene.output.frames.width
-    renderer = Renderer(len(first["kind"]), default_view(scene, boundary_layers(scene.discretisation.re_ratio)),
-                        width, scene.spacing)
+    renderer = renderer_for(scene, len(load_snapshot(snaps[0])["kind"]), width)
     (run_dir / "frames").mkdir(exist_ok=True)
     for old in glob.glob(str(run_dir / "frames" / "frame_*.png")):
         os.remove(old)

@@ -95,12 +95,10 @@ class Simulation:
         if self.out_dir is not None:
             (self.out_dir / "snapshots").mkdir(parents=True, exist_ok=True)
             if self.frames:
-                from .render import Renderer, default_view
-                from .scene import boundary_layers
+                from .render import renderer_for
 
                 (self.out_dir / "frames").mkdir(parents=True, exist_ok=True)
-                self.renderer = Renderer(self.model.n, default_view(scene, boundary_layers(scene.discretisation.re_ratio)),
-                                         scene.output.frames.width, scene.spacing)
+                self.renderer = renderer_for(scene, self.model.n)
         if resume:
             if self.out_dir is None:
                 raise ConfigError([("--resume", None, "needs the run directory to resume")])
@@ -183,13 +181,11 @@ class Simulation:
 
     def render_frame(self, colour_by: str = "speed", width: Optional[int] = None) -> np.ndarray:
         """The current state as an RGB array (height, width, 3), as the frames are drawn."""
-        from .render import Renderer, annotate, colour_range, default_view, quantity
-        from .scene import boundary_layers
+        from .render import annotate, colour_range, quantity, renderer_for
 
         renderer = self.renderer
         if renderer is None or (width and width != renderer.width):
-            renderer = Renderer(self.model.n, default_view(self.scene, boundary_layers(self.scene.discretisation.re_ratio)),
-                                width or self.scene.output.frames.width, self.scene.spacing)
+            renderer = renderer_for(self.scene, self.model.n, width)
             if self.renderer is None:
                 self.renderer = renderer
         st = self.model.state()
