@@ -777,10 +777,11 @@ class MPSModel:
         pos = np.full(self.n, -1)
         pos[unknown] = np.arange(unknown.size)
         lengths = self.matrix_len.to_numpy()[unknown]
-        start = self.row_start.to_numpy()
-        take = np.concatenate([np.arange(start[i], start[i + 1]) for i in unknown]) if unknown.size else np.zeros(0, int)
-        cols = self.matrix_col.to_numpy()[take]
-        vals = self.matrix_val.to_numpy()[take]
+        # rows are packed in particle order and only unknowns have entries: the first row_start[n]
+        # entries are the unknowns' rows back to back
+        total = int(self.row_start.to_numpy()[-1])
+        cols = self.matrix_col.to_numpy()[:total]
+        vals = self.matrix_val.to_numpy()[:total]
         rows = np.repeat(np.arange(unknown.size), lengths)
         A = sp.csr_matrix((-vals, (rows, pos[cols])), shape=(unknown.size, unknown.size))
         A = A + sp.diags(self.diag.to_numpy()[unknown])
