@@ -21,13 +21,17 @@ def checkpoint_path(run_dir: Path) -> Path:
     return Path(run_dir) / "checkpoints" / "latest.npz"
 
 
-def capture(sim) -> dict:
-    """Numpy copies of the state (used for checkpoints and for the 'last good state')."""
+def capture(sim, state: dict = None) -> dict:
+    """Numpy copies of the state (used for checkpoints and for the 'last good state'); ``state``, a
+    copy of this step's particle state already taken, saves copying positions, velocities, pressure."""
     m = sim.model
+    if state is None:
+        state = {"position": m.position.to_numpy(), "velocity": m.velocity.to_numpy(),
+                 "pressure": m.pressure.to_numpy()}
     return {
-        "position": m.position.to_numpy(),
-        "velocity": m.velocity.to_numpy(),
-        "pressure": m.pressure.to_numpy(),
+        "position": state["position"],
+        "velocity": state["velocity"],
+        "pressure": state["pressure"],
         "neighbour": m.neighbour.to_numpy(),
         "neighbour_count": m.neighbour_count.to_numpy(),
         "time": np.float64(m.time),

@@ -164,16 +164,6 @@ def _dotted(loc: tuple) -> str:
     return out
 
 
-def _lookup(data: Any, loc: tuple) -> Any:
-    cur = data
-    for part in loc:
-        try:
-            cur = cur[part]
-        except (KeyError, IndexError, TypeError):
-            return None
-    return cur
-
-
 def _parse_value(text: str) -> Any:
     """Parse the right-hand side of ``--set key=value`` as YAML (numbers, lists, booleans, strings)."""
     try:

@@ -91,6 +91,8 @@ class Simulation:
         self.frame_count = 0
         self._last_good = None
         self._stop_requested = None
+        self._state_copy = None
+        self._state_step = -1
         self.resumed_from = None
         if self.out_dir is not None:
             (self.out_dir / "snapshots").mkdir(parents=True, exist_ok=True)
@@ -126,6 +128,13 @@ class Simulation:
     def state(self) -> dict:
         """Numpy copies of the particle state (positions, velocities, pressure, number density, ...)."""
         return self.model.state()
+
+    def _current_state(self) -> dict:
+        """One numpy copy per step, shared by the writers that fall on the same step (read-only use)."""
+        if self._state_step != self.steps or self._state_copy is None:
+            self._state_copy = self.model.state()
+            self._state_step = self.steps
+        return self._state_copy
 
     def histories(self) -> dict[str, np.ndarray]:
         """Gauge histories sampled at the output interval, as numpy arrays keyed by gauge name."""
@@ -188,7 +197,7 @@ class Simulation:
             renderer = renderer_for(self.scene, self.model.n, width)
             if self.renderer is None:
                 self.renderer = renderer
-        st = self.model.state()
+        st = self._current_state()
         v = quantity(st, colour_by)
         lo, hi = colour_range(v, st["kind"], None)
         return annotate(renderer.draw(st["position"], v, st["kind"], lo, hi), self.time, colour_by, lo, hi)
@@ -201,7 +210,7 @@ class Simulation:
 
         t0 = _time.perf_counter()
         index = int(round(self.steps / self._frame_every))
-        save_snapshot(self.out_dir / "snapshots" / f"snapshot_{index:05d}.npz", self.model.state(), self.time)
+        save_snapshot(self.out_dir / "snapshots" / f"snapshot_{index:05d}.npz", self._current_state(), self.time)
         if self.frames:
             save_png(self.out_dir / "frames" / f"frame_{index:05d}.png", self.render_frame())
         self.frame_time_s += _time.perf_counter() - t0
@@ -231,7 +240,7 @@ class Simulation:
             self.log(f"checkpoint at t = {float((state or {}).get('time', self.time)):.6g} s: {path}")
 
     def _record_outputs(self):
-        state = self.model.state()
+        state = self._current_state()
         gauges = evaluate_gauges(self.scene, state)
         self.history["t"].append(self.time)
         for k, v in gauges.items():
@@ -326,7 +335,7 @@ class Simulation:
                                "free-surface neighbour were pinned")
                 if self.steps % self._output_every == 0:
                     self._record_outputs()
-                    self._last_good = checkpoint.capture(self)
+                    self._last_good = checkpoint.capture(self, self._current_state())
                 if self.steps % self._frame_every == 0:
                     self._write_frame()
                 if self.steps % self._checkpoint_every == 0:
