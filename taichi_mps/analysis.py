@@ -108,9 +108,13 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
     t = np.array([float(r["t"]) for r in rows])
     gauges = [g for g in scene.gauges if g.type == "elevation"]
     result = {"window": {}, "gauges": {}}
+    if scene.bodies and (run_dir / "bodies.csv").is_file():
+        from .roll_analysis import analyze_bodies
+
+        result["bodies"] = analyze_bodies(run_dir, scene, start, end)
     if scene.wavemaker is None or not gauges:
         write_json_atomic(run_dir / "analysis.json", result)
-        return result
+        return json.loads(json.dumps(result))
     w = scene.wavemaker
     piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
     cg = group_velocity(w.period, scene.water.depth, scene.physics.gravity)

@@ -41,6 +41,7 @@ def capture(sim, state: dict = None) -> dict:
         "wall_time_s": np.float64(sim._wall_time),
         "n_particles": np.int64(m.n),
         "format_version": np.int64(FORMAT_VERSION),
+        "bodies": np.array([np.concatenate([b.state, b.acceleration, b.load]) for b in m.bodies]).reshape(-1, 12),
         "parameters": np.asarray(json.dumps(sim.scene.model_dump(mode="json"), sort_keys=True)),
     }
 
@@ -79,6 +80,14 @@ def restore(sim, state: dict):
     m.pressure.from_numpy(state["pressure"])
     m.neighbour.from_numpy(state["neighbour"])
     m.neighbour_count.from_numpy(state["neighbour_count"])
+    saved = state.get("bodies", np.zeros((0, 12)))
+    if len(saved) != len(m.bodies):
+        raise ValueError(f"checkpoint has {len(saved)} bodies, the scene has {len(m.bodies)}")
+    for body, row in zip(m.bodies, saved):
+        body.state[:] = row[:6]
+        body.acceleration[:] = row[6:9]
+        body.load[:] = row[9:12]
+        m.place_body(body)
     m.time = float(state["time"])
     m.step_count = int(state["step"])
     sim._cg_iterations = [int(v) for v in state["cg_iterations"]]

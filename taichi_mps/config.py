@@ -105,6 +105,51 @@ class Sponge(_Section):
     strength: float = Field(ge=0, description="phi at the outer end, 1/s (eq. 21)")
 
 
+class BodyMotion(_Section):
+    """A prescribed sinusoid ``amplitude sin(2 pi t / period)`` of one degree of freedom, ramped in
+    with a half-cosine over ``ramp_periods`` (the forced-roll and forced-heave experiments)."""
+    dof: Literal["surge", "heave", "roll"]
+    amplitude: float = Field(gt=0, description="m for surge and heave, degrees for roll")
+    period: float = Field(gt=0, description="s")
+    ramp_periods: float = Field(1.0, ge=0)
+
+
+class Body(_Section):
+    """A rigid box of wall + dummy particles (DESIGN.md 3.5).  ``center`` is the geometric centre and
+    ``center_of_gravity`` G, both in the upright pose; the body is then rotated by ``initial_roll_deg``
+    about G.  Mass from ``mass`` or ``density`` (per metre of span); ``inertia`` about G defaults to a
+    uniform box's."""
+    name: str = Field(min_length=1)
+    size: tuple[float, float] = Field(description="width, height, m")
+    center: tuple[float, float]
+    center_of_gravity: Optional[tuple[float, float]] = None
+    mass: Optional[float] = Field(None, gt=0, description="kg per metre of span")
+    density: Optional[float] = Field(None, gt=0, description="kg/m^3")
+    inertia: Optional[float] = Field(None, gt=0, description="kg m^2 per metre, about G")
+    initial_roll_deg: float = Field(0.0, ge=-60, le=60)
+    free: list[Literal["surge", "heave", "roll"]] = []
+    motion: Optional[BodyMotion] = None
+    added_mass: Optional[tuple[float, float, float]] = Field(
+        None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
+
+    @property
+    def body_mass(self) -> float:
+        return self.mass if self.mass is not None else self.density * self.size[0] * self.size[1]
+
+    @property
+    def gravity_centre(self) -> tuple[float, float]:
+        return tuple(self.center_of_gravity) if self.center_of_gravity is not None else tuple(self.center)
+
+    @property
+    def body_inertia(self) -> float:
+        if self.inertia is not None:
+            return self.inertia
+        b, h = self.size
+        gx, gy = self.gravity_centre
+        off2 = (gx - self.center[0]) ** 2 + (gy - self.center[1]) ** 2
+        return self.body_mass * ((b * b + h * h) / 12.0 + off2)
+
+
 class Gauge(_Section):
     name: str
     type: Literal["elevation", "front", "column_height", "pressure"]
@@ -136,6 +181,7 @@ class Scene(_Section):
     wavemaker: Optional[Wavemaker] = None
     beach: Optional[Beach] = None
     sponges: list[Sponge] = []
+    bodies: list[Body] = []
     gauges: list[Gauge] = []
     output: Output = Output()
 
@@ -267,6 +313,7 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                              f"strength x dt must be below 1 (dt = {scene.time.dt}); use strength < {1 / scene.time.dt:.4g}"))
     if total > L:
         problems.append(("sponges", total, f"sponge layers overlap: total length above the tank's {L}"))
+    problems += _check_bodies(scene)
     names = set()
     for i, g in enumerate(scene.gauges):
         if g.name in names or g.name in ("t",):
@@ -291,6 +338,58 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         if courant > 1.0:
             problems.append(("time.dt", scene.time.dt,
                              f"Courant number sqrt(g h) dt / dp = {courant:.3g} exceeds 1; use dt <= {dp / math.sqrt(scene.physics.gravity * scene.water.depth):.3g}"))
+    return problems
+
+
+def body_corners(body: Body, roll_deg: Optional[float] = None) -> list[tuple[float, float]]:
+    """The box's four corners in the initial pose (rotated by ``initial_roll_deg`` about G)."""
+    th = math.radians(body.initial_roll_deg if roll_deg is None else roll_deg)
+    c, s = math.cos(th), math.sin(th)
+    gx, gy = body.gravity_centre
+    out = []
+    for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+        lx = body.center[0] + 0.5 * sx * body.size[0] - gx
+        ly = body.center[1] + 0.5 * sy * body.size[1] - gy
+        out.append((gx + c * lx - s * ly, gy + s * lx + c * ly))
+    return out
+
+
+def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
+    problems = []
+    L, H = scene.tank.length, scene.tank.height
+    dp = scene.spacing
+    names = set()
+    for i, b in enumerate(scene.bodies):
+        key = f"bodies[{i}]"
+        if b.name in names:
+            problems.append((f"{key}.name", b.name, "body names must be unique"))
+        names.add(b.name)
+        if (b.mass is None) == (b.density is None):
+            problems.append((f"{key}.mass", b.mass, "give exactly one of mass or density"))
+        for axis, size in zip(("width", "height"), b.size):
+            if size < 3 * dp:
+                problems.append((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)"))
+            elif size <= 0:
+                problems.append((f"{key}.size", list(b.size), "must be positive"))
+        corners = body_corners(b)
+        if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
+            problems.append((f"{key}.center", list(b.center), f"the box (initial pose) leaves the tank [0, {L}] x [0, {H}]"))
+        if len(set(b.free)) != len(b.free):
+            problems.append((f"{key}.free", list(b.free), "each degree of freedom at most once"))
+        if b.motion is not None and b.motion.dof in b.free:
+            problems.append((f"{key}.motion.dof", b.motion.dof, "a prescribed degree of freedom cannot also be free"))
+        if b.added_mass is not None and any(v < 0 for v in b.added_mass):
+            problems.append((f"{key}.added_mass", list(b.added_mass), "estimates must be >= 0"))
+        if b.center_of_gravity is not None:
+            gx, gy = b.center_of_gravity
+            if abs(gx - b.center[0]) > b.size[0] or abs(gy - b.center[1]) > b.size[1]:
+                problems.append((f"{key}.center_of_gravity", list(b.center_of_gravity),
+                                 "more than a body size away from the geometric centre"))
+        for j, sp in enumerate(scene.sponges):
+            lo, hi = (0.0, sp.length) if sp.side == "left" else (L - sp.length, L)
+            xs = [x for x, _ in corners]
+            if max(xs) > lo and min(xs) < hi and sp.strength > 0:
+                problems.append((f"{key}.center", list(b.center), f"the box overlaps sponges[{j}] ({lo:g} to {hi:g} m)"))
     return problems
 
 

@@ -133,8 +133,8 @@ def truncate_csv(path: Path, t_max: float) -> list[dict]:
 
 
 def _fmt(v):
-    if isinstance(v, float):
-        return repr(v) if np.isfinite(v) else "nan"
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v)) if np.isfinite(v) else "nan"
     return v
 
 

@@ -15,7 +15,8 @@ Particle kinds:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
 
@@ -23,9 +24,14 @@ from .config import Scene
 
 FLUID, WALL, DUMMY = 0, 1, 2
 
-#: boundary ids: -1 for fluid, 0 for the fixed tank (walls and beach), 1 for the piston wave-maker
+#: boundary ids: -1 for fluid, 0 for the fixed tank (walls and beach), 1 for the piston wave-maker,
+#: 2 + k for body k
 TANK = 0
 PISTON = 1
+FIRST_BODY = 2
+#: fluid lattice sites closer than this many spacings to a body's outline (or inside it) are removed: the
+#: half spacing of an aligned lattice is kept, and a tilted box loses little more water than it displaces
+BODY_CLEARANCE = 0.25
 
 
 @dataclass
@@ -36,6 +42,11 @@ class ParticleSet:
     boundary: np.ndarray          # (N,) int32, -1 for fluid
     dummy_wall: np.ndarray        # (N,) int32, index of the nearest wall particle for dummies, else -1
     spacing: float
+    #: per body: (start, end) of its particles (contiguous, after every other particle)
+    body_ranges: list = field(default_factory=list)
+    body_local: Optional[np.ndarray] = None     # (M, 2) offsets from G, upright, for the M body particles
+    face_a: Optional[np.ndarray] = None         # (M, 2) outward normals of the ring's face segments
+    face_b: Optional[np.ndarray] = None
 
     @property
     def count(self) -> dict:
@@ -182,13 +193,35 @@ def build_particles(scene: Scene) -> ParticleSet:
     fluid = fluid_lattice(scene)
     if scene.beach is not None:
         fluid = fluid[fluid[:, 1] > scene.beach.slope * (fluid[:, 0] - scene.beach.start)]
+    body_sets = []
+    if scene.bodies:
+        from .bodies import box_particles, outline_distance
+
+        for body in scene.bodies:
+            bp = box_particles(body, scene.spacing)
+            fluid = fluid[outline_distance(fluid, body, bp.nx, bp.ny, scene.spacing) >= BODY_CLEARANCE * scene.spacing - 1e-9]
+            body_sets.append(bp)
     wall_pos, wall_kind, wall_boundary = tank_walls(scene)
     beach_pos, beach_kind = beach_particles(scene)
-    position = np.concatenate([fluid, wall_pos, beach_pos]).astype(np.float64)
-    kind = np.concatenate([np.full(len(fluid), FLUID, np.int32), wall_kind, beach_kind])
-    boundary = np.concatenate([np.full(len(fluid), -1, np.int32), wall_boundary,
-                               np.full(len(beach_pos), TANK, np.int32)])
+    position = [fluid, wall_pos, beach_pos]
+    kind = [np.full(len(fluid), FLUID, np.int32), wall_kind, beach_kind]
+    boundary = [np.full(len(fluid), -1, np.int32), wall_boundary, np.full(len(beach_pos), TANK, np.int32)]
+    start = sum(len(p) for p in position)
+    ranges = []
+    for k, (body, bp) in enumerate(zip(scene.bodies, body_sets)):
+        from .bodies import rotation
+
+        R = rotation(np.radians(body.initial_roll_deg))
+        position.append(np.asarray(body.gravity_centre) + bp.local @ R.T)
+        kind.append(np.where(bp.ring, WALL, DUMMY).astype(np.int32))
+        boundary.append(np.full(len(bp.local), FIRST_BODY + k, np.int32))
+        ranges.append((start, start + len(bp.local)))
+        start += len(bp.local)
+    position = np.concatenate(position).astype(np.float64)
+    kind = np.concatenate(kind)
+    boundary = np.concatenate(boundary)
     dummy_wall = nearest_wall(position, kind, boundary)
+    cat = (lambda name: np.concatenate([getattr(bp, name) for bp in body_sets])) if body_sets else (lambda name: None)
     return ParticleSet(
         position=position,
         velocity=np.zeros_like(position),
@@ -196,4 +229,8 @@ def build_particles(scene: Scene) -> ParticleSet:
         boundary=boundary,
         dummy_wall=dummy_wall,
         spacing=scene.spacing,
+        body_ranges=ranges,
+        body_local=cat("local"),
+        face_a=cat("face_a"),
+        face_b=cat("face_b"),
     )

@@ -25,6 +25,7 @@ from . import checkpoint
 from .config import ConfigError, Scene, load_scene
 from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
 from .scene import build_particles
+from .bodies import BODY_COLUMNS, box_hydrostatics
 from .solver import DivergenceError, MPSModel
 
 DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
@@ -83,6 +84,9 @@ class Simulation:
         self._log = None
         self._gauge_writer = None
         self._diag_writer = None
+        self._body_writer = None
+        #: per body name: {column: list} sampled at the output interval
+        self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
         self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
         self._frame_every = max(1, int(round(scene.output.frames.interval / self.dt)))
         self.frames = frames and out_dir is not None
@@ -159,6 +163,8 @@ class Simulation:
         names = [g.name for g in self.scene.gauges]
         self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names)
         self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS)
+        if self.model.bodies:
+            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS)
         c = self.particles.count
         self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
                  f"dt = {self.dt}, end = {self.stop_time}")
@@ -178,6 +184,13 @@ class Simulation:
         half = 0.5 * self.dt
         rows = truncate_csv(self.out_dir / "gauges.csv", self.time + half)
         truncate_csv(self.out_dir / "diagnostics.csv", self.time + half)
+        if self.model.bodies:
+            for row in truncate_csv(self.out_dir / "bodies.csv", self.time + half):
+                hist = self.body_history.setdefault(row["body"], {})
+                for k, v in row.items():
+                    if k != "body":
+                        hist.setdefault(k, []).append(float(v))
+            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS, append=True)
         for row in rows:
             for k, v in row.items():
                 self.history.setdefault(k, []).append(float(v))
@@ -248,6 +261,18 @@ class Simulation:
         if self._gauge_writer is not None:
             self._gauge_writer.write({"t": self.time, **gauges})
             self._diag_writer.write({"t": self.time, **diagnostics(self.scene, self.model, state)})
+        for body in self.model.bodies:
+            row = body.row(self.time)
+            hist = self.body_history[body.name]
+            for k, v in row.items():
+                if k != "body":
+                    hist.setdefault(k, []).append(v)
+            if self._body_writer is not None:
+                self._body_writer.write(row)
+
+    def body_histories(self) -> dict[str, dict[str, np.ndarray]]:
+        """Per body: the columns of ``bodies.csv`` (t, x, y, theta_deg, u, v, omega, Fx, Fy, M_B) as arrays."""
+        return {name: {k: np.asarray(v, dtype=float) for k, v in h.items()} for name, h in self.body_history.items()}
 
     def summary(self) -> dict:
         its = self._cg_iterations
@@ -274,6 +299,7 @@ class Simulation:
                 "laplacian_scale": self.model.constants.laplacian_scale,
                 "surface_asymmetry0": self.model.constants.surface_asymmetry0,
                 "cutoff_radius": self.scene.cutoff_radius,
+                **self._derived_bodies(),
             },
             "provenance": {
                 "package_version": __version__,
@@ -287,12 +313,22 @@ class Simulation:
             },
         }
 
+    def _derived_bodies(self) -> dict:
+        if not self.model.bodies:
+            return {}
+        out = {}
+        for body in self.model.bodies:
+            out[body.name] = {"mass": body.mass, "inertia": body.inertia, "added_mass_estimate": list(body.added_mass),
+                              "particles": body.end - body.start,
+                              "hydrostatics": box_hydrostatics(body.spec, self.scene)}
+        return {"bodies": out}
+
     def write_summary(self):
         if self.out_dir is not None:
             write_json_atomic(self.out_dir / "summary.json", self.summary())
 
     def close(self):
-        for w in (self._gauge_writer, self._diag_writer):
+        for w in (self._gauge_writer, self._diag_writer, self._body_writer):
             if w is not None:
                 w.close()
         if self._log is not None:

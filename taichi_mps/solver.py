@@ -32,7 +32,7 @@ import taichi as ti
 
 from .config import Scene
 from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
-from .scene import DUMMY, FLUID, PISTON, ParticleSet, boundary_layers, piston_reach
+from .scene import DUMMY, FIRST_BODY, FLUID, PISTON, WALL, ParticleSet, boundary_layers, piston_reach
 
 MAX_NEIGHBOURS = 48
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
@@ -152,6 +152,7 @@ class MPSModel:
         self.boundary.from_numpy(particles.boundary)
         self.dummy_wall.from_numpy(particles.dummy_wall)
         self.pressure.fill(0.0)
+        self._init_bodies(scene, particles)
         self.piston = None
         if scene.wavemaker is not None:
             from .wavemaker import PistonMotion
@@ -169,6 +170,102 @@ class MPSModel:
         self.update_neighbours()
         self.compute_number_density()
         self.detect_surface()
+
+    def _init_bodies(self, scene: Scene, particles: ParticleSet):
+        """Body fields, sized to the body particles only (they sit at the end of the particle arrays)."""
+        from .bodies import make_bodies
+
+        self.bodies = make_bodies(scene, particles.body_ranges)
+        self.has_bodies = bool(self.bodies)
+        self.n_bodies = len(self.bodies)
+        self.body_offset = particles.body_ranges[0][0] if self.has_bodies else 0
+        m = max(1, self.n - self.body_offset) if self.has_bodies else 1
+        self.body_local = ti.Vector.field(2, ti.f64, m)
+        self.body_face_a = ti.Vector.field(2, ti.f64, m)
+        self.body_face_b = ti.Vector.field(2, ti.f64, m)
+        self.body_viscous = ti.field(ti.f64, (max(1, len(self.bodies)), 3))
+        self.body_centre = ti.Vector.field(2, ti.f64, max(1, len(self.bodies)))
+        if self.has_bodies:
+            self.body_local.from_numpy(particles.body_local)
+            self.body_face_a.from_numpy(particles.face_a)
+            self.body_face_b.from_numpy(particles.face_b)
+            for body in self.bodies:
+                self.place_body(body)
+
+    # ------------------------------------------------------------------ rigid bodies (bodies.py)
+    def place_body(self, body):
+        x, y, th, u, v, om = body.state
+        self.move_body(body.index, body.start, body.end, x, y, th, u, v, om)
+
+    @ti.kernel
+    def move_body(self, k: ti.i32, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
+                  u: ti.f64, v: ti.f64, omega: ti.f64):
+        """Body particles at G + R(theta) local, velocity V + omega x (r - G)."""
+        self.body_centre[k] = ti.Vector([cx, cy])
+        c = ti.cos(theta)
+        s = ti.sin(theta)
+        ti.loop_config(serialize=self.serial)
+        for i in range(start, end):
+            q = self.body_local[i - self.body_offset]
+            d = ti.Vector([c * q[0] - s * q[1], s * q[0] + c * q[1]])
+            self.position[i] = ti.Vector([cx, cy]) + d
+            self.position_n[i] = self.position[i]
+            self.velocity[i] = ti.Vector([u - omega * d[1], v + omega * d[0]])
+
+    @ti.func
+    def face_pressure(self, i, normal):
+        """Pressure on the face segment of ring particle ``i`` with outward ``normal`` (bodies.py):
+        ``P_i + rho g (dp/2) (1 - n_y)`` when wetted, else 0."""
+        p = ti.max(self.pressure[i], 0.0)
+        wetted = p > 0.0
+        if not wetted:
+            limit = 1.1 * self.dp
+            for k in range(self.neighbour_count[i]):
+                j = self.neighbour[i, k]
+                if self.kind[j] == FLUID and (self.position[j] - self.position[i]).norm() < limit:
+                    wetted = True
+        out = 0.0
+        if wetted:
+            out = p - self.rho * self.gravity_y * 0.5 * self.dp * (1.0 - normal[1])
+        return out
+
+    @ti.kernel
+    def body_pressure_load(self, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64,
+                           theta: ti.f64) -> ti.types.vector(3, ti.f64):
+        """(Fx, Fy, M about G) of the face pressures, ``-sum P n dp`` over the ring's face segments."""
+        c = ti.cos(theta)
+        s = ti.sin(theta)
+        force = ti.Vector([0.0, 0.0])
+        moment = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(start, end):
+            if self.kind[i] == WALL:
+                for f in ti.static(range(2)):
+                    nl = self.body_face_a[i - self.body_offset] if ti.static(f == 0) else self.body_face_b[i - self.body_offset]
+                    if nl.norm() > 0.5:
+                        n = ti.Vector([c * nl[0] - s * nl[1], s * nl[0] + c * nl[1]])
+                        fseg = -self.face_pressure(i, n) * self.dp * n
+                        arm = self.position[i] + 0.5 * self.dp * n - ti.Vector([cx, cy])
+                        force += fseg
+                        moment += arm[0] * fseg[1] - arm[1] * fseg[0]
+        return ti.Vector([force[0], force[1], moment])
+
+    @ti.kernel
+    def read_body_viscous(self, k: ti.i32) -> ti.types.vector(3, ti.f64):
+        return ti.Vector([self.body_viscous[k, 0], self.body_viscous[k, 1], self.body_viscous[k, 2]])
+
+    def body_load(self, body) -> np.ndarray:
+        """Fluid force and moment about G on ``body``: face pressures of this step plus the viscous
+        reaction accumulated in this step's explicit stage."""
+        x, y, th = body.state[:3]
+        load = np.array(self.body_pressure_load(body.start, body.end, x, y, th), dtype=float)
+        return load + np.array(self.read_body_viscous(body.index), dtype=float)
+
+    def advance_bodies(self, dt: float):
+        t1 = self.time + dt
+        for body in self.bodies:
+            body.advance(self.body_load(body), t1, dt)
+            self.place_body(body)
 
     # ------------------------------------------------------------------ neighbour search (cell list)
     @ti.func
@@ -266,8 +363,14 @@ class MPSModel:
     # ------------------------------------------------------------------ explicit stage (eqs. 13-14)
     @ti.kernel
     def viscous_and_body_forces(self):
-        """a_i = nu lap(u)_i + g, with the standard Laplacian of eqs. 7-8."""
+        """a_i = nu lap(u)_i + g, with the standard Laplacian of eqs. 7-8.  With bodies, each fluid-body
+        pair's viscous force is added, reversed, to that body's load (Fx, Fy, M about G)."""
         coeff = 2.0 * DIM / (self.n0 * self.lam)
+        mass = self.rho * self.dp ** DIM
+        if ti.static(self.has_bodies):
+            for k in range(self.n_bodies):
+                for c in ti.static(range(3)):
+                    self.body_viscous[k, c] = 0.0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -275,7 +378,17 @@ class MPSModel:
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
                     r = (self.position[j] - self.position[i]).norm()
-                    lap += (self.velocity[j] - self.velocity[i]) * kernel_weight(r, self.re)
+                    pair = (self.velocity[j] - self.velocity[i]) * kernel_weight(r, self.re)
+                    lap += pair
+                    if ti.static(self.has_bodies):
+                        b = self.boundary[j] - FIRST_BODY
+                        if b >= 0:
+                            f = -mass * self.nu * coeff * pair
+                            g = self.body_centre[b]
+                            arm = self.position[j] - g
+                            ti.atomic_add(self.body_viscous[b, 0], f[0])
+                            ti.atomic_add(self.body_viscous[b, 1], f[1])
+                            ti.atomic_add(self.body_viscous[b, 2], arm[0] * f[1] - arm[1] * f[0])
                 self.acceleration[i] = self.nu * coeff * lap + ti.Vector([0.0, self.gravity_y])
 
     @ti.kernel
@@ -696,6 +809,8 @@ class MPSModel:
         if self.collision_distance > 0.0:
             self.collision_impulses(self.collision_restitution)
             self.apply_collisions(dt)
+        if self.has_bodies:
+            self.advance_bodies(dt)
         self.time += dt
         self.step_count += 1
         self.check_state(dt)

@@ -1,0 +1,222 @@
+"""Rigid bodies: box geometry in particles, the rigid-body equations of eq. 20 and their coupling.
+
+Choices (DESIGN.md 3.5), stated here and tested in ``tests/test_bodies.py``:
+
+* **Geometry.**  A box is a lattice of spacing ``dp`` aligned with its own outline: particle centres at
+  ``(i + 1/2) dp`` from the corner, the outer ring ``WALL`` (PPE unknowns like the tank's wall layer),
+  everything inside ``DUMMY`` (pressure extrapolated from the nearest ring particle).  The outline is
+  represented exactly: each ring particle owns one face segment of length ``dp`` (two at a corner), so the
+  segments add up to the perimeter.  Fluid lattice sites closer than ``dp/2`` to the outline, or inside
+  it, are removed.
+* **Fluid force: the pressure on the outline.**  ``F = -sum_faces P_face n dp`` and its moment about G.
+  The pairwise reaction of the default gradient (``P_j - P_hat_i``) cannot serve: it carries pressure
+  *differences* only, so the buoyancy it gives is of order ``rho g dp`` per wetted particle instead of
+  ``rho g d`` (measured in ``tests/test_bodies.py``).  ``P_face`` is the ring particle's pressure carried
+  hydrostatically to the face point (``dp/2`` outwards) plus the half-spacing offset of the discrete free
+  surface: MPS sets ``P = 0`` on the centres of the top particles, ``dp/2`` below the water's true
+  surface, so every pressure in the water is ``rho g dp/2`` short of the physical one.  Together:
+  ``P_face = P_j + rho g (dp/2) (1 - n_y)`` on a wetted face (``P_j > 0`` or a fluid particle within
+  1.1 dp), 0 on a dry one.  Momentum is therefore not exchanged pair by pair: the fluid feels the body
+  through the ring and dummy pressures in its own gradient, the body feels the integrated face pressure.
+  The viscous force is the exact pairwise reaction of the fluid's viscous term.
+* **Coupling: staggered with an added-mass stabiliser.**  The body is known at step ``n`` while the fluid
+  step runs; the fluid load then integrates it (symplectic Euler).  A staggered scheme is unstable when
+  the added mass ``m_a`` exceeds the body's mass, because the load reacts to the body's previous
+  acceleration, ``F ~ -m_a a^n``.  Each free degree of freedom is therefore advanced with
+  ``(M + m~) a^{n+1} = Q^{n+1} + m~ a^n``: identical at steady state, with amplification
+  ``(m~ - m_a) / (M + m~)`` instead of ``-m_a / M``, so any estimate ``m~`` above ``(m_a - M)/2`` is stable.
+  The default estimates are the flat-plate values of a box of half-width ``b`` and draft ``d`` at a free
+  surface (heave ``rho pi b^2 / 2``, surge ``rho pi d^2 / 2``, roll ``rho pi b^4 / 16``); ``added_mass:
+  [0, 0, 0]`` gives the plain staggered scheme.  (We chose this over the passively-moving-solid model and
+  over sub-iterations: it costs nothing per step and needs no second pressure solve.)
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from .config import Body, Scene
+from .scene import FIRST_BODY  # noqa: F401  (boundary id of body 0; re-exported)
+DOFS = ("surge", "heave", "roll")
+
+
+@dataclass
+class BodyParticles:
+    """One body's particles in its own frame (relative to G, upright), and its face segments."""
+    local: np.ndarray        # (m, 2) offsets from G in the upright pose
+    ring: np.ndarray         # (m,) bool, the WALL layer
+    face_a: np.ndarray       # (m, 2) outward normal of the first face segment, or 0
+    face_b: np.ndarray       # (m, 2) the second (corners), or 0
+    nx: int
+    ny: int
+
+
+def box_particles(body: Body, dp: float) -> BodyParticles:
+    """Lattice of the box in its frame; the number of particles per side is ``round(size / dp)``."""
+    nx = max(3, int(round(body.size[0] / dp)))
+    ny = max(3, int(round(body.size[1] / dp)))
+    gx, gy = body.gravity_centre
+    I, J = np.meshgrid(np.arange(nx), np.arange(ny), indexing="ij")
+    I, J = I.ravel(), J.ravel()
+    # centred on the geometric centre, in a box of nx dp by ny dp
+    x = body.center[0] - gx + (I + 0.5 - 0.5 * nx) * dp
+    y = body.center[1] - gy + (J + 0.5 - 0.5 * ny) * dp
+    face_a = np.zeros((I.size, 2))
+    face_b = np.zeros((I.size, 2))
+    normals = []
+    for cond, n in ((I == 0, (-1.0, 0.0)), (I == nx - 1, (1.0, 0.0)), (J == 0, (0.0, -1.0)), (J == ny - 1, (0.0, 1.0))):
+        normals.append((cond, np.array(n)))
+    filled = np.zeros(I.size, dtype=int)
+    for cond, n in normals:
+        first = cond & (filled == 0)
+        second = cond & (filled == 1)
+        face_a[first] = n
+        face_b[second] = n
+        filled += cond.astype(int)
+    ring = filled > 0
+    return BodyParticles(np.column_stack([x, y]), ring, face_a, face_b, nx, ny)
+
+
+def rotation(theta: float) -> np.ndarray:
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def outline_distance(points: np.ndarray, body: Body, nx: int, ny: int, dp: float) -> np.ndarray:
+    """Signed distance of ``points`` to the box outline in its initial pose (negative inside)."""
+    gx, gy = body.gravity_centre
+    R = rotation(math.radians(body.initial_roll_deg))
+    local = (points - np.array([gx, gy])) @ R          # world -> body frame (R^T p, row vectors)
+    cx, cy = body.center[0] - gx, body.center[1] - gy
+    hx, hy = 0.5 * nx * dp, 0.5 * ny * dp
+    qx = np.abs(local[:, 0] - cx) - hx
+    qy = np.abs(local[:, 1] - cy) - hy
+    outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
+    inside = np.minimum(np.maximum(qx, qy), 0.0)
+    return outside + inside
+
+
+def default_added_mass(body: Body, scene: Scene) -> tuple[float, float, float]:
+    """Flat-plate estimates at a free surface (see the module docstring); only their size matters."""
+    rho = scene.physics.density
+    b = 0.5 * body.size[0]
+    depth = scene.water.depth if scene.water.depth is not None else body.center[1]
+    draft = min(max(depth - (body.center[1] - 0.5 * body.size[1]), 0.0), body.size[1])
+    return (rho * math.pi * draft ** 2 / 2, rho * math.pi * b * b / 2, rho * math.pi * b ** 4 / 16)
+
+
+def box_hydrostatics(body: Body, scene: Scene) -> dict:
+    """Upright box floating at the still level: displaced area, buoyancy, KB, BM, GM and C44 (wall-sided)."""
+    rho, g = scene.physics.density, scene.physics.gravity
+    B, Hb = body.size
+    bottom = body.center[1] - 0.5 * Hb
+    depth = scene.water.depth
+    if depth is None:
+        return {}
+    d = min(max(depth - bottom, 0.0), Hb)
+    area = B * d
+    gy = body.gravity_centre[1]
+    kb = 0.5 * d
+    bm = B * B / (12 * d) if d > 0 else math.inf
+    gm = kb + bm - (gy - bottom)
+    return {"draft": d, "area": area, "buoyancy": rho * g * area, "KB": kb, "BM": bm, "GM": gm,
+            "C44": rho * g * area * gm}
+
+
+def wall_sided_moment(body: Body, scene: Scene, theta: float) -> float:
+    """Restoring moment rho g A sin(theta) (GM + BM tan^2(theta) / 2) about G (REFERENCE.md 3)."""
+    h = box_hydrostatics(body, scene)
+    return scene.physics.density * scene.physics.gravity * h["area"] * math.sin(theta) * (
+        h["GM"] + 0.5 * h["BM"] * math.tan(theta) ** 2)
+
+
+@dataclass
+class RigidBody:
+    """State and equations of motion (eq. 20) of one body; ``x``, ``y`` is G, ``theta`` the roll (rad)."""
+    spec: Body
+    index: int
+    start: int                     # its particles: start <= i < end
+    end: int
+    mass: float
+    inertia: float
+    gravity: float
+    added_mass: tuple[float, float, float]
+    state: np.ndarray = field(default_factory=lambda: np.zeros(6))      # x, y, theta, u, v, omega
+    acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    load: np.ndarray = field(default_factory=lambda: np.zeros(3))        # Fx, Fy, M_B (fluid only)
+    rest: np.ndarray = field(default_factory=lambda: np.zeros(3))        # x, y, theta at t = 0
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    def is_free(self, dof: int) -> bool:
+        return DOFS[dof] in self.spec.free
+
+    def prescribed(self, dof: int, t: float) -> Optional[tuple[float, float]]:
+        """(displacement, velocity) of a prescribed dof at ``t`` (rad and rad/s for roll), else None."""
+        m = self.spec.motion
+        if m is None or m.dof != DOFS[dof]:
+            return None
+        amp = math.radians(m.amplitude) if dof == 2 else m.amplitude
+        w = 2 * math.pi / m.period
+        ramp_t = m.ramp_periods * m.period
+        if ramp_t > 0 and t < ramp_t:
+            r = 0.5 * (1 - math.cos(math.pi * t / ramp_t))
+            dr = 0.5 * math.pi / ramp_t * math.sin(math.pi * t / ramp_t)
+        else:
+            r, dr = 1.0, 0.0
+        return amp * r * math.sin(w * t), amp * (dr * math.sin(w * t) + r * w * math.cos(w * t))
+
+    def advance(self, load: np.ndarray, t1: float, dt: float):
+        """One step to ``t1`` under the fluid load (Fx, Fy, M about G) of this step."""
+        self.load = np.asarray(load, dtype=float)
+        inertia = (self.mass, self.mass, self.inertia)
+        q = (self.load[0], self.load[1] - self.mass * self.gravity, self.load[2])
+        for dof in range(3):
+            p = self.prescribed(dof, t1)
+            if p is not None:
+                disp, vel = p
+                self.acceleration[dof] = (vel - self.state[3 + dof]) / dt
+                self.state[dof] = self.rest[dof] + disp
+                self.state[3 + dof] = vel
+            elif self.is_free(dof):
+                m_tilde = self.added_mass[dof]
+                a = (q[dof] + m_tilde * self.acceleration[dof]) / (inertia[dof] + m_tilde)
+                self.acceleration[dof] = a
+                self.state[3 + dof] += dt * a
+                self.state[dof] += dt * self.state[3 + dof]
+            else:
+                self.acceleration[dof] = 0.0
+                self.state[3 + dof] = 0.0
+
+    def row(self, t: float) -> dict:
+        x, y, th, u, v, om = (float(q) for q in self.state)
+        fx, fy, mb = (float(q) for q in self.load)
+        return {"t": t, "body": self.name, "x": x, "y": y, "theta_deg": math.degrees(th), "u": u, "v": v,
+                "omega": om, "Fx": fx, "Fy": fy, "M_B": mb}
+
+
+BODY_COLUMNS = ["t", "body", "x", "y", "theta_deg", "u", "v", "omega", "Fx", "Fy", "M_B"]
+
+
+def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:
+    out = []
+    for k, (spec, (start, end)) in enumerate(zip(scene.bodies, ranges)):
+        gx, gy = spec.gravity_centre
+        th = math.radians(spec.initial_roll_deg)
+        added = spec.added_mass if spec.added_mass is not None else default_added_mass(spec, scene)
+        body = RigidBody(spec=spec, index=k, start=start, end=end, mass=spec.body_mass, inertia=spec.body_inertia,
+                         gravity=scene.physics.gravity, added_mass=tuple(float(a) for a in added))
+        body.state[:] = (gx, gy, th, 0.0, 0.0, 0.0)
+        body.rest[:] = (gx, gy, th)
+        p = [body.prescribed(d, 0.0) for d in range(3)]
+        for d in range(3):
+            if p[d] is not None:
+                body.state[d] += p[d][0]
+                body.state[3 + d] = p[d][1]
+        out.append(body)
+    return out

@@ -1,0 +1,330 @@
+"""Roll analyses of body records (numpy only): free decay, forced motion, response in regular waves.
+
+* **Decay** (a free roll from an initial heel): extrema of ``theta(t)`` refined by a parabola through the
+  three samples around each; the damped period is the mean interval between successive extrema of the
+  same sign; per cycle ``k`` the logarithmic decrement ``delta_k = ln(|theta_k| / |theta_{k+2}|)`` and the
+  equivalent linear damping ratio ``zeta_k = delta_k / sqrt(4 pi^2 + delta_k^2)``.
+* **Forced motion** ``theta = A sin(omega t)``: the fluid moment is fitted with ``p sin + q cos``; with
+  ``M = -(a44 theta'' + b44 theta' + C44 theta)``, ``a44 = (p + C44 A) / (omega^2 A)`` and
+  ``b44 = -q / (omega A)`` (the same for heave and surge with C = rho g B and 0).
+* **Waves**: steady roll amplitude and phase by a harmonic fit at the wave frequency, RAO = amplitude /
+  (k a); the potential-flow RAO from the BEM coefficients of REFERENCE.md section 4.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: REFERENCE.md section 4 (Capytaine 3.0, box 0.3 m x 0.1 m rolling about G on the waterline, depth 0.9 m,
+#: per metre): omega (rad/s), a44 (kg m^2), b44 (N m s), wave moment per unit amplitude (N m / m)
+BEM_ROLL_TABLE = np.array([
+    [5.0, 0.1383, 0.0788, 42.23],
+    [6.0, 0.1324, 0.1409, 49.59],
+    [6.5, 0.1277, 0.1671, 51.36],
+    [7.0, 0.1227, 0.1842, 51.68],
+    [7.854, 0.1152, 0.1913, 49.45],
+    [9.0, 0.1089, 0.1667, 42.97],
+])
+
+
+def bem_roll(omega: float) -> dict:
+    """a44, b44 and the wave moment per unit amplitude at ``omega``, linearly interpolated in the table."""
+    w = BEM_ROLL_TABLE[:, 0]
+    if not w[0] <= omega <= w[-1]:
+        raise ValueError(f"omega = {omega:.4g} rad/s outside the BEM table ({w[0]} to {w[-1]})")
+    a44, b44, f = (float(np.interp(omega, w, BEM_ROLL_TABLE[:, c])) for c in (1, 2, 3))
+    return {"a44": a44, "b44": b44, "wave_moment": f}
+
+
+def potential_flow_roll_amplitude(omega: float, inertia: float, c44: float, wave_amplitude: float,
+                                  extra_damping: float = 0.0) -> float:
+    """|theta| (rad) of ``(-omega^2 (I + a44) + i omega (b44 + b_extra) + C44) theta = F a``."""
+    c = bem_roll(omega)
+    z = complex(c44 - omega ** 2 * (inertia + c["a44"]), omega * (c["b44"] + extra_damping))
+    return c["wave_moment"] * wave_amplitude / abs(z)
+
+
+def is_reference_box(spec, scene) -> bool:
+    """The BEM table holds for the paper's box only: 0.3 m x 0.1 m, G on the still waterline."""
+    return (scene.water.depth is not None and abs(spec.size[0] - 0.3) < 1e-9 and abs(spec.size[1] - 0.1) < 1e-9
+            and abs(spec.gravity_centre[1] - scene.water.depth) < 1e-9
+            and abs(spec.gravity_centre[0] - spec.center[0]) < 1e-9 and abs(spec.center[1] - scene.water.depth) < 1e-9)
+
+
+def potential_flow_decay(c44: float, inertia: float) -> dict:
+    """Damped period and radiation-only decay of free roll: ``omega = sqrt(C44 / (I + a44(omega)))``
+    by fixed-point iteration in the BEM table, damping ratio ``b44 / (2 sqrt(C44 (I + a44)))``."""
+    lo, hi = BEM_ROLL_TABLE[0, 0], BEM_ROLL_TABLE[-1, 0]
+    omega = min(max(math.sqrt(c44 / inertia), lo), hi)
+    for _ in range(50):
+        omega = min(max(math.sqrt(c44 / (inertia + bem_roll(omega)["a44"])), lo), hi)
+    c = bem_roll(omega)
+    zeta = c["b44"] / (2 * math.sqrt(c44 * (inertia + c["a44"])))
+    return {"omega": omega, "period": 2 * math.pi / (omega * math.sqrt(1 - zeta ** 2)), "a44": c["a44"],
+            "radiation_damping_ratio": zeta,
+            "radiation_amplitude_ratio_per_cycle": math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta ** 2))}
+
+
+def extrema(t, theta) -> tuple[np.ndarray, np.ndarray]:
+    """Times and values of the local extrema of a sampled signal (parabolic refinement)."""
+    t = np.asarray(t, float)
+    y = np.asarray(theta, float)
+    d = np.diff(y)
+    idx = np.flatnonzero((d[:-1] * d[1:] < 0) | ((d[:-1] != 0) & (d[1:] == 0))) + 1
+    times, values = [], []
+    for i in idx:
+        if i < 1 or i + 1 >= y.size:
+            continue
+        y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+        denom = y0 - 2 * y1 + y2
+        s = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
+        s = max(-1.0, min(1.0, s))
+        h = t[i + 1] - t[i]
+        times.append(t[i] + s * h)
+        values.append(y1 - 0.25 * (y0 - y2) * s)
+    # a record that starts at rest from a heel (a decay) starts at an extremum
+    if y.size > 2 and abs(y[1]) < abs(y[0]) and abs(y[0]) > 0 and (not values or np.sign(values[0]) != np.sign(y[0])):
+        times.insert(0, t[0])
+        values.insert(0, y[0])
+    times, values = np.array(times), np.array(values)
+    # keep alternating signs only (a wiggle near zero is not an extremum of the decay)
+    keep = []
+    for k in range(values.size):
+        if keep and np.sign(values[k]) == np.sign(values[keep[-1]]):
+            if abs(values[k]) > abs(values[keep[-1]]):
+                keep[-1] = k
+            continue
+        keep.append(k)
+    return times[keep], values[keep]
+
+
+def decay_analysis(t, theta_deg, min_amplitude_deg: float = 0.5) -> dict:
+    """Damped period, logarithmic decrements and damping ratios of a free-decay record (degrees)."""
+    te, ve = extrema(t, theta_deg)
+    sel = np.abs(ve) >= min_amplitude_deg
+    te, ve = te[sel], ve[sel]
+    out = {"extrema_t": te.tolist(), "extrema_deg": ve.tolist()}
+    if te.size < 3:
+        out.update(period=math.nan, decrements=[], damping_ratios=[], amplitude_ratio_per_cycle=math.nan)
+        return out
+    periods = te[2:] - te[:-2]
+    decrements = np.log(np.abs(ve[:-2]) / np.abs(ve[2:]))
+    zeta = decrements / np.sqrt(4 * math.pi ** 2 + decrements ** 2)
+    out.update(period=float(np.mean(periods)), periods=periods.tolist(), decrements=decrements.tolist(),
+               damping_ratios=zeta.tolist(), amplitude_ratio_per_cycle=float(np.mean(np.abs(ve[2:]) / np.abs(ve[:-2]))))
+    return out
+
+
+def harmonic_coefficients(t, y, omega) -> tuple[float, float, float]:
+    """Least-squares ``y ~ p sin(omega t) + q cos(omega t) + c``: (p, q, c)."""
+    t = np.asarray(t, float)
+    M = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
+    (p, q, c), *_ = np.linalg.lstsq(M, np.asarray(y, float), rcond=None)
+    return float(p), float(q), float(c)
+
+
+def forced_motion_coefficients(t, displacement, load, omega, restoring: float, t0=None, t1=None) -> dict:
+    """Added inertia and damping from a forced record: ``displacement = A sin(omega t)`` (rad or m) and
+    the fluid load about the same axis; ``restoring`` the hydrostatic stiffness (C44 or rho g B)."""
+    t = np.asarray(t, float)
+    sel = np.ones(t.size, bool)
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
+    ap, aq, _ = harmonic_coefficients(t[sel], np.asarray(displacement)[sel], omega)
+    amp = math.hypot(ap, aq)
+    shift = math.atan2(aq, ap)          # displacement = A sin(omega t + shift)
+    # re-express the load in the displacement's phase
+    p, q, _ = harmonic_coefficients(t[sel] + shift / omega, np.asarray(load)[sel], omega)
+    added = (p + restoring * amp) / (omega ** 2 * amp)
+    damping = -q / (omega * amp)
+    return {"amplitude": amp, "added_inertia": added, "damping": damping, "load_amplitude": math.hypot(p, q),
+            "window": [float(t[sel][0]), float(t[sel][-1])]}
+
+
+def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, reference=None) -> dict:
+    """Steady roll amplitude (deg), its phase against ``reference`` (an incident-wave record on the same
+    times, if given, in periods) and the RAO ``amplitude / (k a)`` (dimensionless, rad per rad)."""
+    t = np.asarray(t, float)
+    sel = np.ones(t.size, bool)
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
+    p, q, c = harmonic_coefficients(t[sel], np.asarray(theta_deg)[sel], omega)
+    amp = math.hypot(p, q)
+    out = {"amplitude_deg": amp, "mean_deg": c, "rao": math.radians(amp) / (k * wave_amplitude),
+           "window": [float(t[sel][0]), float(t[sel][-1])]}
+    if reference is not None:
+        rp, rq, _ = harmonic_coefficients(t[sel], np.asarray(reference)[sel], omega)
+        d = (math.atan2(q, p) - math.atan2(rq, rp)) / (2 * math.pi)
+        out["phase_periods"] = float(d - math.floor(d + 0.5))
+    return out
+
+
+def one_period(t, y, period, t0) -> tuple[np.ndarray, np.ndarray]:
+    """The samples of ``y`` in ``[t0, t0 + period]``, with time measured from ``t0`` in periods."""
+    t = np.asarray(t, float)
+    sel = (t >= t0 - 1e-9) & (t <= t0 + period + 1e-9)
+    return (t[sel] - t0) / period, np.asarray(y, float)[sel]
+
+
+def read_bodies_csv(path) -> dict[str, dict[str, np.ndarray]]:
+    """``bodies.csv`` as {body name: {column: array}}."""
+    import csv
+
+    out: dict[str, dict[str, list]] = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            h = out.setdefault(row["body"], {})
+            for k, v in row.items():
+                if k != "body":
+                    h.setdefault(k, []).append(float(v) if v not in ("", "nan") else math.nan)
+    return {name: {k: np.asarray(v) for k, v in h.items()} for name, h in out.items()}
+
+
+def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
+    """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
+    ``roll_<body>.png`` (roll and M_B against time, with theory) and, in waves, ``moment_<body>.png``
+    (M_B over one wave period, the paper's Fig. 7)."""
+    from pathlib import Path
+
+    from .bodies import box_hydrostatics
+
+    run_dir = Path(run_dir)
+    records = read_bodies_csv(run_dir / "bodies.csv")
+    results = {}
+    for spec in scene.bodies:
+        rec = records.get(spec.name)
+        if rec is None or rec["t"].size < 3:
+            continue
+        t = rec["t"]
+        t1 = end if end is not None else float(t[-1])
+        hydro = box_hydrostatics(spec, scene) if scene.water.depth is not None else {}
+        entry: dict = {"hydrostatics": hydro}
+        inertia = spec.body_inertia
+        theory = {}
+        if spec.motion is not None:
+            m = spec.motion
+            omega = 2 * math.pi / m.period
+            t0 = start if start is not None else (m.ramp_periods + 1) * m.period
+            dof = m.dof
+            if dof == "roll":
+                disp, load = np.radians(rec["theta_deg"] - spec.initial_roll_deg), rec["M_B"]
+                restoring = hydro.get("C44", 0.0)
+            elif dof == "heave":
+                disp, load = rec["y"] - rec["y"][0], rec["Fy"] - rec["Fy"][0]
+                restoring = scene.physics.density * scene.physics.gravity * spec.size[0]
+            else:
+                disp, load = rec["x"] - rec["x"][0], rec["Fx"]
+                restoring = 0.0
+            coeff = forced_motion_coefficients(t, disp, load, omega, restoring, t0, t1)
+            entry["forced"] = {"dof": dof, "omega": omega, "restoring": restoring, **coeff}
+            if dof == "roll" and is_reference_box(spec, scene):
+                try:
+                    bem = bem_roll(omega)
+                    entry["forced"]["potential_flow"] = bem
+                    entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / bem["a44"] - 1
+                except ValueError:
+                    pass
+        elif "roll" in spec.free and scene.wavemaker is None:
+            d = decay_analysis(t, rec["theta_deg"])
+            entry["decay"] = d
+            if hydro and is_reference_box(spec, scene):
+                theory = potential_flow_decay(hydro["C44"], inertia)
+                entry["potential_flow"] = theory
+                entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
+        elif "roll" in spec.free and scene.wavemaker is not None:
+            from .wavemaker import PistonMotion, group_velocity
+
+            w = scene.wavemaker
+            piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+            x = spec.gravity_centre[0]
+            arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
+            t0 = start if start is not None else arrival + 2 * w.period
+            if t0 < t1 - w.period:
+                incident = np.array([piston.linear_elevation(x, s) for s in t])
+                resp = response_in_waves(t, rec["theta_deg"], piston.omega, piston.k, 0.5 * w.height, t0, t1, incident)
+                p, q, _ = harmonic_coefficients(t[(t >= t0) & (t <= t1)], rec["M_B"][(t >= t0) & (t <= t1)], piston.omega)
+                resp["M_B_amplitude"] = math.hypot(p, q)
+                entry["waves"] = resp
+                if hydro and is_reference_box(spec, scene):
+                    try:
+                        amp = potential_flow_roll_amplitude(piston.omega, inertia, hydro["C44"], 0.5 * w.height)
+                        theory = {"amplitude_deg": math.degrees(amp), "rao": amp / (piston.k * 0.5 * w.height),
+                                  "M_B_amplitude": inertia * piston.omega ** 2 * amp}
+                        entry["potential_flow"] = theory
+                    except ValueError:
+                        pass
+                # M_B over the last whole period of the window, from an up-crossing of the roll
+                ts = t[(t >= t0) & (t <= t1)]
+                th = rec["theta_deg"][(t >= t0) & (t <= t1)]
+                ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]
+                ups = ups[ups <= t1 - w.period]
+                if ups.size:
+                    entry["one_period_start"] = float(ups[-1])
+        results[spec.name] = entry
+        _plot_body(run_dir, spec, rec, entry, scene)
+    return results
+
+
+def _plot_body(run_dir, spec, rec, entry, scene):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = rec["t"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True)
+    a1.plot(t, rec["theta_deg"], lw=1.3, label=f"{spec.name}: roll")
+    pf = entry.get("potential_flow", {})
+    if "decay" in entry and "radiation_amplitude_ratio_per_cycle" in pf:
+        th0 = spec.initial_roll_deg
+        env = abs(th0) * pf["radiation_amplitude_ratio_per_cycle"] ** (t / pf["period"])
+        a1.plot(t, env, "k--", lw=0.8, label="radiation damping only (potential flow)")
+        a1.plot(t, -env, "k--", lw=0.8)
+    if "waves" in entry and "amplitude_deg" in pf:
+        w0 = entry["waves"]["window"][0]
+        a1.axhline(pf["amplitude_deg"], color="k", ls="--", lw=0.8, label=f"potential flow +-{pf['amplitude_deg']:.2f} deg")
+        a1.axhline(-pf["amplitude_deg"], color="k", ls="--", lw=0.8)
+        a1.axvline(w0, color="0.6", lw=0.8)
+    a1.set_ylabel("roll (deg)")
+    a1.grid(alpha=0.3)
+    a1.legend(fontsize=8, loc="upper right")
+    a2.plot(t, rec["M_B"], lw=1.0, color="C3", label="M_B, fluid moment about G")
+    if "hydrostatics" in entry and entry["hydrostatics"]:
+        from .bodies import wall_sided_moment
+
+        ref = [-wall_sided_moment(spec, scene, math.radians(v)) for v in rec["theta_deg"]]
+        a2.plot(t, ref, "k:", lw=0.8, label="hydrostatic restoring moment (wall-sided)")
+    a2.set_ylabel("moment (N m / m)")
+    a2.set_xlabel("t (s)")
+    a2.grid(alpha=0.3)
+    a2.legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"{spec.name}: roll and buoyancy restoring moment")
+    fig.tight_layout()
+    fig.savefig(run_dir / f"roll_{spec.name}.png", dpi=110)
+    plt.close(fig)
+    if "one_period_start" in entry and scene.wavemaker is not None:
+        T = scene.wavemaker.period
+        ph, mb = one_period(t, rec["M_B"], T, entry["one_period_start"])
+        _, th = one_period(t, rec["theta_deg"], T, entry["one_period_start"])
+        fig, ax = plt.subplots(figsize=(6.5, 3.8))
+        ax.plot(ph, mb, lw=1.3, color="C3", label="M_B")
+        if "M_B_amplitude" in pf:
+            s = np.linspace(0, 1, 101)
+            ax.plot(s, -pf["M_B_amplitude"] * np.sin(2 * math.pi * s), "k--", lw=0.8,
+                    label=f"potential flow, amplitude {pf['M_B_amplitude']:.2f} N m")
+        ax2 = ax.twinx()
+        ax2.plot(ph, th, lw=0.9, color="C0", alpha=0.7, label="roll")
+        ax2.set_ylabel("roll (deg)")
+        ax.set_xlabel("t / T from a roll up-crossing")
+        ax.set_ylabel("M_B (N m / m)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+        fig.suptitle(f"{spec.name}: buoyancy restoring moment over one wave period (Fig. 7)")
+        fig.tight_layout()
+        fig.savefig(run_dir / f"moment_{spec.name}.png", dpi=110)
+        plt.close(fig)

@@ -1,0 +1,158 @@
+"""Floating bodies: geometry, hydrostatics (REFERENCE.md section 3), coupling stability, forced roll.
+
+Every fluid run here is the reference box (0.3 m x 0.1 m, density 500, G on the still waterline) at
+dp = 0.01 in a 0.9 m tank 0.2 m deep, held or free, for under a second of flow.  Tolerances come from
+the issue (buoyancy 2 %, moments 5 %, draft one spacing); time averages start at 0.3 s, after the
+start-up transient of the pressure field (the PPE builds hydrostatics over the first ~20 steps).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from taichi_mps.bodies import box_hydrostatics, box_particles, wall_sided_moment
+from taichi_mps.config import ConfigError, load_scene
+from taichi_mps.scene import FIRST_BODY, FLUID, build_particles
+from taichi_mps.simulation import Simulation
+
+
+def _scene(roll=0.0, free=(), spacing=0.01, end=0.8, **body):
+    b = {"name": "box", "size": [0.3, 0.1], "center": [0.45, 0.2], "density": 500.0,
+         "initial_roll_deg": roll, "free": list(free), **body}
+    return load_scene({"name": "hold", "discretisation": {"spacing": spacing}, "time": {"dt": 1e-3, "end": end},
+                       "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2}, "bodies": [b]})
+
+
+def _loads(scene, t_from=0.3):
+    sim = Simulation(scene)
+    body = sim.model.bodies[0]
+    rows = []
+    sim.add_callback(lambda s: rows.append((s.time, *body.load, *body.state)))
+    assert sim.run() == "completed", sim.diagnosis
+    rows = np.array(rows)
+    return sim, rows[rows[:, 0] > t_from]
+
+
+def test_box_lattice_owns_the_perimeter_in_face_segments():
+    spec = _scene().bodies[0]
+    bp = box_particles(spec, 0.01)
+    assert (bp.nx, bp.ny) == (30, 10)
+    assert bp.ring.sum() == 2 * (30 + 10) - 4
+    faces = np.abs(bp.face_a).sum(axis=1) + np.abs(bp.face_b).sum(axis=1)
+    assert faces.sum() * 0.01 == pytest.approx(2 * (0.3 + 0.1))
+    assert np.allclose((bp.face_a + bp.face_b).sum(axis=0), 0.0)           # a closed outline
+    assert np.allclose(bp.local.mean(axis=0), 0.0)                           # G at the centre here
+
+
+def test_reference_hydrostatics_of_the_box():
+    """REFERENCE.md section 3: draft, buoyancy, GM, C44 and the wall-sided moments at 5-18 deg."""
+    scene = _scene()
+    h = box_hydrostatics(scene.bodies[0], load_scene({**scene.model_dump(), "physics": {"gravity": 9.81}}))
+    assert h["draft"] == pytest.approx(0.05) and h["buoyancy"] == pytest.approx(147.15)
+    assert (h["KB"], h["BM"], h["GM"]) == pytest.approx((0.025, 0.15, 0.125))
+    assert h["C44"] == pytest.approx(18.394, rel=1e-4)
+    for deg, ref in ((5, 1.6105), (10, 3.2536), (15, 4.9657), (18, 6.0440)):
+        assert wall_sided_moment(scene.bodies[0], scene, math.radians(deg)) == pytest.approx(ref, rel=2e-4)
+
+
+def test_fluid_is_removed_from_the_box():
+    scene = _scene(roll=10.0)
+    p = build_particles(scene)
+    fl = p.position[p.kind == FLUID]
+    body = p.position[p.boundary == FIRST_BODY]
+    d = np.min(np.linalg.norm(fl[:, None, :] - body[None, ::3, :], axis=2), axis=1)
+    assert d.min() > 0.5 * scene.spacing
+    lost = 0.9 * 0.2 / scene.spacing ** 2 - 0.015 / scene.spacing ** 2 - fl.shape[0]
+    assert 0 <= lost < 0.3 * 0.4 / scene.spacing          # at most a quarter spacing of the wetted perimeter
+
+
+def _pairwise_reaction(state, scene, rho):
+    """The body's reaction if it took the pair terms of the P_j - P_hat_i gradient that the fluid felt
+    from its particles: what a 'momentum-exact' coupling would give with this gradient."""
+    from scipy.spatial import cKDTree
+
+    from taichi_mps.operators import kernel_weight_np
+
+    pos, p, kind = state["position"], np.maximum(state["pressure"], 0.0), state["kind"]
+    body = np.flatnonzero(state["boundary"] >= FIRST_BODY)
+    fluid = np.flatnonzero(kind == FLUID)
+    re = scene.cutoff_radius
+    tree = cKDTree(pos)
+    force = np.zeros(2)
+    body_set = set(body.tolist())
+    for i in fluid:
+        nb = [j for j in tree.query_ball_point(pos[i], re) if j != i]
+        if not any(j in body_set for j in nb):
+            continue
+        nb = np.array(nb)
+        dx = pos[nb] - pos[i]
+        r = np.linalg.norm(dx, axis=1)
+        w = kernel_weight_np(r, re) / r
+        moment = (w[:, None, None] * dx[:, :, None] * dx[:, None, :]).sum(axis=0)
+        p_hat = min(p[i], p[nb].min())
+        mine = np.isin(nb, body)
+        grad = np.linalg.solve(moment, ((p[nb[mine]] - p_hat) * w[mine]) @ dx[mine])
+        force += grad * scene.spacing ** 2           # reaction of -V grad on the fluid
+    return force
+
+
+def test_held_upright_box_feels_rho_g_A_within_two_percent():
+    scene = _scene()
+    sim, rows = _loads(scene)
+    buoyancy = box_hydrostatics(scene.bodies[0], scene)["buoyancy"]
+    assert abs(rows[:, 2].mean() / buoyancy - 1) < 0.02
+    assert abs(rows[:, 1].mean()) < 0.01 * buoyancy            # no net sideways force
+    assert abs(rows[:, 3].mean()) < 0.02                        # nor moment (N m)
+    # the rejected alternative: the pair terms of the default gradient carry pressure differences only
+    st = sim.state()
+    st["boundary"] = sim.particles.boundary
+    pairwise = _pairwise_reaction(st, scene, scene.physics.density)
+    assert pairwise[1] < 0.5 * buoyancy
+
+
+@pytest.mark.parametrize("degrees", [5.0, 10.0, 15.0])
+def test_heeled_box_feels_the_wall_sided_restoring_moment(degrees):
+    scene = _scene(roll=degrees, end=0.7)
+    _, rows = _loads(scene)
+    reference = -wall_sided_moment(scene.bodies[0], scene, math.radians(degrees))
+    assert rows[:, 3].mean() == pytest.approx(reference, rel=0.05)
+
+
+def _heave_zigzag(v):
+    """Mean |second difference| of the heave velocity: the sawtooth of an unstable staggered coupling."""
+    return float(np.abs(np.diff(v, 2)).mean())
+
+
+def test_free_floating_light_box_settles_at_its_draft_and_stays_stable():
+    """Density 500, surge, heave and roll free, 1.5 s: the draft stays within one spacing of 0.05 m."""
+    scene = _scene(free=("surge", "heave", "roll"), end=1.5)
+    _, rows = _loads(scene, t_from=0.0)
+    y, theta = rows[:, 5], rows[:, 6]
+    bottom = y - 0.05
+    draft = scene.water.depth - bottom
+    assert np.all(np.abs(draft - 0.05) < scene.spacing)
+    assert np.all(np.abs(np.degrees(theta)) < 1.0)
+    assert np.all(np.abs(rows[:, 4] - 0.45) < scene.spacing)
+
+
+def test_added_mass_stabiliser_removes_the_staggered_sawtooth():
+    """Heave added mass about 2.4 x the box's: plain staggered coupling rings step to step."""
+    stable = _loads(_scene(free=("heave",), end=0.3), t_from=0.05)[1]
+    plain = _loads(_scene(free=("heave",), end=0.3, added_mass=[0, 0, 0]), t_from=0.05)[1]
+    assert _heave_zigzag(plain[:, 8]) > 5 * _heave_zigzag(stable[:, 8])
+
+
+def test_body_input_errors_name_the_key():
+    base = _scene().model_dump(mode="json")
+    cases = [
+        ({"center": [0.05, 0.2]}, "bodies[0].center"),
+        ({"mass": 15.0}, "bodies[0].mass"),                      # mass and density both given
+        ({"free": ["heave"], "motion": {"dof": "heave", "amplitude": 0.01, "period": 1.0}}, "bodies[0].motion.dof"),
+        ({"size": [0.3, 0.01]}, "bodies[0].size"),
+        ({"free": ["yaw"]}, "bodies[0].free"),
+    ]
+    for change, key in cases:
+        data = {**base, "bodies": [{**base["bodies"][0], **change}]}
+        with pytest.raises(ConfigError) as err:
+            load_scene(data)
+        assert any(k.startswith(key) for k, _, _ in err.value.problems), (change, err.value.problems)
