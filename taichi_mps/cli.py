@@ -1,4 +1,4 @@
-"""Command line: ``taichi-mps run | check`` (DESIGN.md section 5).
+"""Command line: ``taichi-mps run | check | analyze | render | sweep`` (DESIGN.md section 5).
 
 Exit codes: 0 completed, 2 invalid input (nothing run, nothing written), 3 diverged (outputs kept),
 130 interrupted.
@@ -42,11 +42,25 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument("--start", type=float, help="start of the analysis window, s (default: after the ramp "
                          "and the wave's arrival at each gauge)")
     analyze.add_argument("--end", type=float, help="end of the window, s (default: the end of the record)")
+    sweep = sub.add_parser("sweep", help="run variants of a scene through Dask and gather their analyses")
+    _add_scene_args(sweep)
+    sweep.add_argument("--set-range", required=True, metavar="KEY=START:STOP:COUNT",
+                       help="the swept key, e.g. wavemaker.period=0.7:1.3:7 (or KEY=V1,V2,...)")
+    sweep.add_argument("--out", help="sweep directory (default renders/<scene name>_sweep/)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)")
+    sweep.add_argument("--threads", type=int, default=1, help="Taichi threads per variant (default 1)")
+    sweep.add_argument("--workers", type=int, help="local workers (default: cores // threads)")
+    sweep.add_argument("--resume", action="store_true", help="continue interrupted variants from their checkpoints")
     render = sub.add_parser("render", help="re-render frames, video and plots of a run from its snapshots")
     render.add_argument("run_dir")
-    render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure"], default="speed")
+    render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure", "vorticity"], default="speed")
     render.add_argument("--width", type=int, help="frame width in pixels (default: the scene's)")
     render.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), help="fixed colour range")
+    render.add_argument("--vtk", action="store_true", help="also write ParaView files vtk/particles_*.vtu (meshio)")
+    render.add_argument("--phases", action="store_true", help="only the phase image phases.png (the paper's Fig. 8)")
+    render.add_argument("--period", type=float, help="phases: the period T (default: the wave period)")
+    render.add_argument("--t0", type=float, help="phases: the first instant (default: a roll up-crossing)")
+    render.add_argument("--body", help="phases: the body to zoom on (default: the first)")
     return parser
 
 
@@ -81,6 +95,20 @@ def cmd_check(args) -> int:
         print(f"  wave             T = {w.period} s, H = {w.height} m, L = {wl:.4g} m, kh = {p.kh:.3g}, "
               f"H/L = {w.height / wl:.3g}, H/dp = {w.height / dp:.3g}, L/dp = {wl / dp:.0f}")
         print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
+    if scene.bodies:
+        from .bodies import box_hydrostatics, default_added_mass
+
+        for b, (lo, hi) in zip(scene.bodies, particles.body_ranges):
+            am = b.added_mass if b.added_mass is not None else default_added_mass(b, scene)
+            print(f"  body {b.name:11s} {hi - lo} particles, mass {b.body_mass:.4g} kg/m, inertia {b.body_inertia:.4g} "
+                  f"kg m^2 about G, free {b.free or 'none'}" + (f", forced {b.motion.dof}" if b.motion else ""))
+            h = box_hydrostatics(b, scene) if scene.water.depth is not None else {}
+            if h:
+                print(f"                   upright at the still level: draft {h['draft']:.4g} m, buoyancy "
+                      f"{h['buoyancy']:.4g} N/m (weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, "
+                      f"C44 {h['C44']:.4g} N m/rad")
+            print(f"                   coupling added-mass estimates (surge, heave, roll) "
+                  f"{', '.join(f'{v:.3g}' for v in am)}")
     from .config import scene_warnings
     from .solver import PARALLEL_THRESHOLD, field_bytes_per_particle
     per = field_bytes_per_particle()
@@ -135,10 +163,22 @@ def cmd_render(args) -> int:
         raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
     scene = validate(json.loads(summary.read_text())["parameters"])
     init_taichi("cpu")
+    from .render import phases_image, write_vtk
+
     try:
+        if args.phases:
+            path = phases_image(run_dir, scene, args.period, args.t0, args.body,
+                                args.colour_by if args.colour_by != "speed" else "pressure", args.width or 640)
+            print(f"phase image {path}")
+            return EXIT_OK
         result = render_run(run_dir, scene, args.colour_by, args.width, tuple(args.range) if args.range else None)
-    except FileNotFoundError as exc:
+        if args.vtk:
+            files = write_vtk(run_dir, scene)
+            print(f"wrote {len(files)} VTK files under {run_dir / 'vtk'}")
+    except (FileNotFoundError, ValueError) as exc:
         raise ConfigError([("run_dir", str(run_dir), str(exc))]) from None
+    except ImportError as exc:
+        raise ConfigError([("--vtk", True, str(exc))]) from None
     plot_run(run_dir, scene)
     print(f"rendered {result['frames']} frames; video {result['video']}")
     return EXIT_OK
@@ -159,10 +199,44 @@ def cmd_analyze(args) -> int:
     for name, g in result["gauges"].items():
         print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
               + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
+    for name, b in result.get("bodies", {}).items():
+        if "decay" in b:
+            d = b["decay"]
+            line = f"{name}: damped roll period {d['period']:.4g} s, amplitude ratio per cycle {d['amplitude_ratio_per_cycle']:.3f}"
+            if "potential_flow" in b:
+                pf = b["potential_flow"]
+                line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
+            print(line)
+        if "forced" in b:
+            f = b["forced"]
+            line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"
+            if "potential_flow" in f:
+                line += f" (potential flow {f['potential_flow']['a44']:.4g}, {f['potential_flow']['b44']:.4g})"
+            print(line)
+        if "waves" in b:
+            w = b["waves"]
+            line = f"{name}: steady roll amplitude {w['amplitude_deg']:.3g} deg, RAO {w['rao']:.3g}, M_B amplitude {w['M_B_amplitude']:.3g} N m"
+            if "potential_flow" in b:
+                line += f" (potential flow {b['potential_flow']['amplitude_deg']:.3g} deg, {b['potential_flow']['M_B_amplitude']:.3g} N m)"
+            print(line)
     if "reflection" in result:
         print(f"reflection coefficient {result['reflection']['reflection_coefficient']:.3f} "
               f"(gauges {', '.join(result['reflection']['gauges'])})")
     return EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    try:
+        from .sweep import run_sweep
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        print("error: sweep needs Dask: pip install 'taichi_mps[sweep]'", file=sys.stderr)
+        return EXIT_INVALID
+    result = run_sweep(args.scene, args.set_range, parse_set_arguments(args.overrides), args.out, args.scheduler,
+                       args.threads, args.workers, args.resume)
+    failed = [v for v in result["variants"] if v["status"] != "completed"]
+    print(f"sweep of {result['key']}: {len(result['variants']) - len(failed)} of {len(result['variants'])} completed")
+    return EXIT_OK if not failed else EXIT_DIVERGED
 
 
 def main(argv=None) -> int:
@@ -174,6 +248,8 @@ def main(argv=None) -> int:
             return cmd_render(args)
         if args.command == "analyze":
             return cmd_analyze(args)
+        if args.command == "sweep":
+            return cmd_sweep(args)
         return cmd_run(args)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -1,9 +1,11 @@
 """Offscreen renderer: a Taichi kernel rasterises particles into an image field; no display, no GPU.
 
-Fluid particles are anti-aliased discs one spacing across, coloured by ``speed`` or ``pressure`` with a
-fixed or automatic range (viridis-like ramp); walls and dummies are drawn in grey.  Text (time stamp,
-colour-bar labels) is added with Pillow, which imageio already depends on.  Frames are PNG; the video is
-assembled with imageio's ffmpeg plugin (``animation.mp4``) and falls back to ``animation.gif``.
+Fluid particles are anti-aliased discs one spacing across, coloured by ``speed``, ``pressure`` or
+``vorticity`` with a fixed or automatic range (viridis-like ramp); tank walls, piston, beach and bodies each
+have their own colour, sponge layers are shaded in the background.  Overlays are drawn with Pillow (which
+imageio already depends on): the time stamp, the colour bar, each body's outline and roll angle.  Frames are
+PNG; the video is assembled with imageio's ffmpeg plugin (``animation.mp4``) and falls back to
+``animation.gif``.  ``phases_image`` composes the paper's Fig. 8 and ``write_vtk`` writes ParaView files.
 """
 
 import glob
@@ -20,7 +22,10 @@ from .scene import FLUID
 _RAMP = np.array([[0.267, 0.005, 0.329], [0.230, 0.322, 0.546], [0.128, 0.567, 0.551],
                   [0.369, 0.789, 0.383], [0.993, 0.906, 0.144]], dtype=np.float32)
 BACKGROUND = (1.0, 1.0, 1.0)
+SPONGE_BACKGROUND = (0.90, 0.93, 0.97)
 WALL_COLOUR = (0.45, 0.45, 0.45)
+#: colours of the render materials 1-4 of :func:`taichi_mps.scene.material`
+MATERIAL_COLOURS = np.array([WALL_COLOUR, (0.30, 0.36, 0.58), (0.78, 0.67, 0.45), (0.82, 0.42, 0.16)], np.float32)
 
 
 @ti.data_oriented
@@ -29,7 +34,7 @@ class Renderer:
 
     ``view`` is ``(x0, y0, x1, y1)`` in metres; the image keeps the view's aspect ratio."""
 
-    def __init__(self, capacity: int, view: tuple, width: int, spacing: float):
+    def __init__(self, capacity: int, view: tuple, width: int, spacing: float, sponges=()):
         x0, y0, x1, y1 = view
         self.view = view
         self.width = int(width)
@@ -45,7 +50,17 @@ class Renderer:
         self.ramp = ti.Vector.field(3, ti.f32, _RAMP.shape[0])
         self.radius_px = float(self.radius_px)
         self.ramp.from_numpy(_RAMP)
+        self.materials = ti.Vector.field(3, ti.f32, len(MATERIAL_COLOURS))
+        self.materials.from_numpy(MATERIAL_COLOURS)
         self.x0, self.y0 = float(x0), float(y0)
+        # sponge layers as pixel columns [lo, hi) (at most two: one per side)
+        cols = [(int(round((a - x0) * self.scale)), int(round((b - x0) * self.scale))) for a, b in sponges][:2]
+        cols += [(0, 0)] * (2 - len(cols))
+        self.sponge_columns = cols
+
+    def to_pixel(self, x: float, y: float) -> tuple[float, float]:
+        """Metres -> image coordinates (column, row from the top), as Pillow draws."""
+        return (x - self.x0) * self.scale, self.height - (y - self.y0) * self.scale
 
     @ti.func
     def colour_of(self, t):
@@ -55,9 +70,12 @@ class Renderer:
         return self.ramp[k] * (ti.f32(1.0) - f) + self.ramp[k + 1] * f
 
     @ti.kernel
-    def clear(self):
+    def clear(self, a0: ti.i32, b0: ti.i32, a1: ti.i32, b1: ti.i32):
         for i, j in self.image:
-            self.image[i, j] = ti.Vector(BACKGROUND, dt=ti.f32)
+            c = ti.Vector(BACKGROUND, dt=ti.f32)
+            if (a0 <= i < b0) or (a1 <= i < b1):
+                c = ti.Vector(SPONGE_BACKGROUND, dt=ti.f32)
+            self.image[i, j] = c
 
     @ti.kernel
     def to_pixels(self):
@@ -74,8 +92,9 @@ class Renderer:
         span = ti.max(hi - lo, 1e-12)
         ti.loop_config(serialize=True)
         for p in range(count):
-            c = ti.Vector(WALL_COLOUR, dt=ti.f32)
-            if self.kind[p] == FLUID:
+            m = self.kind[p]
+            c = self.materials[ti.max(0, ti.min(m - 1, MATERIAL_COLOURS.shape[0] - 1))]
+            if m == FLUID:
                 c = self.colour_of((self.value[p] - lo) / span)
             px = (self.position[p][0] - self.x0) * self.scale
             py = (self.position[p][1] - self.y0) * self.scale
@@ -89,7 +108,8 @@ class Renderer:
                             self.image[i, j] = self.image[i, j] * (ti.f32(1.0) - a) + c * a
 
     def draw(self, position: np.ndarray, value: np.ndarray, kind: np.ndarray, lo: float, hi: float) -> np.ndarray:
-        """Render and return an (height, width, 3) uint8 array, image row 0 at the top."""
+        """Render and return an (height, width, 3) uint8 array, image row 0 at the top.  ``kind`` is the
+        render material (0 fluid, 1 tank, 2 piston, 3 beach, 4 body; a FLUID/WALL kind array works too)."""
         n = min(len(position), self.capacity)
         pos = np.zeros((self.capacity, 2), np.float32)
         pos[:n] = position[:n]
@@ -100,10 +120,15 @@ class Renderer:
         self.position.from_numpy(pos)
         self.value.from_numpy(val)
         self.kind.from_numpy(kd)
-        self.clear()
+        (a0, b0), (a1, b1) = self.sponge_columns
+        self.clear(a0, b0, a1, b1)
         self.splat(n, lo, hi)
         self.to_pixels()
         return self.pixels.to_numpy()
+
+
+COLOUR_QUANTITIES = ("speed", "pressure", "vorticity")
+UNITS = {"speed": "m/s", "pressure": "Pa", "vorticity": "1/s"}
 
 
 def quantity(snapshot: dict, colour_by: str) -> np.ndarray:
@@ -111,11 +136,77 @@ def quantity(snapshot: dict, colour_by: str) -> np.ndarray:
         return np.linalg.norm(snapshot["velocity"], axis=1)
     if colour_by == "pressure":
         return snapshot["pressure"]
-    raise ValueError(f"colour_by must be 'speed' or 'pressure', not {colour_by!r}")
+    if colour_by == "vorticity":
+        return vorticity(snapshot)
+    raise ValueError(f"colour_by must be one of {', '.join(COLOUR_QUANTITIES)}, not {colour_by!r}")
 
 
-def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float) -> np.ndarray:
-    """Time stamp and colour bar (Pillow)."""
+def vorticity(snapshot: dict, radius_spacings: float = 2.1) -> np.ndarray:
+    """A vorticity-like measure at fluid particles: the curl of a least-squares linear fit of the
+    velocity over fluid neighbours within ``radius_spacings`` spacings (only at output time; cell sort)."""
+    pos = np.asarray(snapshot["position"], float)
+    vel = np.asarray(snapshot["velocity"], float)
+    kind = np.asarray(snapshot.get("material", snapshot["kind"]))
+    out = np.zeros(len(pos))
+    fl = np.flatnonzero(kind == FLUID)
+    if fl.size < 3:
+        return out
+    p, v = pos[fl], vel[fl]
+    h = snapshot.get("spacing")
+    h = float(h) if h is not None else float(np.sqrt((np.ptp(p[:, 0]) * np.ptp(p[:, 1])) / max(fl.size, 1)))
+    r = radius_spacings * h
+    cell = np.floor(p / r).astype(np.int64)
+    key = cell[:, 0] * 1_000_003 + cell[:, 1]
+    order = np.argsort(key)
+    skey = key[order]
+    A = np.zeros((fl.size, 2, 2))
+    B = np.zeros((fl.size, 2, 2))
+    for ox in (-1, 0, 1):
+        for oy in (-1, 0, 1):
+            target = (cell[:, 0] + ox) * 1_000_003 + cell[:, 1] + oy
+            lo = np.searchsorted(skey, target, "left")
+            hi = np.searchsorted(skey, target, "right")
+            width = hi - lo
+            for k in range(int(width.max()) if width.size else 0):
+                has = width > k
+                i = np.flatnonzero(has)
+                j = order[lo[has] + k]
+                dx = p[j] - p[i]
+                dist = np.linalg.norm(dx, axis=1)
+                ok = (dist > 0) & (dist < r)
+                i, j, dx = i[ok], j[ok], dx[ok]
+                w = (1 - dist[ok] / r)[:, None, None]
+                dv = v[j] - v[i]
+                np.add.at(A, i, w * dx[:, :, None] * dx[:, None, :])
+                np.add.at(B, i, w * dx[:, :, None] * dv[:, None, :])
+    det = A[:, 0, 0] * A[:, 1, 1] - A[:, 0, 1] * A[:, 1, 0]
+    good = det > 1e-12 * h ** 4
+    G = np.zeros_like(B)            # G[i] = A^-1 B: rows d/dx, d/dy of (u, v)
+    G[good] = np.linalg.solve(A[good], B[good])
+    out[fl] = G[:, 0, 1] - G[:, 1, 0]          # dv/dx - du/dy
+    return out
+
+
+def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, float]]:
+    """(name, corners in metres, roll in degrees) of each body at the saved states (x, y, theta)."""
+    out = []
+    if body_states is None:
+        return out
+    for spec, (x, y, th) in zip(scene.bodies, np.asarray(body_states).reshape(-1, 3)):
+        gx, gy = spec.gravity_centre
+        c, s = np.cos(th), np.sin(th)
+        corners = []
+        for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            lx = spec.center[0] - gx + 0.5 * sx * spec.size[0]
+            ly = spec.center[1] - gy + 0.5 * sy * spec.size[1]
+            corners.append((x + c * lx - s * ly, y + s * lx + c * ly))
+        out.append((spec.name, corners, float(np.degrees(th))))
+    return out
+
+
+def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float, renderer=None,
+             outlines=()) -> np.ndarray:
+    """Time stamp, colour bar and, with ``renderer`` given, each body's outline and roll (Pillow)."""
     from PIL import Image, ImageDraw, ImageFont
 
     img = Image.fromarray(rgb)
@@ -123,7 +214,13 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float)
     size = max(10, rgb.shape[1] // 60)
     font = ImageFont.load_default(size=size)
     draw.text((size // 2, size // 2), f"t = {time:7.3f} s", fill=(0, 0, 0), font=font)
-    unit = "m/s" if colour_by == "speed" else "Pa"
+    if renderer is not None:
+        for k, (name, corners, roll) in enumerate(outlines):
+            pts = [renderer.to_pixel(x, y) for x, y in corners]
+            draw.line(pts + [pts[0]], fill=(20, 20, 20), width=max(1, size // 8))
+            draw.text((size // 2, size // 2 + (k + 1) * int(1.3 * size)), f"{name}: roll {roll:+6.2f} deg",
+                      fill=(0, 0, 0), font=font)
+    unit = UNITS.get(colour_by, "")
     label = f"{colour_by} {lo:.3g} .. {hi:.3g} {unit}"
     bar_w, bar_h = max(60, rgb.shape[1] // 5), max(6, size // 2)
     block = max(bar_w, int(draw.textlength(label, font=font)))
@@ -143,12 +240,31 @@ def default_view(scene, layers: int) -> tuple:
     return (-m, -m, scene.tank.length + m, scene.tank.height + 0.5 * dp)
 
 
-def renderer_for(scene, capacity: int, width: Optional[int] = None) -> "Renderer":
-    """A renderer of the whole tank and its walls at ``width`` (default: the scene's frame width)."""
+def sponge_spans(scene) -> list[tuple[float, float]]:
+    L = scene.tank.length
+    return [((0.0, sp.length) if sp.side == "left" else (L - sp.length, L)) for sp in scene.sponges if sp.strength > 0]
+
+
+def renderer_for(scene, capacity: int, width: Optional[int] = None, view: Optional[tuple] = None) -> "Renderer":
+    """A renderer of the whole tank and its walls (or of ``view``) at ``width`` (default: the scene's)."""
     from .scene import boundary_layers
 
-    return Renderer(capacity, default_view(scene, boundary_layers(scene.discretisation.re_ratio)),
-                    width or scene.output.frames.width, scene.spacing)
+    view = view or default_view(scene, boundary_layers(scene.discretisation.re_ratio))
+    return Renderer(capacity, view, width or scene.output.frames.width, scene.spacing, sponge_spans(scene))
+
+
+def render_state(renderer, scene, state: dict, time: float, colour_by: str = "speed",
+                 fixed_range: Optional[tuple] = None) -> np.ndarray:
+    """One annotated frame of a state or snapshot (material colours, body outlines)."""
+    state = dict(state)
+    state.setdefault("spacing", scene.spacing)
+    v = quantity(state, colour_by)
+    material = state.get("material")
+    if material is None:
+        material = np.where(np.asarray(state["kind"]) == FLUID, 0, 1)
+    lo, hi = colour_range(v, material, fixed_range)
+    rgb = renderer.draw(state["position"], v, np.asarray(material), lo, hi)
+    return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, state.get("bodies")))
 
 
 def save_png(path: Path, rgb: np.ndarray):
@@ -193,10 +309,17 @@ def write_video(run_dir: Path, fps: float) -> Optional[Path]:
 def save_snapshot(path: Path, state: dict, time: float):
     """Compact particle state for re-rendering: float32 positions/velocities/pressure, int8 kind."""
     tmp = Path(path).with_name(Path(path).stem + ".tmp.npz")
+    extra = {}
+    if "material" in state:
+        extra["material"] = np.asarray(state["material"]).astype(np.int8)
+    if "bodies" in state:
+        extra["bodies"] = np.asarray(state["bodies"], np.float64)
+    if "number_density" in state:
+        extra["number_density"] = np.asarray(state["number_density"]).astype(np.float32)
     with open(tmp, "wb") as f:
         np.savez_compressed(f, time=np.float64(time), position=state["position"].astype(np.float32),
                             velocity=state["velocity"].astype(np.float32),
-                            pressure=state["pressure"].astype(np.float32), kind=state["kind"].astype(np.int8))
+                            pressure=state["pressure"].astype(np.float32), kind=state["kind"].astype(np.int8), **extra)
     os.replace(tmp, path)
 
 
@@ -229,9 +352,108 @@ def render_run(run_dir: Path, scene, colour_by: str = "speed", width: Optional[i
         os.remove(old)
     for k, path in enumerate(snaps):
         s = load_snapshot(path)
-        v = quantity(s, colour_by)
-        lo, hi = colour_range(v, s["kind"], fixed_range)
-        rgb = annotate(renderer.draw(s["position"], v, s["kind"], lo, hi), float(s["time"]), colour_by, lo, hi)
-        save_png(run_dir / "frames" / f"frame_{k:05d}.png", rgb)
+        save_png(run_dir / "frames" / f"frame_{k:05d}.png", render_state(renderer, scene, s, float(s["time"]),
+                                                                          colour_by, fixed_range))
     video = write_video(run_dir, 1.0 / scene.output.frames.interval)
     return {"frames": len(snaps), "video": str(video) if video else None}
+
+
+def _snapshot_times(snaps: list[str]) -> np.ndarray:
+    out = []
+    for path in snaps:
+        with np.load(path) as d:
+            out.append(float(d["time"]))
+    return np.array(out)
+
+
+def phases_image(run_dir: Path, scene, period: Optional[float] = None, t0: Optional[float] = None,
+                 body: Optional[str] = None, colour_by: str = "pressure", width: int = 640,
+                 half_width: Optional[float] = None) -> Path:
+    """The paper's Fig. 8: the free surface and body at t0, t0 + T/4, T/2, 3T/4 and T, one panel each,
+    zoomed on the body, stacked into ``phases.png``.  ``T`` defaults to the wave period; ``t0`` to the
+    roll up-crossing found by ``analyze`` (``analysis.json``), else the last whole period of the record.
+    Each panel is the snapshot nearest its instant (its own time is stamped on it)."""
+    import json
+
+    from PIL import Image
+
+    run_dir = Path(run_dir)
+    snaps = sorted(glob.glob(str(run_dir / "snapshots" / "snapshot_*.npz")))
+    if not snaps:
+        raise FileNotFoundError(f"no snapshots in {run_dir / 'snapshots'}")
+    times = _snapshot_times(snaps)
+    if period is None:
+        period = scene.wavemaker.period if scene.wavemaker is not None else None
+    if period is None:
+        raise ValueError("no wave period: give --period")
+    spec = None
+    if scene.bodies:
+        spec = next((b for b in scene.bodies if b.name == body), scene.bodies[0]) if body else scene.bodies[0]
+    if t0 is None:
+        analysis = run_dir / "analysis.json"
+        if analysis.is_file() and spec is not None:
+            t0 = json.loads(analysis.read_text()).get("bodies", {}).get(spec.name, {}).get("one_period_start")
+        if t0 is None:
+            t0 = max(times[0], times[-1] - period)
+    # the view: the body (or the tank's middle) with room for the waves around it
+    depth = scene.water.depth if scene.water.depth is not None else 0.5 * scene.tank.height
+    if spec is not None:
+        cx, size = spec.gravity_centre[0], max(spec.size)
+    else:
+        cx, size = 0.5 * scene.tank.length, 0.2 * scene.tank.length
+    hw = half_width or max(2.0 * size, 0.3)
+    view = (cx - hw, depth - 0.45 * hw, cx + hw, depth + 0.35 * hw)
+    renderer = renderer_for(scene, len(load_snapshot(snaps[0])["kind"]), width, view)
+    panels = []
+    fixed = None
+    for q in range(5):
+        k = int(np.argmin(np.abs(times - (t0 + q * period / 4))))
+        s = load_snapshot(snaps[k])
+        if fixed is None:       # one colour range for the five panels, from the first
+            s.setdefault("spacing", scene.spacing)
+            material = s.get("material", np.where(s["kind"] == FLUID, 0, 1))
+            fixed = colour_range(quantity(s, colour_by), material, None)
+        panels.append(render_state(renderer, scene, s, float(s["time"]), colour_by, fixed))
+    gap = 6
+    h, w = panels[0].shape[:2]
+    canvas = np.full((5 * h + 4 * gap, w, 3), 255, np.uint8)
+    for q, p in enumerate(panels):
+        canvas[q * (h + gap):q * (h + gap) + h] = p
+    out = run_dir / "phases.png"
+    tmp = out.with_name("phases.tmp.png")
+    Image.fromarray(canvas).save(tmp)
+    os.replace(tmp, out)
+    return out
+
+
+def write_vtk(run_dir: Path, scene=None) -> list[Path]:
+    """Every snapshot as ParaView unstructured points ``vtk/particles_NNNNN.vtu`` (meshio), with point data
+    pressure, velocity, kind, material and number density; numbered files open as one time series."""
+    try:
+        import meshio
+    except ImportError as exc:
+        raise ImportError("VTK output needs meshio: pip install 'taichi_mps[vtk]'") from exc
+    run_dir = Path(run_dir)
+    snaps = sorted(glob.glob(str(run_dir / "snapshots" / "snapshot_*.npz")))
+    if not snaps:
+        raise FileNotFoundError(f"no snapshots in {run_dir / 'snapshots'}")
+    (run_dir / "vtk").mkdir(exist_ok=True)
+    out = []
+    for path in snaps:
+        s = load_snapshot(path)
+        n = len(s["kind"])
+        points = np.column_stack([s["position"].astype(np.float64), np.zeros(n)])
+        velocity = np.column_stack([s["velocity"].astype(np.float64), np.zeros(n)])
+        data = {"pressure": s["pressure"].astype(np.float64), "velocity": velocity,
+                "kind": s["kind"].astype(np.int32), "time": np.full(n, float(s["time"]))}
+        if "material" in s:
+            data["material"] = s["material"].astype(np.int32)
+        if "number_density" in s:
+            data["number_density"] = s["number_density"].astype(np.float64)
+        mesh = meshio.Mesh(points, [("vertex", np.arange(n).reshape(-1, 1))], point_data=data)
+        target = run_dir / "vtk" / (Path(path).stem.replace("snapshot", "particles") + ".vtu")
+        tmp = target.with_name(target.stem + ".tmp.vtu")
+        meshio.write(tmp, mesh, file_format="vtu")
+        os.replace(tmp, target)
+        out.append(target)
+    return out

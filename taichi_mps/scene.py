@@ -24,11 +24,12 @@ from .config import Scene
 
 FLUID, WALL, DUMMY = 0, 1, 2
 
-#: boundary ids: -1 for fluid, 0 for the fixed tank (walls and beach), 1 for the piston wave-maker,
-#: 2 + k for body k
+#: boundary ids: -1 for fluid, 0 for the fixed tank walls, 1 for the piston wave-maker, 2 for the beach,
+#: 3 + k for body k
 TANK = 0
 PISTON = 1
-FIRST_BODY = 2
+BEACH = 2
+FIRST_BODY = 3
 #: fluid lattice sites closer than this many spacings to a body's outline (or inside it) are removed: the
 #: half spacing of an aligned lattice is kept, and a tilted box loses little more water than it displaces
 BODY_CLEARANCE = 0.25
@@ -170,6 +171,12 @@ def beach_particles(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return pos, kind
 
 
+def material(kind: np.ndarray, boundary: np.ndarray) -> np.ndarray:
+    """Render material per particle: 0 fluid, 1 tank wall, 2 piston, 3 beach, 4 body."""
+    out = np.where(boundary >= FIRST_BODY, 4, np.clip(boundary, 0, 2) + 1)
+    return np.where(kind == FLUID, 0, out).astype(np.int8)
+
+
 def nearest_wall(position: np.ndarray, kind: np.ndarray, boundary: np.ndarray) -> np.ndarray:
     """For each dummy, the index of the nearest wall particle of the same boundary (chunked numpy)."""
     out = np.full(kind.size, -1, dtype=np.int32)
@@ -205,7 +212,7 @@ def build_particles(scene: Scene) -> ParticleSet:
     beach_pos, beach_kind = beach_particles(scene)
     position = [fluid, wall_pos, beach_pos]
     kind = [np.full(len(fluid), FLUID, np.int32), wall_kind, beach_kind]
-    boundary = [np.full(len(fluid), -1, np.int32), wall_boundary, np.full(len(beach_pos), TANK, np.int32)]
+    boundary = [np.full(len(fluid), -1, np.int32), wall_boundary, np.full(len(beach_pos), BEACH, np.int32)]
     start = sum(len(p) for p in position)
     ranges = []
     for k, (body, bp) in enumerate(zip(scene.bodies, body_sets)):
@@ -220,7 +227,8 @@ def build_particles(scene: Scene) -> ParticleSet:
     position = np.concatenate(position).astype(np.float64)
     kind = np.concatenate(kind)
     boundary = np.concatenate(boundary)
-    dummy_wall = nearest_wall(position, kind, boundary)
+    # the beach and the tank are one fixed boundary for the dummies' nearest wall particle
+    dummy_wall = nearest_wall(position, kind, np.where(boundary == BEACH, TANK, boundary))
     cat = (lambda name: np.concatenate([getattr(bp, name) for bp in body_sets])) if body_sets else (lambda name: None)
     return ParticleSet(
         position=position,

@@ -149,6 +149,56 @@ class Simulation:
         every = 1 if interval is None else max(1, int(round(interval / self.dt)))
         self.callbacks.append((fn, every))
 
+    # ------------------------------------------------------------------ changing parameters between runs
+    #: keys that take effect at the next step; everything else is compiled into the kernels
+    RUNTIME_KEYS = ("time.dt", "time.end", "solver.tolerance", "solver.max_iterations", "wavemaker.height",
+                    "wavemaker.period", "bodies[i].mass", "bodies[i].inertia", "bodies[i].free",
+                    "sponges[i].strength", "output.*")
+
+    def set_parameter(self, key: str, value):
+        """Change a parameter between ``run`` calls, e.g. ``sim.set_parameter("wavemaker.height", 0.04)``.
+
+        Allowed: ``time.dt``, ``time.end``, ``solver.tolerance``, ``solver.max_iterations``, ``wavemaker.height``
+        and ``wavemaker.period`` (the piston continues from its current phase-free formula, so a change makes
+        a jump unless made at a zero of the motion), ``bodies[i].mass``, ``.inertia``, ``.free``,
+        ``sponges[i].strength`` and any ``output.*`` key.  Physical constants, the discretisation and the
+        geometry are compiled into the kernels or the particles: changing them needs a new Simulation
+        (:class:`ConfigError` says so).  The new scene is validated as a whole; ``summary.json`` records it."""
+        import re
+
+        from .config import apply_overrides, validate
+
+        generic = re.sub(r"\[\d+\]", "[i]", key)
+        allowed = generic in self.RUNTIME_KEYS or generic.startswith("output.")
+        if not allowed:
+            raise ConfigError([(key, value, "fixed for the life of a Simulation (compiled into the kernels or the "
+                                "particles); build a new Simulation to change it. Changeable: "
+                                + ", ".join(self.RUNTIME_KEYS))])
+        scene = validate(apply_overrides(self.scene.model_dump(mode="json"), {key: value}))
+        self.scene = scene
+        self.model.scene = scene
+        self.dt = scene.time.dt
+        self.stop_time = scene.time.end
+        self._output_every = max(1, int(round(scene.output.interval / self.dt)))
+        self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
+        self._frame_every = max(1, int(round(scene.output.frames.interval / self.dt)))
+        if generic.startswith("wavemaker.") and scene.wavemaker is not None:
+            from .wavemaker import PistonMotion
+
+            w = scene.wavemaker
+            self.model.piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+        if generic.startswith("sponges["):
+            self.model.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
+            self.model.has_sponges = any(st > 0 for _, _, st in self.model.sponges)
+            self.model.update_sponges()
+        if generic.startswith("bodies["):
+            for body, spec in zip(self.model.bodies, scene.bodies):
+                body.spec = spec
+                body.mass = spec.body_mass
+                body.inertia = spec.body_inertia
+        self.log(f"parameter {key} = {value!r} from t = {self.time:.6g} s")
+        self.write_summary()
+
     # ------------------------------------------------------------------ outputs
     def log(self, message: str):
         if self.echo:
@@ -203,17 +253,14 @@ class Simulation:
 
     def render_frame(self, colour_by: str = "speed", width: Optional[int] = None) -> np.ndarray:
         """The current state as an RGB array (height, width, 3), as the frames are drawn."""
-        from .render import annotate, colour_range, quantity, renderer_for
+        from .render import render_state, renderer_for
 
         renderer = self.renderer
         if renderer is None or (width and width != renderer.width):
             renderer = renderer_for(self.scene, self.model.n, width)
             if self.renderer is None:
                 self.renderer = renderer
-        st = self._current_state()
-        v = quantity(st, colour_by)
-        lo, hi = colour_range(v, st["kind"], None)
-        return annotate(renderer.draw(st["position"], v, st["kind"], lo, hi), self.time, colour_by, lo, hi)
+        return render_state(renderer, self.scene, self._current_state(), self.time, colour_by)
 
     def _write_frame(self):
         """Snapshot (always, with a run directory) and frame (unless frames are off) at the frame interval."""

@@ -153,6 +153,9 @@ class MPSModel:
         self.dummy_wall.from_numpy(particles.dummy_wall)
         self.pressure.fill(0.0)
         self._init_bodies(scene, particles)
+        from .scene import material
+
+        self._material = material(particles.kind, particles.boundary)
         self.piston = None
         if scene.wavemaker is not None:
             from .wavemaker import PistonMotion
@@ -918,4 +921,6 @@ class MPSModel:
             "number_density": self.number_density.to_numpy(),
             "surface": self.is_surface.to_numpy(),
             "kind": self.particles.kind,
+            "material": self._material,
+            "bodies": np.array([b.state[:3] for b in self.bodies]).reshape(-1, 3),
         }

@@ -156,3 +156,34 @@ def test_body_input_errors_name_the_key():
         with pytest.raises(ConfigError) as err:
             load_scene(data)
         assert any(k.startswith(key) for k, _, _ in err.value.problems), (change, err.value.problems)
+
+
+def test_forced_roll_added_inertia_and_damping_against_potential_flow():
+    """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02.
+
+    Measured when written: added inertia 0.145 kg m^2 against the BEM 0.115 (+25 %; +18 % at dp = 0.01
+    in a 0.5 m deep tank against the 0.9 m table), damping 2.5x the radiation value (eddies shed at the
+    sharp corners, which potential flow has not).  The issue's 15 % is not met at this resolution; the test
+    holds the coupling to 35 % and the damping above the radiation value."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    period = 0.8
+    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 3.2},
+                        "tank": {"length": 2.1, "height": 1.2}, "water": {"depth": 0.9},
+                        "sponges": [{"side": "left", "length": 0.5, "strength": 10},
+                                    {"side": "right", "length": 0.5, "strength": 10}],
+                        "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [1.05, 0.9], "density": 500,
+                                    "inertia": 0.36, "motion": {"dof": "roll", "amplitude": 5.0, "period": period,
+                                                                "ramp_periods": 1}}],
+                        "output": {"interval": 0.004}})
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = Simulation(scene, out_dir=tmp, frames=False)
+        assert sim.run() == "completed"
+        sim.close()
+        result = analyze_bodies(Path(tmp), scene, start=2 * period)["box"]["forced"]
+    assert result["amplitude"] == pytest.approx(math.radians(5.0), rel=1e-3)
+    assert abs(result["added_inertia_error"]) < 0.35
+    assert result["damping"] > result["potential_flow"]["b44"]

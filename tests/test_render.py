@@ -65,3 +65,50 @@ def test_run_writes_frames_video_plots_and_render_reproduces_a_frame(tmp_path):
                         "--width", "160"], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert Image.open(out / "frames" / "frame_00000.png").size[0] == 160
+
+
+def test_materials_sponges_and_body_outline_are_drawn():
+    from taichi_mps.render import MATERIAL_COLOURS, SPONGE_BACKGROUND, annotate
+
+    init_taichi("cpu")
+    r = Renderer(4, (0.0, 0.0, 1.0, 0.5), 200, 0.05, sponges=[(0.8, 1.0)])
+    pos = np.array([[0.1, 0.1], [0.3, 0.1], [0.5, 0.1], [0.7, 0.1]])
+    rgb = r.draw(pos, np.zeros(4), np.array([1, 2, 3, 4]), 0.0, 1.0)
+
+    def pixel(img, x, y):
+        return img[int(100 - y * 200), int(x * 200)].astype(int)
+
+    for k, x in enumerate((0.1, 0.3, 0.5, 0.7)):
+        assert np.abs(pixel(rgb, x, 0.1) - MATERIAL_COLOURS[k] * 255).max() <= 2
+    assert np.abs(pixel(rgb, 0.9, 0.4) - np.array(SPONGE_BACKGROUND) * 255).max() <= 1
+    assert np.all(pixel(rgb, 0.5, 0.4) == 255)
+    corners = [(0.4, 0.3), (0.6, 0.3), (0.6, 0.4), (0.4, 0.4)]
+    out = annotate(rgb, 0.0, "speed", 0.0, 1.0, r, [("box", corners, 5.0)])
+    assert pixel(out, 0.5, 0.3).max() < 100              # the outline's bottom edge, dark
+    assert np.all(pixel(out, 0.5, 0.35) == 255)           # its inside untouched
+
+
+def test_phases_image_and_vtk_files_from_a_body_run(tmp_path):
+    import meshio
+
+    from taichi_mps.config import load_scene
+    from taichi_mps.render import phases_image, write_vtk
+    from taichi_mps.simulation import Simulation
+
+    scene = load_scene({"name": "ph", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.2},
+                        "tank": {"length": 1.0, "height": 0.4}, "water": {"depth": 0.2},
+                        "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [0.5, 0.2], "density": 500,
+                                    "initial_roll_deg": 10, "free": ["roll"]}],
+                        "output": {"interval": 0.02, "frames": {"interval": 0.04, "width": 200}}})
+    sim = Simulation(scene, out_dir=tmp_path, frames=False)
+    assert sim.run() == "completed"
+    sim.close()
+    path = phases_image(tmp_path, scene, period=0.16, t0=0.0, width=200)
+    img = np.asarray(Image.open(path))
+    assert img.shape[1] == 200 and img.shape[0] > 5 * 50
+    files = write_vtk(tmp_path, scene)
+    assert len(files) == 6
+    mesh = meshio.read(files[-1])
+    assert mesh.points.shape == (sim.model.n, 3)
+    assert set(mesh.point_data) >= {"pressure", "velocity", "kind", "material", "number_density"}
+    assert np.allclose(mesh.point_data["pressure"], sim.state()["pressure"], rtol=1e-6, atol=1e-3)

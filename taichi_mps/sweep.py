@@ -1,0 +1,197 @@
+"""Parameter sweeps: ``taichi-mps sweep SCENE --set-range key=a:b:n`` (issue: roll RAO curves).
+
+Each variant is one ``taichi-mps run`` in a subprocess (its own Taichi runtime and run directory
+``OUT/<key>=<value>/``), submitted to a Dask ``distributed`` cluster: a ``LocalCluster`` sized to the
+cores by default (``cores // threads`` workers of one thread each, every run using ``threads`` Taichi
+threads), or the scheduler at ``--scheduler ADDRESS`` with no other change; the workers there need this
+package and the scene file's path.  A variant whose ``summary.json`` says ``completed`` is not re-run;
+with ``--resume`` an interrupted or diverged one continues from its checkpoint.  At the end every run is
+analysed (``analyze``) and the results gathered into ``sweep.json``, ``sweep.csv`` and, for bodies in
+waves, ``rao_<body>.png`` against the potential-flow RAO.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+
+from .config import ConfigError, load_scene
+from .probes import write_json_atomic
+
+
+def parse_range(text: str) -> tuple[str, list[float]]:
+    """``key=a:b:n`` -> (key, n values from a to b inclusive); ``key=v1,v2,...`` -> the list."""
+    if "=" not in text:
+        raise ConfigError([("--set-range", text, "expected KEY=START:STOP:COUNT or KEY=V1,V2,...")])
+    key, spec = text.split("=", 1)
+    key = key.strip()
+    try:
+        if ":" in spec:
+            a, b, n = spec.split(":")
+            n = int(n)
+            if n < 1:
+                raise ValueError
+            values = list(np.linspace(float(a), float(b), n)) if n > 1 else [float(a)]
+        else:
+            values = [float(v) for v in spec.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError([("--set-range", text, "expected KEY=START:STOP:COUNT (COUNT >= 1) or KEY=V1,V2,...")]) from None
+    if not values:
+        raise ConfigError([("--set-range", text, "no values")])
+    return key, [round(float(v), 12) for v in values]
+
+
+def variant_name(key: str, value: float) -> str:
+    return f"{key.replace('[', '_').replace(']', '')}={value:.6g}"
+
+
+def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, resume: bool) -> dict:
+    """One variant (runs on a Dask worker): skip if completed, resume if asked and possible, else run."""
+    out = Path(out_dir)
+    summary = out / "summary.json"
+    if summary.is_file():
+        try:
+            status = json.loads(summary.read_text()).get("status")
+        except ValueError:
+            status = None
+        if status == "completed":
+            return {"run_dir": out_dir, "status": "completed", "skipped": True}
+    cmd = [sys.executable, "-m", "taichi_mps", "run", scene_path, "--no-frames", "--quiet", "--threads", str(threads)]
+    for k, v in overrides.items():
+        cmd += ["--set", f"{k}={v}"]
+    if resume and (out / "checkpoints" / "latest.npz").is_file():
+        cmd += ["--resume", out_dir]
+    else:
+        cmd += ["--out", out_dir]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    status = {0: "completed", 3: "diverged", 130: "interrupted"}.get(proc.returncode, f"failed ({proc.returncode})")
+    return {"run_dir": out_dir, "status": status, "skipped": False, "stderr_tail": proc.stderr[-2000:]}
+
+
+def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] = None, out: Optional[Path] = None,
+              scheduler: Optional[str] = None, threads: int = 1, workers: Optional[int] = None,
+              resume: bool = False, echo: bool = True) -> dict:
+    """Run every variant of ``set_range`` (with the fixed ``overrides``) and gather the analyses."""
+    overrides = dict(overrides or {})
+    key, values = parse_range(set_range)
+    scene_path = str(Path(scene_path).resolve())
+    base = load_scene(scene_path, overrides)
+    for v in values:                         # validate every variant before anything runs
+        load_scene(scene_path, {**overrides, key: v})
+    out = Path(out) if out else Path("renders") / f"{base.name}_sweep"
+    out.mkdir(parents=True, exist_ok=True)
+    variants = [(v, str((out / variant_name(key, v)).resolve())) for v in values]
+
+    from dask.distributed import Client, LocalCluster
+
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        n = workers or max(1, (os.cpu_count() or 1) // max(1, threads))
+        cluster = LocalCluster(n_workers=min(n, len(values)), threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    try:
+        futures = [client.submit(_run_variant, scene_path, {**overrides, key: v}, d, threads, resume,
+                                 key=f"variant-{variant_name(key, v)}", pure=False) for v, d in variants]
+        outcomes = []
+        for (v, d), fut in zip(variants, futures):
+            r = fut.result()
+            outcomes.append(r)
+            if echo:
+                print(f"{key} = {v:.6g}: {r['status']}{' (already done)' if r.get('skipped') else ''} -> {d}",
+                      file=sys.stderr, flush=True)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return gather(out, scene_path, key, values, overrides, outcomes)
+
+
+def gather(out: Path, scene_path: str, key: str, values: list[float], overrides: dict, outcomes: list[dict]) -> dict:
+    from .analysis import analyze_run
+
+    rows = []
+    for v, r in zip(values, outcomes):
+        row = {"value": v, "status": r["status"], "run_dir": r["run_dir"]}
+        if r["status"] == "completed":
+            scene = load_scene(scene_path, {**overrides, key: v})
+            try:
+                result = analyze_run(r["run_dir"], scene)
+            except Exception as exc:          # an analysis failure must not lose the other variants
+                row["analysis_error"] = str(exc)
+                result = {}
+            for name, b in result.get("bodies", {}).items():
+                if "waves" in b:
+                    row[f"{name}.amplitude_deg"] = b["waves"]["amplitude_deg"]
+                    row[f"{name}.rao"] = b["waves"]["rao"]
+                    if "potential_flow" in b:
+                        row[f"{name}.rao_potential_flow"] = b["potential_flow"]["rao"]
+                if "decay" in b:
+                    row[f"{name}.period"] = b["decay"]["period"]
+                if "forced" in b:
+                    row[f"{name}.added_inertia"] = b["forced"]["added_inertia"]
+                    row[f"{name}.damping"] = b["forced"]["damping"]
+            for name, g in result.get("gauges", {}).items():
+                row[f"{name}.height"] = g.get("height")
+                row[f"{name}.period"] = g.get("period")
+        rows.append(row)
+    summary = {"scene": scene_path, "key": key, "values": values, "overrides": overrides, "variants": rows}
+    write_json_atomic(out / "sweep.json", summary)
+    columns = list(dict.fromkeys(k for row in rows for k in row))
+    tmp = out / "sweep.csv.tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, columns)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, out / "sweep.csv")
+    _plot_rao(out, key, rows, scene_path, overrides)
+    return summary
+
+
+def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides: dict):
+    bodies = sorted({k.split(".")[0] for row in rows for k in row if k.endswith(".rao")})
+    if not bodies:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .bodies import box_hydrostatics
+    from .roll_analysis import BEM_ROLL_TABLE, is_reference_box, potential_flow_roll_amplitude
+    from .wavemaker import wavenumber
+
+    scene = load_scene(scene_path, overrides)
+    for name in bodies:
+        fig, ax = plt.subplots(figsize=(6.5, 4))
+        pts = [(r["value"], r[f"{name}.rao"]) for r in rows if f"{name}.rao" in r]
+        if key == "wavemaker.period":
+            ax.set_xlabel("wave period T (s)")
+        else:
+            ax.set_xlabel(key)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
+        spec = next(b for b in scene.bodies if b.name == name)
+        if key == "wavemaker.period" and is_reference_box(spec, scene):
+            h = box_hydrostatics(spec, scene)
+            omegas = np.linspace(BEM_ROLL_TABLE[0, 0], BEM_ROLL_TABLE[-1, 0], 80)
+            rao = []
+            for w in omegas:
+                k = wavenumber(2 * math.pi / w, scene.water.depth, scene.physics.gravity)
+                rao.append(potential_flow_roll_amplitude(w, spec.body_inertia, h["C44"], 1.0) / k)
+            ax.plot(2 * math.pi / omegas, rao, "k--", lw=0.9, label="potential flow (BEM, REFERENCE.md 4)")
+        ax.set_ylabel("roll RAO  theta / (k a)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.suptitle(f"{name}: roll response amplitude operator")
+        fig.tight_layout()
+        fig.savefig(out / f"rao_{name}.png", dpi=110)
+        plt.close(fig)

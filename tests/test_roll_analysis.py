@@ -1,0 +1,59 @@
+"""Roll analyses on synthetic records with known answers, and the potential-flow numbers of REFERENCE.md 4."""
+import math
+
+import numpy as np
+import pytest
+
+from taichi_mps.roll_analysis import (bem_roll, decay_analysis, forced_motion_coefficients,
+                                      potential_flow_decay, potential_flow_roll_amplitude, response_in_waves)
+
+
+def test_decay_analysis_recovers_period_and_damping_of_a_damped_cosine():
+    zeta, period = 0.03, 1.03
+    wd = 2 * math.pi / period
+    wn = wd / math.sqrt(1 - zeta ** 2)
+    t = np.arange(0, 6, 0.01)
+    theta = 15 * np.exp(-zeta * wn * t) * np.cos(wd * t)
+    r = decay_analysis(t, theta)
+    assert r["period"] == pytest.approx(period, rel=0.01)
+    assert np.allclose(r["damping_ratios"], zeta, rtol=0.05)
+    assert r["amplitude_ratio_per_cycle"] == pytest.approx(math.exp(-zeta * wn * period), rel=0.01)
+    assert r["extrema_deg"][0] == 15
+
+
+def test_forced_motion_coefficients_recover_added_inertia_and_damping():
+    omega, amp, a44, b44, c44 = 6.0, math.radians(5), 0.1324, 0.1409, 18.394
+    t = np.arange(0, 5, 0.002)
+    th = amp * np.sin(omega * t + 0.3)
+    thd = amp * omega * np.cos(omega * t + 0.3)
+    thdd = -amp * omega ** 2 * np.sin(omega * t + 0.3)
+    rng = np.random.default_rng(1)
+    moment = -(a44 * thdd + b44 * thd + c44 * th) + 0.05 * rng.standard_normal(t.size)
+    r = forced_motion_coefficients(t, th, moment, omega, c44, t0=1.0)
+    assert r["amplitude"] == pytest.approx(amp, rel=1e-6)
+    assert r["added_inertia"] == pytest.approx(a44, rel=0.01)
+    assert r["damping"] == pytest.approx(b44, rel=0.03)
+
+
+def test_response_in_waves_amplitude_phase_and_rao():
+    omega, k, a = 7.854, 6.29, 0.0145
+    t = np.arange(0, 10, 0.01)
+    eta = a * np.cos(omega * t)
+    theta = 3.7 * np.cos(omega * t - 0.25 * 2 * math.pi)
+    r = response_in_waves(t, theta, omega, k, a, t0=2.0, reference=eta)
+    assert r["amplitude_deg"] == pytest.approx(3.7, rel=1e-3)
+    assert r["phase_periods"] == pytest.approx(-0.25, abs=1e-3)
+    assert r["rao"] == pytest.approx(math.radians(3.7) / (k * a), rel=1e-3)
+
+
+def test_reference_potential_flow_numbers():
+    """REFERENCE.md 4: natural period 1.03 s, radiation-only ratio 0.857 per cycle, 3.7 deg at T = 0.8 s."""
+    d = potential_flow_decay(18.394, 0.36)
+    assert d["period"] == pytest.approx(1.03, abs=0.005)
+    assert d["radiation_amplitude_ratio_per_cycle"] == pytest.approx(0.857, abs=0.002)
+    amp = potential_flow_roll_amplitude(2 * math.pi / 0.8, 0.36, 18.394, 0.0145)
+    assert math.degrees(amp) == pytest.approx(3.7, abs=0.05)
+    assert 0.36 * (2 * math.pi / 0.8) ** 2 * amp == pytest.approx(1.45, abs=0.02)
+    assert bem_roll(6.0)["a44"] == pytest.approx(0.1324)
+    with pytest.raises(ValueError):
+        bem_roll(3.0)

@@ -1,0 +1,62 @@
+"""Sweeps through Dask, checkpoint/resume with bodies."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from taichi_mps.config import ConfigError
+from taichi_mps.sweep import parse_range
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ["--set", "discretisation.spacing=0.02", "--set", "time.dt=0.002", "--set", "time.end=0.1",
+        "--set", "output.interval=0.02"]
+
+
+def test_parse_range():
+    assert parse_range("wavemaker.period=0.7:1.3:7") == ("wavemaker.period", [0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3])
+    assert parse_range("a.b=1,2.5") == ("a.b", [1.0, 2.5])
+    for bad in ("a.b", "a.b=1:2", "a.b=1:2:0", "a.b=x,y"):
+        with pytest.raises(ConfigError):
+            parse_range(bad)
+
+
+def test_sweep_runs_variants_on_a_local_dask_cluster_and_skips_completed_ones(tmp_path):
+    pytest.importorskip("dask.distributed")
+    cmd = [sys.executable, "-m", "taichi_mps", "sweep", str(ROOT / "scenes" / "roll_decay.yaml"), *TINY,
+           "--set-range", "bodies[0].inertia=0.3,0.4", "--out", str(tmp_path), "--workers", "2"]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    result = json.loads((tmp_path / "sweep.json").read_text())
+    assert [v["status"] for v in result["variants"]] == ["completed", "completed"]
+    runs = [Path(v["run_dir"]) for v in result["variants"]]
+    assert all((d / "bodies.csv").is_file() and (d / "analysis.json").is_file() for d in runs)
+    theta = [np.loadtxt(d / "bodies.csv", delimiter=",", skiprows=1, usecols=4)[-1] for d in runs]
+    assert theta[0] != theta[1]                               # the variants differ in the swept key
+    assert "bodies_0.inertia=0.3" in str(runs[0])
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0 and r.stderr.count("already done") == 2
+
+
+def test_bad_sweep_range_is_exit_2_and_nothing_runs(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "sweep", str(ROOT / "scenes" / "roll_decay.yaml"),
+                        "--set-range", "bodies[0].inertia=-1,0.3", "--out", str(tmp_path / "s")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "bodies.0.inertia" in r.stderr.replace("[0]", ".0")
+    assert not (tmp_path / "s").exists()
+
+
+def test_resume_with_a_body_is_bit_identical(tmp_path):
+    """Deterministic run to 0.1 s, interrupted at 0.06 s (checkpoint), resumed: the same bodies.csv."""
+    scene = str(ROOT / "scenes" / "roll_decay.yaml")
+    base = [sys.executable, "-m", "taichi_mps", "run", scene, *TINY, "--no-frames", "--quiet", "--deterministic",
+            "--set", "output.checkpoint_interval=0.06"]
+    full, part = tmp_path / "full", tmp_path / "part"
+    assert subprocess.run(base + ["--out", str(full)], capture_output=True, timeout=300).returncode == 0
+    r = subprocess.run(base + ["--out", str(part), "--set", "time.end=0.06"], capture_output=True, timeout=300)
+    assert r.returncode == 0
+    r = subprocess.run(base + ["--resume", str(part)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (full / "bodies.csv").read_text() == (part / "bodies.csv").read_text()
