@@ -36,6 +36,8 @@ def upcrossings(t, eta) -> np.ndarray:
 def wave_statistics(t, eta, t0=None, t1=None) -> dict:
     """Mean zero-up-crossing period and mean crest-to-trough height in a window."""
     t, eta = _window(t, eta, t0, t1)
+    if t.size < 3:
+        return {"waves": 0, "period": math.nan, "height": math.nan}
     ups = upcrossings(t, eta)
     if ups.size < 2:
         return {"waves": 0, "period": math.nan, "height": math.nan}
@@ -142,11 +144,34 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
             result["reflection"] = {"gauges": [a.name, b.name], "window": [t0, t_end], **r}
         except (ValueError, np.linalg.LinAlgError) as exc:
             result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
+    _bodies_against_measured_waves(result, scene, piston)
     result["theory"] = {"period": w.period, "height": w.height, "k": piston.k, "kh": piston.kh,
                         "stroke": piston.stroke, "group_velocity": cg}
     write_json_atomic(run_dir / "analysis.json", result)
     _plot_against_theory(run_dir, t, series, gauges, piston)
     return json.loads(json.dumps(result))
+
+
+def _bodies_against_measured_waves(result, scene, piston):
+    """Roll RAO on the wave height measured at the nearest elevation gauge upstream of each body (the
+    generated wave may differ from the target), and the potential-flow amplitude scaled to it."""
+    for spec in scene.bodies:
+        entry = result.get("bodies", {}).get(spec.name, {})
+        if "waves" not in entry:
+            continue
+        upstream = [(name, g) for name, g in result["gauges"].items()
+                    if g["x"] < spec.gravity_centre[0] - 0.5 * spec.size[0] and g.get("waves")]
+        if not upstream:
+            continue
+        name, g = max(upstream, key=lambda item: item[1]["x"])
+        a = 0.5 * g["height"]
+        w = entry["waves"]
+        w["incident_gauge"] = name
+        w["incident_height_measured"] = g["height"]
+        w["rao_measured_wave"] = math.radians(w["amplitude_deg"]) / (piston.k * a)
+        if "potential_flow" in entry:
+            entry["potential_flow"]["amplitude_deg_at_measured_wave"] = (
+                entry["potential_flow"]["amplitude_deg"] * g["height"] / scene.wavemaker.height)
 
 
 def _plot_against_theory(run_dir, t, series, gauges, piston):

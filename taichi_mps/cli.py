@@ -219,6 +219,11 @@ def cmd_analyze(args) -> int:
             if "potential_flow" in b:
                 line += f" (potential flow {b['potential_flow']['amplitude_deg']:.3g} deg, {b['potential_flow']['M_B_amplitude']:.3g} N m)"
             print(line)
+            if "incident_height_measured" in w:
+                pf = b.get("potential_flow", {})
+                print(f"{name}: measured incident wave H = {w['incident_height_measured']:.4g} m at {w['incident_gauge']}: "
+                      f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
+                      "height" if "amplitude_deg_at_measured_wave" in pf else ""))
     if "reflection" in result:
         print(f"reflection coefficient {result['reflection']['reflection_coefficient']:.3f} "
               f"(gauges {', '.join(result['reflection']['gauges'])})")

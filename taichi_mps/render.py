@@ -409,10 +409,12 @@ def phases_image(run_dir: Path, scene, period: Optional[float] = None, t0: Optio
     for q in range(5):
         k = int(np.argmin(np.abs(times - (t0 + q * period / 4))))
         s = load_snapshot(snaps[k])
-        if fixed is None:       # one colour range for the five panels, from the first
+        if fixed is None:       # one colour range for the five panels: the first panel's particles in view
             s.setdefault("spacing", scene.spacing)
-            material = s.get("material", np.where(s["kind"] == FLUID, 0, 1))
-            fixed = colour_range(quantity(s, colour_by), material, None)
+            material = np.array(s.get("material", np.where(s["kind"] == FLUID, 0, 1)))
+            p = s["position"]
+            inside = (p[:, 0] > view[0]) & (p[:, 0] < view[2]) & (p[:, 1] > view[1]) & (p[:, 1] < view[3])
+            fixed = colour_range(quantity(s, colour_by), np.where(inside, material, -1), None)
         panels.append(render_state(renderer, scene, s, float(s["time"]), colour_by, fixed))
     gap = 6
     h, w = panels[0].shape[:2]

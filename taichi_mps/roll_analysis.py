@@ -243,7 +243,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
             x = spec.gravity_centre[0]
             arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
-            t0 = start if start is not None else arrival + 2 * w.period
+            t0 = start if start is not None else arrival + w.period
             if t0 < t1 - w.period:
                 incident = np.array([piston.linear_elevation(x, s) for s in t])
                 resp = response_in_waves(t, rec["theta_deg"], piston.omega, piston.k, 0.5 * w.height, t0, t1, incident)

@@ -289,9 +289,25 @@ class Simulation:
                 self.log(f"video: {video}")
         for path in plot_run(self.out_dir, self.scene):
             self.log(f"plot: {path}")
+        if self.model.bodies:
+            self._finish_bodies()
         if self.frame_count:
             self.log(f"frames: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
                      f"(snapshot + render + PNG); steps: {self._wall_time / max(self.steps, 1) * 1e3:.2f} ms each")
+
+    def _finish_bodies(self):
+        """Roll analyses and plots, and with waves the phase image, at the end of a run with bodies."""
+        from .analysis import analyze_run
+        from .render import phases_image
+
+        try:
+            analyze_run(self.out_dir, self.scene)
+            self.log(f"analysis: {self.out_dir / 'analysis.json'}")
+            w = self.scene.wavemaker
+            if w is not None and self.time >= w.period + self.scene.output.frames.interval:
+                self.log(f"phases: {phases_image(self.out_dir, self.scene)}")
+        except Exception as exc:          # an analysis problem must not fail a finished run
+            self._warn(f"end-of-run analysis failed: {exc}")
 
     def write_checkpoint(self, state: Optional[dict] = None):
         """Write ``checkpoints/latest.npz`` (the current state, or a captured one)."""
