@@ -9,7 +9,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 from taichi_mps.config import load_scene  # noqa: E402
 
 
-def paper_tank(spacing=0.004):
+def paper_tank(spacing=0.004, preconditioner="jacobi"):
     return load_scene({"name": "bench_still_water", "discretisation": {"spacing": spacing},
                        "time": {"dt": 0.0004, "end": 1.0}, "tank": {"length": 2.36, "height": 1.5},
-                       "water": {"depth": 0.9}})
+                       "water": {"depth": 0.9}, "solver": {"preconditioner": preconditioner}})

@@ -13,6 +13,7 @@ from common import paper_tank
 ap = argparse.ArgumentParser()
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--spacing", type=float, default=0.004)
+ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="jacobi")
 args = ap.parse_args()
 
 import scipy.sparse.linalg as spla  # noqa: E402
@@ -22,7 +23,7 @@ from taichi_mps.scene import build_particles  # noqa: E402
 from taichi_mps.simulation import init_taichi  # noqa: E402
 from taichi_mps.solver import MPSModel  # noqa: E402
 
-scene = paper_tank(args.spacing)
+scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
 init_taichi("cpu", args.threads)
 particles = build_particles(scene)
 model = MPSModel(scene, particles)
@@ -53,7 +54,7 @@ t = time.perf_counter()
 x, info = spla.cg(A, b, rtol=tol, atol=0.0, M=M, maxiter=20000, callback=lambda _: count.__setitem__(0, count[0] + 1))
 t_scipy = time.perf_counter() - t
 diff = np.linalg.norm(p[unknown] - x) / np.linalg.norm(x)
-print(f"taichi PCG : {t_taichi:8.3f} s  {its:5d} iterations  residual {res:.2e}")
+print(f"taichi PCG ({args.preconditioner}): {t_taichi:8.3f} s  {its:5d} iterations  residual {res:.2e}")
 print(f"scipy CG   : {t_scipy:8.3f} s  {count[0]:5d} iterations  info {info}")
 print(f"ratio scipy/taichi: {t_scipy / t_taichi:.2f}   solution difference {diff:.1e}")
 print(f"scipy per iteration {t_scipy / max(count[0], 1) * 1e3:.2f} ms, taichi {t_taichi / max(its, 1) * 1e3:.2f} ms")

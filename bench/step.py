@@ -1,6 +1,6 @@
 """Time of each phase of a step for the paper-size still-water tank.
 
-Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N]
+Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N] [--preconditioner jacobi|multigrid]
 """
 import argparse
 import collections
@@ -12,6 +12,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--spacing", type=float, default=0.004)
 ap.add_argument("--steps", type=int, default=20)
+ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="jacobi")
 args = ap.parse_args()
 
 import taichi as ti  # noqa: E402
@@ -20,7 +21,7 @@ from taichi_mps.scene import build_particles  # noqa: E402
 from taichi_mps.simulation import init_taichi  # noqa: E402
 from taichi_mps.solver import MPSModel  # noqa: E402
 
-scene = paper_tank(args.spacing)
+scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
 init_taichi("cpu", args.threads)
 t = time.perf_counter()
 particles = build_particles(scene)

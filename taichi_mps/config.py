@@ -56,7 +56,8 @@ class Discretisation(_Section):
 
 
 class Solver(_Section):
-    preconditioner: Literal["jacobi"] = "jacobi"
+    preconditioner: Literal["jacobi", "multigrid"] = Field(
+        "jacobi", description="Jacobi (the reference) or the cell-aggregation multigrid V-cycle (multigrid.py)")
     tolerance: float = Field(1.0e-8, gt=0, lt=1, description="CG residual relative to ||b||")
     max_iterations: int = Field(5000, gt=0)
 

@@ -170,6 +170,11 @@ class MPSModel:
         self.last_cg_iterations = 0
         self.last_cg_residual = 0.0
         self.last_floating_groups = 0
+        self.mg = None
+        if scene.solver.preconditioner == "multigrid":
+            from .multigrid import CellMultigrid
+
+            self.mg = CellMultigrid(self)
         self.update_neighbours()
         self.compute_number_density()
         self.detect_surface()
@@ -638,13 +643,79 @@ class MPSModel:
     def cg_status(self) -> ti.types.vector(3, ti.f64):
         return ti.Vector([self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]])
 
+    @ti.kernel
+    def mg_step_matrix(self) -> ti.f64:
+        """Multigrid-PCG, first half of an iteration: Ap, alpha, x += alpha p, r -= alpha Ap; returns r.r."""
+        pAp = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                ap = self.matvec_row(self.cg_p, i)
+                self.cg_Ap[i] = ap
+                pAp += self.cg_p[i] * ap
+        if pAp <= 0.0:
+            self.cg_scalar[4] = 2.0
+        alpha = 0.0
+        if self.cg_scalar[4] == 0.0:
+            alpha = self.cg_scalar[0] / pAp
+        rr = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                self.pressure[i] += alpha * self.cg_p[i]
+                r = self.cg_r[i] - alpha * self.cg_Ap[i]
+                self.cg_r[i] = r
+                rr += r * r
+        if self.cg_scalar[4] == 0.0:
+            self.cg_scalar[1] = rr
+            self.cg_scalar[5] += 1.0
+            if rr <= self.cg_scalar[2]:
+                self.cg_scalar[4] = 1.0
+        return rr
+
+    @ti.kernel
+    def mg_step_precondition(self):
+        """Second half: z = M^-1 r (V-cycle), beta = r.z / r.z_old, p = z + beta p."""
+        self.mg.vcycle(self.cg_r, self.cg_z)
+        rz = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                rz += self.cg_r[i] * self.cg_z[i]
+        beta = rz / self.cg_scalar[0]
+        self.cg_scalar[0] = rz
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
+
+    def solve_pressure_multigrid(self, bnorm: float) -> tuple[int, float]:
+        self.mg.build()
+        self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
+        max_it = self.scene.solver.max_iterations
+        state = 0.0
+        its = 0
+        while its < max_it:
+            self.mg_step_matrix()
+            rr, state, its = self.cg_status()
+            if state != 0.0:
+                break
+            self.mg_step_precondition()
+        return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+
     def solve_pressure(self) -> tuple[int, float]:
-        """Jacobi-preconditioned CG on A P = b, warm-started from the previous pressure, to
+        """Preconditioned CG on A P = b, warm-started from the previous pressure, to
         ``||r|| <= tolerance ||b||`` (relative to the right-hand side, not to the first residual, which a
-        warm start makes small).  Returns (iterations, relative residual)."""
+        warm start makes small).  Jacobi, or the multigrid V-cycle of :mod:`taichi_mps.multigrid`.
+        Returns (iterations, relative residual)."""
         bnorm = self.cg_start(self.scene.solver.tolerance)
         if bnorm == 0.0:
             return 0, 0.0
+        if self.mg is not None:
+            rr0, state0, _ = self.cg_status()
+            if state0 != 0.0:
+                return 0, math.sqrt(max(rr0, 0.0)) / bnorm
+            return self.solve_pressure_multigrid(bnorm)
         max_it = self.scene.solver.max_iterations
         done = 0
         while done < max_it:

@@ -1,0 +1,62 @@
+"""The multigrid preconditioner (solver.preconditioner: multigrid) against Jacobi and scipy."""
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+from helpers import box_scene, model_for
+from taichi_mps.config import load_scene
+from taichi_mps.simulation import Simulation
+
+
+def _assembled(scene, steps=3):
+    model, _ = model_for(scene)
+    dt = scene.time.dt
+    for _ in range(steps):
+        model.step(dt)
+    model.viscous_and_body_forces()
+    model.advance_explicit(dt)
+    model.update_neighbours()
+    model.compute_number_density()
+    model.detect_surface()
+    model.assemble_pressure_equation(dt)
+    return model
+
+
+@pytest.mark.parametrize("spacing", [0.02, 0.01])
+def test_multigrid_pcg_solves_the_same_system_in_far_fewer_iterations(spacing):
+    results = {}
+    for pre in ("jacobi", "multigrid"):
+        model = _assembled(box_scene(spacing, length=0.8, height=0.6, depth=0.4, **{"solver.preconditioner": pre}))
+        A, b, unknown = model.export_matrix()
+        p, its, res = model.solve_with_rhs(model.rhs.to_numpy())
+        results[pre] = (p[unknown], its, res)
+    x = spla.spsolve(A.tocsc(), b)
+    for pre, (p, its, res) in results.items():
+        assert res <= 1e-8
+        assert np.linalg.norm(p - x) / np.linalg.norm(x) < 1e-6, pre
+    assert results["multigrid"][1] * 4 < results["jacobi"][1]
+
+
+def test_multigrid_still_water_is_hydrostatic():
+    scene = box_scene(0.01, length=0.8, height=0.6, depth=0.4, end=0.2, **{"solver.preconditioner": "multigrid"})
+    sim = Simulation(scene)
+    assert sim.run() == "completed"
+    st = sim.state()
+    dp = scene.spacing
+    fl = (st["kind"] == 0) & (st["position"][:, 1] < 1.5 * dp) & (np.abs(st["position"][:, 0] - 0.4) < 0.2)
+    ref = 1000 * 9.81 * (0.4 - dp / 2 - st["position"][fl, 1])
+    assert abs(st["pressure"][fl].mean() / ref.mean() - 1) < 0.02
+    assert max(sim._cg_iterations) < 40
+
+
+def test_multigrid_dam_break_with_a_floating_box_runs():
+    """Splashes, a dry bottom, pockets and a body: the V-cycle stays a valid preconditioner."""
+    scene = load_scene({"name": "mg", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 0.25},
+                        "tank": {"length": 0.8, "height": 0.5}, "water": {"blocks": [{"x": [0.0, 0.2], "y": [0.0, 0.3]},
+                                                                                   {"x": [0.2, 0.8], "y": [0.0, 0.1]}]},
+                        "bodies": [{"name": "b", "size": [0.1, 0.05], "center": [0.5, 0.1], "density": 500,
+                                    "free": ["surge", "heave", "roll"]}],
+                        "solver": {"preconditioner": "multigrid"}})
+    sim = Simulation(scene)
+    assert sim.run() == "completed", sim.diagnosis
+    assert sim._cg_residual_max <= 1e-8 * 1.0001
