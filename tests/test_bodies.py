@@ -161,10 +161,10 @@ def test_body_input_errors_name_the_key():
 def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02.
 
-    Measured when written: added inertia 0.145 kg m^2 against the BEM 0.115 (+25 %; +18 % at dp = 0.01
-    in a 0.5 m deep tank against the 0.9 m table), damping 2.5x the radiation value (eddies shed at the
-    sharp corners, which potential flow has not).  The issue's 15 % is not met at this resolution; the test
-    holds the coupling to 35 % and the damping above the radiation value."""
+    Measured when written: added inertia 0.145 kg m^2 against the BEM 0.115 (+25 %; the same +25 % at
+    dp = 0.01 in a 2.4 m tank, so it is not a resolution error), damping 2.5x the radiation value (eddies
+    shed at the sharp corners, which potential flow has not).  The issue's 15 % is not met; the test holds
+    the coupling to 35 % and the damping above the radiation value."""
     from taichi_mps.roll_analysis import analyze_bodies
 
     period = 0.8
