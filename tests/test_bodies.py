@@ -187,3 +187,22 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     assert result["amplitude"] == pytest.approx(math.radians(5.0), rel=1e-3)
     assert abs(result["added_inertia_error"]) < 0.35
     assert result["damping"] > result["potential_flow"]["b44"]
+
+
+def test_two_bodies_in_one_scene_each_get_their_own_particles_loads_and_rows(tmp_path):
+    scene = load_scene({"name": "two", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.4},
+                        "tank": {"length": 1.6, "height": 0.4}, "water": {"depth": 0.2},
+                        "bodies": [{"name": "a", "size": [0.3, 0.1], "center": [0.4, 0.2], "density": 500, "free": []},
+                                   {"name": "b", "size": [0.2, 0.1], "center": [1.2, 0.2], "density": 500,
+                                    "free": ["heave"]}]})
+    sim = Simulation(scene, out_dir=tmp_path, frames=False)
+    assert sim.run() == "completed"
+    sim.close()
+    h = sim.body_histories()
+    assert set(h) == {"a", "b"}
+    for name, width in (("a", 0.3), ("b", 0.2)):
+        fy = h[name]["Fy"][h[name]["t"] > 0.2].mean()
+        assert fy == pytest.approx(1000 * 9.81 * width * 0.05, rel=0.1)
+    assert np.all(h["a"]["y"] == 0.2) and np.ptp(h["b"]["y"]) > 0
+    rows = (tmp_path / "bodies.csv").read_text().splitlines()
+    assert rows[0] == "t,body,x,y,theta_deg,u,v,omega,Fx,Fy,M_B" and len(rows) == 1 + 2 * len(h["a"]["t"])
