@@ -175,7 +175,7 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
                         "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [1.05, 0.9], "density": 500,
                                     "inertia": 0.36, "motion": {"dof": "roll", "amplitude": 5.0, "period": period,
                                                                 "ramp_periods": 1}}],
-                        "output": {"interval": 0.004}})
+                        "solver": {"preconditioner": "multigrid"}, "output": {"interval": 0.004}})
     import tempfile
     from pathlib import Path
 

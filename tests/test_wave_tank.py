@@ -4,8 +4,9 @@ Condition (not the paper's): T = 1.0 s, h = 0.3 m (kh = 1.37, intermediate depth
 dp = 0.01 (H/dp = 4), tank 1.6 m with a 0.4 slope from 1.1 m and a 0.4 m sponge, 3.5 s.
 Tolerances: the period within 2 % (one to two zero-up-crossing intervals sampled at 0.01 s); the
 height within 15 % (the surface is read from particle centres, about dp/4 = 2.5 mm on crest and
-trough each at this spacing: 12.5 % of H).  Measured when written: T = 1.003 / 1.006 s, H = 0.0383 /
-0.0403 m, phase -0.000 / -0.013 T against linear theory at 0.5 / 0.8 m, reflection 0.070.
+trough each at this spacing: 12.5 % of H).  Measured when written (Jacobi PCG): T = 1.003 / 1.006 s,
+H = 0.0383 / 0.0403 m, phase -0.000 / -0.013 T against linear theory at 0.5 / 0.8 m, reflection 0.070;
+with the multigrid preconditioner used here since: T = 0.998 / 1.002 s, H = 0.0381 / 0.0399 m.
 """
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from taichi_mps.scene import FLUID, PISTON
 from taichi_mps.simulation import Simulation
 
 SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 3.5},
+         "solver": {"preconditioner": "multigrid"},
          "tank": {"length": 1.6, "height": 0.45}, "water": {"depth": 0.3},
          "wavemaker": {"period": 1.0, "height": 0.04, "ramp_periods": 1},
          "beach": {"start": 1.1, "slope": 0.4}, "sponges": [{"side": "right", "length": 0.4, "strength": 10}],
