@@ -11,7 +11,7 @@ two cells (row sums and symmetry kept), so level 1 needs no 5 x 5 stencil.
 
 One application ``z = M r`` is a symmetric V-cycle: ``nu`` damped-Jacobi sweeps (weight ``omega``) before
 and after the coarse correction on every level, the correction scaled by ``overcorrection`` (unsmoothed
-aggregation under-corrects smooth errors; a factor about 1.5 restores the convergence rate), and ``nu``
+aggregation under-corrects smooth errors; a factor 1.8 restores the convergence rate), and ``nu``
 times more sweeps on the coarsest level.  Jacobi sweeps from a zero guess and the symmetric pre/post
 pairing make ``M`` symmetric, so it preconditions CG.  Empty cells (no unknowns) have a zero diagonal
 and are skipped.
@@ -20,10 +20,13 @@ import math
 
 import taichi as ti
 
-OMEGA = 0.7
-SWEEPS = 1
+#: tuned on the paper-size still-water tank (bench/step.py, dp = 0.004, tolerance 1e-8): CG iterations per
+#: step 26.4 at (omega 0.7, 1 sweep, overcorrection 1.5), 19.1 at (0.8, 2, 1.5), 14.9 at (0.8, 2, 1.8),
+#: 16.8 at (0.8, 2, 2.0); a coarse correction scaled by 2 or more no longer reduces the error in the A-norm
+OMEGA = 0.8
+SWEEPS = 2
 COARSEST_SWEEPS = 30
-OVERCORRECTION = 1.5
+OVERCORRECTION = 1.8
 MIN_CELLS = 16
 #: levels with fewer cells run their loops serially (a parallel dispatch costs more than the work)
 SERIAL_CELLS = 8192
@@ -62,7 +65,8 @@ class CellMultigrid:
         self.fine_cell_xy = ti.Vector.field(2, ti.i32, model.n)
         self.fine_tmp = ti.field(ti.f64, model.n)
         self.serial = model.serial
-        self.level_serial = [self.serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
+        self.streaming_serial = model.streaming_serial
+        self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
 
     def field_bytes(self) -> int:
         total = 0
@@ -190,7 +194,7 @@ class CellMultigrid:
     def vcycle(self, r: ti.template(), z: ti.template()):
         """z = M^{-1} r (r, z: fine fields over the particles)."""
         # fine pre-smoothing from zero, residual, restriction to level 1
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 z[i] = OMEGA * r[i] / self.model.diag[i]
@@ -200,7 +204,7 @@ class CellMultigrid:
             for c in range(nx * ny):
                 self.r[l][c] = 0.0
         self.fine_residual(r, z)
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
@@ -238,13 +242,13 @@ class CellMultigrid:
                     self.e[l][c] += OVERCORRECTION * self.e[l + 1][(cx // 2) * NY + cy // 2]
             self.smooth(l, SWEEPS)
         # back to the fine level: prolongation and post-smoothing
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
                 z[i] += OVERCORRECTION * self.e[0][c]
         self.fine_residual(r, z)
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 z[i] += OMEGA * self.fine_tmp[i] / self.model.diag[i]

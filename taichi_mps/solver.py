@@ -39,6 +39,11 @@ MAX_NEIGHBOURS = 48
 CG_BLOCK = 8
 #: particle count from which kernels run their loops in parallel
 PARALLEL_THRESHOLD = 30000
+#: on a CPU, run the CG's streaming loops (axpy, dot products, restriction, prolongation) serially even
+#: above PARALLEL_THRESHOLD: measured on the 2-core machine here (Taichi 1.7.4), one pass over 137,000
+#: doubles takes ~60 us in a serial loop and ~200 us as a parallel loop (thread-pool dispatch ~150 us);
+#: loops with neighbour sums (matrix-vector products, assembly) stay parallel
+SERIAL_STREAMING_LOOPS_ON_CPU = True
 
 
 def field_bytes_per_particle() -> int:
@@ -85,6 +90,8 @@ class MPSModel:
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
         self.serial = bool(serial) if serial is not None else n < PARALLEL_THRESHOLD
+        on_cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
+        self.streaming_serial = self.serial or (SERIAL_STREAMING_LOOPS_ON_CPU and on_cpu)
 
         # background grid of cells of size re for the neighbour search
         nl = boundary_layers(d.re_ratio)
@@ -601,7 +608,7 @@ class MPSModel:
         for _ in ti.static(range(count)):
             active = self.cg_scalar[4] == 0.0
             beta = self.cg_scalar[3]
-            ti.loop_config(serialize=self.serial)
+            ti.loop_config(serialize=self.streaming_serial)
             for i in range(self.n):
                 if active and self.is_unknown[i] == 1:
                     self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
@@ -620,7 +627,7 @@ class MPSModel:
                 alpha = self.cg_scalar[0] / pAp
             rz = 0.0
             rr = 0.0
-            ti.loop_config(serialize=self.serial)
+            ti.loop_config(serialize=self.streaming_serial)
             for i in range(self.n):
                 if update and self.is_unknown[i] == 1:
                     self.pressure[i] += alpha * self.cg_p[i]
@@ -659,7 +666,7 @@ class MPSModel:
         if self.cg_scalar[4] == 0.0:
             alpha = self.cg_scalar[0] / pAp
         rr = 0.0
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.n):
             if self.is_unknown[i] == 1:
                 self.pressure[i] += alpha * self.cg_p[i]
@@ -678,13 +685,13 @@ class MPSModel:
         """Second half: z = M^-1 r (V-cycle), beta = r.z / r.z_old, p = z + beta p."""
         self.mg.vcycle(self.cg_r, self.cg_z)
         rz = 0.0
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.n):
             if self.is_unknown[i] == 1:
                 rz += self.cg_r[i] * self.cg_z[i]
         beta = rz / self.cg_scalar[0]
         self.cg_scalar[0] = rz
-        ti.loop_config(serialize=self.serial)
+        ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.n):
             if self.is_unknown[i] == 1:
                 self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
