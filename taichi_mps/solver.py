@@ -35,6 +35,10 @@ from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
 from .scene import DUMMY, FIRST_BODY, FLUID, PISTON, WALL, ParticleSet, boundary_layers, piston_reach
 
 MAX_NEIGHBOURS = 48
+#: capacity of the packed PPE matrix, in off-diagonal entries per particle on average (not per row):
+#: the paper-size tank has 20.9 a row (2,779,268 for 133,202 unknowns), 28 is the lattice's most
+#: (re = 3.1 dp); 48 per particle cost 192 B a particle more for room never used
+MATRIX_ENTRIES_PER_PARTICLE = 32
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
 CG_BLOCK = 8
 #: particle count from which kernels run their loops in parallel
@@ -48,11 +52,13 @@ SERIAL_STREAMING_LOOPS_ON_CPU = True
 
 def field_bytes_per_particle() -> int:
     """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted)."""
-    per_slot = 4 + 4 + 8                      # neighbour index, matrix column, matrix value
+    neighbour_slot = 4                        # neighbour index
+    matrix_slot = 4 + 8                       # matrix column, matrix value
     vectors = 5 * 2 * 8                       # position, position_n, velocity, acceleration, rest position
     scalars_f64 = 10 * 8                      # density, pressure, rhs, diag, dirichlet weight, sponge, 4 CG vectors
     scalars_i32 = 12 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, rows, groups
-    return MAX_NEIGHBOURS * per_slot + vectors + scalars_f64 + scalars_i32
+    return (MAX_NEIGHBOURS * neighbour_slot + MATRIX_ENTRIES_PER_PARTICLE * matrix_slot + vectors + scalars_f64
+            + scalars_i32)
 
 
 class DivergenceError(RuntimeError):
@@ -138,8 +144,9 @@ class MPSModel:
         # entries stored back to back stream through the cache, unlike (n, MAX_NEIGHBOURS) slots
         self.matrix_len = ti.field(ti.i32, n)
         self.row_start = ti.field(ti.i32, n + 1)
-        self.matrix_col = ti.field(ti.i32, n * MAX_NEIGHBOURS)
-        self.matrix_val = ti.field(ti.f64, n * MAX_NEIGHBOURS)
+        self.matrix_capacity = n * MATRIX_ENTRIES_PER_PARTICLE
+        self.matrix_col = ti.field(ti.i32, self.matrix_capacity)
+        self.matrix_val = ti.field(ti.f64, self.matrix_capacity)
 
         self.cg_r = ti.field(ti.f64, n)
         self.cg_z = ti.field(ti.f64, n)
@@ -478,6 +485,12 @@ class MPSModel:
 
     def assemble_pressure_equation(self, dt: float):
         self.count_matrix_entries()
+        entries = int(self.row_start[self.n])
+        if entries > self.matrix_capacity:
+            raise DivergenceError(
+                f"step {self.step_count}, t = {self.time:.5g} s: the pressure equation has {entries} off-diagonal "
+                f"entries, more than its capacity {self.matrix_capacity} ({MATRIX_ENTRIES_PER_PARTICLE} a particle): "
+                "particles are clustering")
         self.fill_pressure_equation(dt)
 
     @ti.kernel

@@ -119,3 +119,16 @@ def test_divergence_keeps_the_last_good_state(tmp_path):
     assert r.returncode == 3
     assert (out / "checkpoints" / "latest.npz").exists()
     assert json.loads((out / "summary.json").read_text())["status"] == "diverged"
+
+
+def test_a_pressure_matrix_beyond_its_capacity_stops_with_a_diagnosis(monkeypatch):
+    """The packed PPE matrix holds MATRIX_ENTRIES_PER_PARTICLE entries a particle on average; a step that
+    would need more stops with a DivergenceError instead of writing past the end."""
+    import taichi_mps.solver as solver
+    from helpers import box_scene, model_for
+
+    monkeypatch.setattr(solver, "MATRIX_ENTRIES_PER_PARTICLE", 4)   # the lattice needs ~20 a row
+    scene = box_scene(0.02)
+    model, _ = model_for(scene)
+    with pytest.raises(solver.DivergenceError, match="capacity"):
+        model.step(scene.time.dt)
