@@ -6,7 +6,7 @@
 name: box_in_waves
 physics: {gravity: 9.8, density: 1000.0, viscosity: 1.01e-6}
 discretisation: {spacing: 0.004}
-solver: {preconditioner: multigrid, tolerance: 1.0e-8}   # Jacobi is the reference; multigrid ~3x faster here
+solver: {preconditioner: multigrid, tolerance: 1.0e-8}   # Jacobi is the reference; a multigrid step is ~4x cheaper at the paper size
 time: {dt: 0.0004, end: 10.0}
 tank: {length: 5.5, height: 1.5}
 water: {depth: 0.9}

@@ -7,7 +7,7 @@
 name: wave_making
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.004}
-solver: {preconditioner: multigrid, tolerance: 1.0e-8}   # Jacobi is the reference; multigrid ~3x faster here
+solver: {preconditioner: multigrid, tolerance: 1.0e-8}   # Jacobi is the reference; a multigrid step is ~4x cheaper at the paper size
 time: {dt: 0.0004, end: 10.0}
 tank: {length: 5.5, height: 1.5}
 water: {depth: 0.9}

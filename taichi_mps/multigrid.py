@@ -151,16 +151,30 @@ class CellMultigrid:
         R = ti.static(self.radius[l])
         centre = ti.static(R * (2 * R + 1) + R)
         nx, ny = ti.static(self.shape[l])
-        for _ in ti.static(range(sweeps)):
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                d = self.A[l][c, centre]
-                if d > 0.0:
-                    self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                if self.A[l][c, centre] > 0.0:
-                    self.e[l][c] = self.t[l][c]
+        if ti.static(self.level_serial[l]):
+            # one serial task with a run-time sweep loop: unrolled, each sweep is more code for LLVM
+            # (two sweeps unrolled on every level doubled the cold compile, 7.0 -> 15.7 s)
+            ti.loop_config(serialize=True)
+            for _ in range(1):
+                for sweep in range(sweeps):
+                    for c in range(nx * ny):
+                        d = self.A[l][c, centre]
+                        if d > 0.0:
+                            self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
+                    for c in range(nx * ny):
+                        if self.A[l][c, centre] > 0.0:
+                            self.e[l][c] = self.t[l][c]
+        else:
+            for _ in ti.static(range(sweeps)):
+                ti.loop_config(serialize=False)
+                for c in range(nx * ny):
+                    d = self.A[l][c, centre]
+                    if d > 0.0:
+                        self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
+                ti.loop_config(serialize=False)
+                for c in range(nx * ny):
+                    if self.A[l][c, centre] > 0.0:
+                        self.e[l][c] = self.t[l][c]
 
     @ti.func
     def coarsest_solve(self):
