@@ -146,10 +146,20 @@ class CellMultigrid:
         return y
 
     @ti.func
+    def jacobi_update(self, l: ti.template(), c):
+        """t = e + omega (r - A e) / diag on cell c of level l (empty cells skipped)."""
+        d = self.A[l][c, ti.static(self.radius[l] * (2 * self.radius[l] + 1) + self.radius[l])]
+        if d > 0.0:
+            self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
+
+    @ti.func
+    def accept_update(self, l: ti.template(), c):
+        if self.A[l][c, ti.static(self.radius[l] * (2 * self.radius[l] + 1) + self.radius[l])] > 0.0:
+            self.e[l][c] = self.t[l][c]
+
+    @ti.func
     def smooth(self, l: ti.template(), sweeps: ti.template()):
         """``sweeps`` damped-Jacobi sweeps on A_l e = r_l (from the current e)."""
-        R = ti.static(self.radius[l])
-        centre = ti.static(R * (2 * R + 1) + R)
         nx, ny = ti.static(self.shape[l])
         if ti.static(self.level_serial[l]):
             # one serial task with a run-time sweep loop: unrolled, each sweep is more code for LLVM
@@ -158,30 +168,23 @@ class CellMultigrid:
             for _ in range(1):
                 for sweep in range(sweeps):
                     for c in range(nx * ny):
-                        d = self.A[l][c, centre]
-                        if d > 0.0:
-                            self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
+                        self.jacobi_update(l, c)
                     for c in range(nx * ny):
-                        if self.A[l][c, centre] > 0.0:
-                            self.e[l][c] = self.t[l][c]
+                        self.accept_update(l, c)
         else:
             for _ in ti.static(range(sweeps)):
                 ti.loop_config(serialize=False)
                 for c in range(nx * ny):
-                    d = self.A[l][c, centre]
-                    if d > 0.0:
-                        self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
+                    self.jacobi_update(l, c)
                 ti.loop_config(serialize=False)
                 for c in range(nx * ny):
-                    if self.A[l][c, centre] > 0.0:
-                        self.e[l][c] = self.t[l][c]
+                    self.accept_update(l, c)
 
     @ti.func
     def coarsest_solve(self):
         """COARSEST_SWEEPS damped-Jacobi sweeps from zero on the coarsest grid, in one serial task (a
         statically unrolled sweep loop would make the kernel slow to compile)."""
         L = ti.static(self.levels - 1)
-        centre = ti.static(4)
         nx, ny = ti.static(self.shape[L])
         ti.loop_config(serialize=True)
         for _ in range(1):
@@ -189,12 +192,9 @@ class CellMultigrid:
                 self.e[L][c] = 0.0
             for sweep in range(COARSEST_SWEEPS):
                 for c in range(nx * ny):
-                    d = self.A[L][c, centre]
-                    if d > 0.0:
-                        self.t[L][c] = self.e[L][c] + OMEGA * (self.r[L][c] - self.stencil_apply(L, self.e[L], c)) / d
+                    self.jacobi_update(L, c)
                 for c in range(nx * ny):
-                    if self.A[L][c, centre] > 0.0:
-                        self.e[L][c] = self.t[L][c]
+                    self.accept_update(L, c)
 
     @ti.func
     def fine_residual(self, r: ti.template(), z: ti.template()):
