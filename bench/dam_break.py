@@ -6,7 +6,12 @@ sqrt(2 g 2a) = 4.4 m/s), 0.5 s of flow, no output beyond the gauges, compile tim
 step first). The peer figures (SPlisHSPlasH's DFSPH about 50 s per simulated second on 2 cores) come
 from the issue; `pysplishsplash` 2.19.0 segfaults on import on this machine, so it is not run here.
 
+With --step both (the default) the run is made twice in the same process: with the fixed step, then
+with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
+so the two are compared on the same machine state.
+
 Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
+       [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3]
 """
 import argparse
 import time
@@ -17,28 +22,51 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="multigrid")
 ap.add_argument("--end", type=float, default=0.5)
-ap.add_argument("--dt", type=float, default=2e-4)
+ap.add_argument("--dt", type=float, default=2e-4, help="the fixed step")
+ap.add_argument("--dt-max", type=float, default=2e-3, help="the adaptive step's largest value")
+ap.add_argument("--step", choices=["fixed", "adaptive", "both"], default="both")
 args = ap.parse_args()
 
 from taichi_mps.config import load_scene  # noqa: E402
 from taichi_mps.simulation import Simulation  # noqa: E402
 
 a = 0.5
-scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": 0.005},
-                    "time": {"dt": args.dt, "end": args.end}, "tank": {"length": 4 * a, "height": 3 * a},
-                    "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
-                    "solver": {"preconditioner": args.preconditioner},
-                    "gauges": [{"name": "front", "type": "front"}], "output": {"interval": 0.01}})
-sim = Simulation(scene, threads=args.threads, frames=False)
-t = time.perf_counter()
-sim.run(steps=1)
-compile_s = time.perf_counter() - t
-t = time.perf_counter()
-status = sim.run()
-wall = time.perf_counter() - t
-simulated = sim.time - args.dt
-front = sim.histories()["front"][-1]
-print(f"particles: {sim.particles.count}; {args.preconditioner}, {args.threads} threads; status {status}")
-print(f"first step (compile) {compile_s:.1f} s; {simulated:.3f} s of flow in {wall:.1f} s: "
-      f"{wall / simulated:.0f} s of wall time per simulated second ({wall / (sim.model.step_count - 1) * 1e3:.1f} "
-      f"ms a step); front at x/a = {front / a:.2f}")
+
+
+def run(adaptive: bool):
+    dt = args.dt_max if adaptive else args.dt
+    scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": 0.005},
+                        "time": {"dt": dt, "end": args.end, "adaptive": adaptive},
+                        "tank": {"length": 4 * a, "height": 3 * a},
+                        "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
+                        "solver": {"preconditioner": args.preconditioner},
+                        "gauges": [{"name": "front", "type": "front"}], "output": {"interval": 0.01}})
+    sim = Simulation(scene, threads=args.threads, frames=False)
+    t = time.perf_counter()
+    sim.run(steps=1)
+    compile_s = time.perf_counter() - t
+    first = sim.time
+    t = time.perf_counter()
+    status = sim.run()
+    wall = time.perf_counter() - t
+    simulated = sim.time - first
+    h = sim.histories()
+    steps = sim.model.step_count - 1
+    its = sim._cg_iterations[1:]
+    label = "adaptive" if adaptive else "fixed"
+    print(f"{label:8s}: particles {sim.particles.count['fluid']} fluid; {args.preconditioner}, {args.threads} threads; "
+          f"status {status}; first step (compile) {compile_s:.1f} s")
+    print(f"{label:8s}: {simulated:.3f} s of flow in {wall:.1f} s: {wall / simulated:.0f} s of wall time per simulated "
+          f"second; {steps} steps, {wall / steps * 1e3:.1f} ms a step, {sum(its) / len(its):.1f} CG iterations; "
+          f"front at x/a = {h['front'][-1] / a:.2f}"
+          + (f"; dt {min(sim._dt_taken):.3g}-{max(sim._dt_taken):.3g} s" if adaptive else ""))
+    fronts = {round(t_, 3): f / a for t_, f in zip(h["t"], h["front"])}
+    print(f"{label:8s}: front x/a at t = 0.1, 0.2, 0.3, 0.4, 0.5 s: "
+          + ", ".join(f"{fronts.get(t_, float('nan')):.3f}" for t_ in (0.1, 0.2, 0.3, 0.4, 0.5)))
+    return wall / simulated
+
+
+modes = {"fixed": [False], "adaptive": [True], "both": [False, True]}[args.step]
+rates = [run(m) for m in modes]
+if len(rates) == 2:
+    print(f"adaptive step: {rates[0] / rates[1]:.2f}x less wall time per simulated second than the fixed step")

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .scene import FLUID
+
 FORMAT_VERSION = 1
 
 
@@ -37,6 +39,9 @@ def capture(sim, state: dict = None) -> dict:
         "time": np.float64(m.time),
         "step": np.int64(m.step_count),
         "cg_iterations": np.asarray(sim._cg_iterations, dtype=np.int64),
+        "dt_taken": np.asarray(sim._dt_taken, dtype=np.float64),
+        "max_speed": np.float64(m.max_speed),
+        "last_dt": np.float64(m.last_dt),
         "cg_residual_max": np.float64(sim._cg_residual_max),
         "wall_time_s": np.float64(sim._wall_time),
         "n_particles": np.int64(m.n),
@@ -91,6 +96,13 @@ def restore(sim, state: dict):
     m.time = float(state["time"])
     m.step_count = int(state["step"])
     sim._cg_iterations = [int(v) for v in state["cg_iterations"]]
+    sim._dt_taken = [float(v) for v in state.get("dt_taken", [])]
+    if "max_speed" in state:            # the adaptive step of the next step is read from it
+        m.max_speed = float(state["max_speed"])
+        m.last_dt = float(state["last_dt"])
+    else:
+        fluid = m.particles.kind == FLUID
+        m.max_speed = float(np.linalg.norm(state["velocity"][fluid], axis=1).max(initial=0.0))
     sim._cg_residual_max = float(state["cg_residual_max"])
     sim._wall_time = float(state["wall_time_s"])
 

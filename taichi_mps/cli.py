@@ -81,7 +81,12 @@ def cmd_check(args) -> int:
     print(f"scene {scene.name}: valid")
     print(f"  particles        fluid {c['fluid']}, wall {c['wall']}, dummy {c['dummy']}, total {c['total']}")
     print(f"  spacing          {dp} m, cutoff radius {scene.cutoff_radius:.4g} m, n0 = {k.n0:.5g}")
-    print(f"  steps            {steps} of dt = {dt} s to t = {scene.time.end} s")
+    if scene.time.adaptive:
+        t = scene.time
+        print(f"  adaptive step    dt <= {dt} s at Courant {t.courant} (at least {steps} steps to t = {t.end} s), "
+              f"stops below {t.dt_min if t.dt_min is not None else 1e-3 * dt:.3g} s")
+    else:
+        print(f"  steps            {steps} of dt = {dt} s to t = {scene.time.end} s")
     if scene.water.depth is not None:
         c0 = math.sqrt(scene.physics.gravity * scene.water.depth)
         print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")

@@ -63,8 +63,14 @@ class Solver(_Section):
 
 
 class Time(_Section):
+    """``dt`` is the step; with ``adaptive`` it is the largest step and each step is
+    ``min(dt, courant * dp / max speed)``, cut to land on every output time (off by default: the paper
+    fixes dt).  ``dt_min`` is the step below which an adaptive run stops as diverging."""
     dt: float = Field(gt=0)
     end: float = Field(gt=0)
+    adaptive: bool = Field(False, description="Courant-limited step, time.dt the largest")
+    courant: float = Field(0.2, gt=0, le=0.5, description="target Courant number of the adaptive step")
+    dt_min: Optional[float] = Field(None, gt=0, description="adaptive: stop below this step (default dt / 1000)")
 
 
 class Tank(_Section):
@@ -270,8 +276,10 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
     problems = []
     L, H = scene.tank.length, scene.tank.height
     dp = scene.spacing
-    if scene.time.end < scene.time.dt:
+    if scene.time.end < scene.time.dt and not scene.time.adaptive:
         problems.append(("time.end", scene.time.end, f"must be at least one step (time.dt = {scene.time.dt})"))
+    if scene.time.dt_min is not None and scene.time.dt_min >= scene.time.dt:
+        problems.append(("time.dt_min", scene.time.dt_min, f"must be below time.dt = {scene.time.dt}"))
     if 4 * dp > min(L, H):
         problems.append(("discretisation.spacing", dp, f"must be at most a quarter of the tank's smaller side ({min(L, H)})"))
     if scene.water.depth is not None:

@@ -53,6 +53,11 @@ def plot_run(run_dir: Path, scene) -> list[Path]:
         axes[1, 0].plot(d["t"], d["courant"], lw=1)
         axes[1, 0].axhline(0.2, color="k", ls="--", lw=0.8, label="warning level")
         axes[1, 0].set_ylabel("Courant number")
+        if scene.time.adaptive and "dt" in d:
+            axes[1, 0].axhline(scene.time.courant, color="C2", ls=":", lw=0.8, label="adaptive target")
+            twin = axes[1, 0].twinx()
+            twin.plot(d["t"], d["dt"] * 1e3, color="C1", lw=1)
+            twin.set_ylabel("adaptive dt (ms)", color="C1")
         axes[1, 0].legend(fontsize=8)
         v0 = d["fluid_volume"][0]
         axes[1, 1].plot(d["t"], (d["fluid_volume"] / v0 - 1) * 100, lw=1)

@@ -1,4 +1,5 @@
-"""A run: a model advanced with a fixed ``dt`` to ``time.end``, with writers and callbacks on schedules.
+"""A run: a model advanced to ``time.end`` with a fixed ``dt`` (or an adaptive, Courant-limited one), with
+writers and callbacks on schedules.
 
 ``Simulation`` owns the output side (run directory, progress line, summary); ``MPSModel`` owns the
 physics.  Use it from scripts::
@@ -29,7 +30,7 @@ from .bodies import BODY_COLUMNS, box_hydrostatics
 from .solver import DivergenceError, MPSModel
 
 DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
-                      "surface_count", "cg_iterations", "cg_residual", "courant"]
+                      "surface_count", "cg_iterations", "cg_residual", "courant", "dt"]
 
 _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
 
@@ -51,8 +52,33 @@ def _git_commit() -> Optional[str]:
         return None
 
 
+class Schedule:
+    """Every ``interval`` seconds of simulated time (every step when ``interval`` is None).
+
+    With a fixed step it fires every ``round(interval / dt)`` steps; with an adaptive step it fires at the
+    times ``k * interval``, which the step is cut to land on exactly (:meth:`Simulation.next_dt`)."""
+
+    def __init__(self, interval: Optional[float], dt: float, adaptive: bool, now: float = 0.0):
+        self.interval = interval
+        self.adaptive = adaptive
+        self.every = 1 if interval is None else max(1, int(round(interval / dt)))
+        self.next_time = math.inf if interval is None else (math.floor(now / interval + 1e-9) + 1) * interval
+
+    def due(self, step: int, time: float) -> bool:
+        """Whether the schedule fires after ``step`` at ``time`` (call once per step)."""
+        if self.interval is None:
+            return True
+        if not self.adaptive:
+            return step % self.every == 0
+        if time >= self.next_time - 1e-9 * self.interval:
+            self.next_time = (round(time / self.interval) + 1) * self.interval
+            return True
+        return False
+
+
 class Simulation:
-    """Advance ``scene`` with its fixed ``dt``; write the run directory if ``out_dir`` is given."""
+    """Advance ``scene`` with its ``dt`` (fixed, or adaptive with ``time.adaptive``); write the run
+    directory if ``out_dir`` is given."""
 
     def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
                  threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
@@ -79,7 +105,7 @@ class Simulation:
         self._cg_iterations: list[int] = []
         self._cg_residual_max = 0.0
         self._wall_time = 0.0
-        self._output_every = max(1, int(round(scene.output.interval / self.dt)))
+        self._dt_taken: list[float] = []
         self._courant_warned = False
         self._log = None
         self._gauge_writer = None
@@ -87,8 +113,7 @@ class Simulation:
         self._body_writer = None
         #: per body name: {column: list} sampled at the output interval
         self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
-        self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
-        self._frame_every = max(1, int(round(scene.output.frames.interval / self.dt)))
+        self._make_schedules()
         self.frames = frames and out_dir is not None
         self.renderer = None
         self.frame_time_s = 0.0
@@ -109,6 +134,7 @@ class Simulation:
             if self.out_dir is None:
                 raise ConfigError([("--resume", None, "needs the run directory to resume")])
             self._resume()
+            self._make_schedules()
         else:
             if self.out_dir is not None:
                 self._open_outputs()
@@ -146,19 +172,56 @@ class Simulation:
 
     def add_callback(self, fn: Callable[["Simulation"], None], interval: Optional[float] = None):
         """Call ``fn(sim)`` every ``interval`` seconds of simulated time (every step if None)."""
-        every = 1 if interval is None else max(1, int(round(interval / self.dt)))
-        self.callbacks.append((fn, every))
+        self.callbacks.append((fn, Schedule(interval, self.dt, self.adaptive, self.time)))
+
+    @property
+    def adaptive(self) -> bool:
+        return self.scene.time.adaptive
+
+    def _make_schedules(self):
+        out, now = self.scene.output, self.time
+        self._outputs = Schedule(out.interval, self.dt, self.adaptive, now)
+        self._frames = Schedule(out.frames.interval, self.dt, self.adaptive, now)
+        self._checkpoints = Schedule(out.checkpoint_interval, self.dt, self.adaptive, now)
+        self.callbacks = [(fn, Schedule(s.interval, self.dt, self.adaptive, now)) for fn, s in self.callbacks]
+
+    def next_dt(self, target: float = math.inf) -> float:
+        """The next step: ``time.dt``, or with ``time.adaptive`` ``min(time.dt, courant * dp / max speed)``
+        (the fastest fluid particle after the last step), cut to land on the next output, frame,
+        checkpoint or callback time or on ``target``; a remainder under two steps is split in halves, so
+        no sliver step follows.  Raises :class:`DivergenceError` below ``time.dt_min``."""
+        if not self.adaptive:
+            self.model.dt_limit = self.dt
+            return self.dt
+        t = self.scene.time
+        dt = self.dt
+        speed = self.model.max_speed
+        if speed > 0.0:
+            dt = min(dt, t.courant * self.scene.spacing / speed)
+        dt_min = t.dt_min if t.dt_min is not None else 1e-3 * self.dt
+        if dt < dt_min:
+            raise DivergenceError(f"step {self.steps}, t = {self.time:.5g} s: the adaptive step {dt:.3g} s fell below "
+                                  f"time.dt_min = {dt_min:.3g} s (max speed {speed:.3g} m/s)")
+        self.model.dt_limit = dt
+        events = [target, self._outputs.next_time, self._frames.next_time, self._checkpoints.next_time]
+        events += [s.next_time for _, s in self.callbacks]
+        remaining = min(events) - self.time
+        if remaining <= dt * (1.0 + 1e-9):
+            return remaining
+        if remaining < 2.0 * dt:
+            return 0.5 * remaining
+        return dt
 
     # ------------------------------------------------------------------ changing parameters between runs
     #: keys that take effect at the next step; everything else is compiled into the kernels
-    RUNTIME_KEYS = ("time.dt", "time.end", "solver.tolerance", "solver.max_iterations", "wavemaker.height",
+    RUNTIME_KEYS = ("time.dt", "time.end", "time.adaptive", "time.courant", "time.dt_min", "solver.tolerance", "solver.max_iterations", "wavemaker.height",
                     "wavemaker.period", "bodies[i].mass", "bodies[i].inertia", "bodies[i].free",
                     "sponges[i].strength", "output.*")
 
     def set_parameter(self, key: str, value):
         """Change a parameter between ``run`` calls, e.g. ``sim.set_parameter("wavemaker.height", 0.04)``.
 
-        Allowed: ``time.dt``, ``time.end``, ``solver.tolerance``, ``solver.max_iterations``, ``wavemaker.height``
+        Allowed: ``time.dt``, ``time.end``, ``time.adaptive``, ``.courant``, ``.dt_min``, ``solver.tolerance``, ``solver.max_iterations``, ``wavemaker.height``
         and ``wavemaker.period`` (the piston continues from its current phase-free formula, so a change makes
         a jump unless made at a zero of the motion), ``bodies[i].mass``, ``.inertia``, ``.free``,
         ``sponges[i].strength`` and any ``output.*`` key.  Physical constants, the discretisation and the
@@ -179,9 +242,7 @@ class Simulation:
         self.model.scene = scene
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
-        self._output_every = max(1, int(round(scene.output.interval / self.dt)))
-        self._checkpoint_every = max(1, int(round(scene.output.checkpoint_interval / self.dt)))
-        self._frame_every = max(1, int(round(scene.output.frames.interval / self.dt)))
+        self._make_schedules()
         if generic.startswith("wavemaker.") and scene.wavemaker is not None:
             from .wavemaker import PistonMotion
 
@@ -269,7 +330,10 @@ class Simulation:
         from .render import save_png, save_snapshot
 
         t0 = _time.perf_counter()
-        index = int(round(self.steps / self._frame_every))
+        if self.adaptive:
+            index = int(round(self.time / self.scene.output.frames.interval))
+        else:
+            index = int(round(self.steps / self._frames.every))
         save_snapshot(self.out_dir / "snapshots" / f"snapshot_{index:05d}.npz", self._current_state(), self.time)
         if self.frames:
             save_png(self.out_dir / "frames" / f"frame_{index:05d}.png", self.render_frame())
@@ -346,6 +410,9 @@ class Simulation:
             "parameters": self.scene.model_dump(mode="json"),
             "particles": self.particles.count,
             "dt": self.dt,
+            "adaptive_dt": {"courant": self.scene.time.courant, "min": float(min(self._dt_taken)),
+                            "max": float(max(self._dt_taken)), "mean": float(np.mean(self._dt_taken))}
+            if self.adaptive and self._dt_taken else None,
             "steps": self.steps,
             "t_end": self.time,
             "wall_time_s": self._wall_time,
@@ -406,50 +473,54 @@ class Simulation:
     def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
         """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
         (``completed``, ``diverged`` or ``interrupted``).  May be called again to continue."""
-        if steps is None:
-            target = self.stop_time if until is None else until
+        target = self.stop_time if until is None else until
+        if steps is None and not self.adaptive:
             steps = max(0, int(round((target - self.time) / self.dt)))
+        elif steps is not None:
+            target = math.inf
         self.status = "running"
         start = _time.perf_counter()
         last_progress = start
         progress_every = self.scene.output.progress_interval_s
-        steps_at_progress = self.steps
-        total_steps = self.steps + steps
+        steps_at_progress, time_at_progress = self.steps, self.time
+        total_steps = self.steps + steps if steps is not None else None
+        courant_warning = max(0.2, 1.25 * self.scene.time.courant) if self.adaptive else 0.2
         previous_handlers = self._install_signal_handlers()
         try:
-            for _ in range(steps):
+            while (self.steps < total_steps if total_steps is not None
+                   else self.time < target - 1e-9 * self.dt):
                 if self._stop_requested:
                     raise KeyboardInterrupt
-                self.model.step(self.dt)
+                dt = self.next_dt(target)
+                self.model.step(dt)
+                self._dt_taken.append(dt)
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
                 if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
                     self._warn(f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
                                f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
-                if self.model.last_courant > 0.2 and not self._courant_warned:
+                if self.model.last_courant > courant_warning and not self._courant_warned:
                     self._courant_warned = True
-                    self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above 0.2")
+                    self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above {courant_warning:.3g}")
                 if self.model.last_floating_groups:
                     self._warn(f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
                                "free-surface neighbour were pinned")
-                if self.steps % self._output_every == 0:
+                output_due = self._outputs.due(self.steps, self.time)
+                if output_due:
                     self._record_outputs()
                     self._last_good = checkpoint.capture(self, self._current_state())
-                if self.steps % self._frame_every == 0:
+                if self._frames.due(self.steps, self.time):
                     self._write_frame()
-                if self.steps % self._checkpoint_every == 0:
-                    self.write_checkpoint(self._last_good if self.steps % self._output_every == 0 else None)
-                for fn, every in self.callbacks:
-                    if self.steps % every == 0:
+                if self._checkpoints.due(self.steps, self.time):
+                    self.write_checkpoint(self._last_good if output_due else None)
+                for fn, schedule in self.callbacks:
+                    if schedule.due(self.steps, self.time):
                         fn(self)
                 now = _time.perf_counter()
                 if now - last_progress >= progress_every:
-                    rate = (self.steps - steps_at_progress) / (now - last_progress)
-                    eta = (total_steps - self.steps) / rate if rate > 0 else math.inf
-                    self.log(f"t = {self.time:8.4f} s  step {self.steps:7d}/{total_steps}  {rate:7.1f} steps/s  "
-                             f"CG {self.model.last_cg_iterations:4d} it  Courant {self.model.last_courant:.3f}  "
-                             f"ETA {eta:7.0f} s")
-                    last_progress, steps_at_progress = now, self.steps
+                    self._progress(now - last_progress, self.steps - steps_at_progress, self.time - time_at_progress,
+                                   total_steps, target)
+                    last_progress, steps_at_progress, time_at_progress = now, self.steps, self.time
             self.status = "completed"
         except DivergenceError as exc:
             self.status = "diverged"
@@ -467,6 +538,18 @@ class Simulation:
             self._wall_time += _time.perf_counter() - start
             self.write_summary()
         return self.status
+
+    def _progress(self, wall: float, steps: int, simulated: float, total_steps: Optional[int], target: float):
+        """The progress line: simulated time, steps/s, CG iterations, Courant number (and dt), ETA."""
+        rate = steps / wall
+        if total_steps is not None:
+            eta = (total_steps - self.steps) / rate if rate > 0 else math.inf
+            where = f"step {self.steps:7d}/{total_steps}"
+        else:
+            eta = (target - self.time) / (simulated / wall) if simulated > 0 else math.inf
+            where = f"step {self.steps:7d}  dt {self._dt_taken[-1]:.3g} s"
+        self.log(f"t = {self.time:8.4f} s  {where}  {rate:7.1f} steps/s  CG {self.model.last_cg_iterations:4d} it  "
+                 f"Courant {self.model.last_courant:.3f}  ETA {eta:7.0f} s")
 
     def _install_signal_handlers(self):
         """SIGINT and SIGTERM finish the current step, then stop with a checkpoint (main thread only)."""
