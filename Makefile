@@ -37,8 +37,9 @@ docs-images: demo
 demo-dam-break: $(VENV)/.installed
 	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break
 
+# two pytest workers, one test file each at a time (module fixtures stay in one process)
 test: $(VENV)/.installed-test
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py
