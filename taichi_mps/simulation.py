@@ -55,21 +55,27 @@ def _git_commit() -> Optional[str]:
 class Schedule:
     """Every ``interval`` seconds of simulated time (every step when ``interval`` is None).
 
-    With a fixed step it fires every ``round(interval / dt)`` steps; with an adaptive step it fires at the
-    times ``k * interval``, which the step is cut to land on exactly (:meth:`Simulation.next_dt`)."""
+    With a fixed step it fires every ``round(interval / dt)`` steps, counted from step 0, or, given
+    ``step`` (the step count at ``now``, after a change of dt), from the step nearest the next time
+    ``k * interval``; with an adaptive step it fires at the times ``k * interval``, which the step is cut
+    to land on exactly (:meth:`Simulation.next_dt`)."""
 
-    def __init__(self, interval: Optional[float], dt: float, adaptive: bool, now: float = 0.0):
+    def __init__(self, interval: Optional[float], dt: float, adaptive: bool, now: float = 0.0,
+                 step: Optional[int] = None):
         self.interval = interval
         self.adaptive = adaptive
         self.every = 1 if interval is None else max(1, int(round(interval / dt)))
         self.next_time = math.inf if interval is None else (math.floor(now / interval + 1e-9) + 1) * interval
+        self.origin = 0
+        if step is not None and interval is not None:
+            self.origin = (step + max(1, int(round((self.next_time - now) / dt)))) % self.every
 
     def due(self, step: int, time: float) -> bool:
         """Whether the schedule fires after ``step`` at ``time`` (call once per step)."""
         if self.interval is None:
             return True
         if not self.adaptive:
-            return step % self.every == 0
+            return (step - self.origin) % self.every == 0
         if time >= self.next_time - 1e-9 * self.interval:
             self.next_time = (round(time / self.interval) + 1) * self.interval
             return True
@@ -178,12 +184,15 @@ class Simulation:
     def adaptive(self) -> bool:
         return self.scene.time.adaptive
 
-    def _make_schedules(self):
+    def _make_schedules(self, anchor: bool = False):
+        """The writers' and callbacks' schedules; ``anchor``: counted from the current step (after a
+        change of dt), not from step 0."""
         out, now = self.scene.output, self.time
-        self._outputs = Schedule(out.interval, self.dt, self.adaptive, now)
-        self._frames = Schedule(out.frames.interval, self.dt, self.adaptive, now)
-        self._checkpoints = Schedule(out.checkpoint_interval, self.dt, self.adaptive, now)
-        self.callbacks = [(fn, Schedule(s.interval, self.dt, self.adaptive, now)) for fn, s in self.callbacks]
+        step = self.steps if anchor else None
+        self._outputs = Schedule(out.interval, self.dt, self.adaptive, now, step)
+        self._frames = Schedule(out.frames.interval, self.dt, self.adaptive, now, step)
+        self._checkpoints = Schedule(out.checkpoint_interval, self.dt, self.adaptive, now, step)
+        self.callbacks = [(fn, Schedule(s.interval, self.dt, self.adaptive, now, step)) for fn, s in self.callbacks]
 
     def next_dt(self, target: float = math.inf) -> float:
         """The next step: ``time.dt``, or with ``time.adaptive`` ``min(time.dt, courant * dp / max speed)``
@@ -242,7 +251,7 @@ class Simulation:
         self.model.scene = scene
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
-        self._make_schedules()
+        self._make_schedules(anchor=True)
         if generic.startswith("wavemaker.") and scene.wavemaker is not None:
             from .wavemaker import PistonMotion
 

@@ -129,3 +129,17 @@ def test_cli_run_with_an_adaptive_step_writes_its_steps(tmp_path):
     limits = [float(row["dt"]) for row in rows]
     assert all(0 < v <= 0.004 for v in limits) and min(limits) < 0.004      # the Courant limit took over
     assert (out / "diagnostics.png").is_file()
+
+
+def test_switching_the_step_between_runs_keeps_outputs_on_the_interval():
+    sim = Simulation(_dam_break(dt=0.001))
+    sim.run(until=0.05)
+    sim.set_parameter("time.dt", 0.004)
+    sim.set_parameter("time.adaptive", True)
+    sim.run(until=0.12)
+    assert max(sim._dt_taken[50:]) > 0.001                   # it took longer steps than the fixed 1 ms
+    sim.set_parameter("time.adaptive", False)
+    sim.set_parameter("time.dt", 0.001)
+    sim.run(until=0.15)
+    t = sim.histories()["t"]
+    np.testing.assert_allclose(t, 0.01 * np.arange(16), rtol=0, atol=1e-9)
