@@ -11,12 +11,13 @@ with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt
 so the two are compared on the same machine state.
 
 Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
-       [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3]
+       [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2]
 """
 import argparse
 import time
 
 import common  # noqa: F401  (pins numpy's BLAS threads)
+import numpy as np
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--threads", type=int, default=2)
@@ -25,6 +26,7 @@ ap.add_argument("--end", type=float, default=0.5)
 ap.add_argument("--dt", type=float, default=2e-4, help="the fixed step")
 ap.add_argument("--dt-max", type=float, default=2e-3, help="the adaptive step's largest value")
 ap.add_argument("--step", choices=["fixed", "adaptive", "both"], default="both")
+ap.add_argument("--courant", type=float, default=0.2, help="the adaptive step's Courant number")
 args = ap.parse_args()
 
 from taichi_mps.config import load_scene  # noqa: E402
@@ -36,12 +38,14 @@ a = 0.5
 def run(adaptive: bool):
     dt = args.dt_max if adaptive else args.dt
     scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": 0.005},
-                        "time": {"dt": dt, "end": args.end, "adaptive": adaptive},
+                        "time": {"dt": dt, "end": args.end, "adaptive": adaptive, "courant": args.courant},
                         "tank": {"length": 4 * a, "height": 3 * a},
                         "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
                         "solver": {"preconditioner": args.preconditioner},
                         "gauges": [{"name": "front", "type": "front"}], "output": {"interval": 0.01}})
     sim = Simulation(scene, threads=args.threads, frames=False)
+    courant = []
+    sim.add_callback(lambda s: courant.append(s.model.last_courant))
     t = time.perf_counter()
     sim.run(steps=1)
     compile_s = time.perf_counter() - t
@@ -53,15 +57,16 @@ def run(adaptive: bool):
     h = sim.histories()
     steps = sim.model.step_count - 1
     its = sim._cg_iterations[1:]
-    label = "adaptive" if adaptive else "fixed"
-    print(f"{label:8s}: particles {sim.particles.count['fluid']} fluid; {args.preconditioner}, {args.threads} threads; "
+    label = f"adaptive {args.courant}" if adaptive else "fixed"
+    print(f"{label:12s}: particles {sim.particles.count['fluid']} fluid; {args.preconditioner}, {args.threads} threads; "
           f"status {status}; first step (compile) {compile_s:.1f} s")
-    print(f"{label:8s}: {simulated:.3f} s of flow in {wall:.1f} s: {wall / simulated:.0f} s of wall time per simulated "
+    print(f"{label:12s}: {simulated:.3f} s of flow in {wall:.1f} s: {wall / simulated:.0f} s of wall time per simulated "
           f"second; {steps} steps, {wall / steps * 1e3:.1f} ms a step, {sum(its) / len(its):.1f} CG iterations; "
-          f"front at x/a = {h['front'][-1] / a:.2f}"
+          f"front at x/a = {h['front'][-1] / a:.2f}; Courant number after a step: median {np.median(courant):.3f}, "
+          f"largest {max(courant):.3f}"
           + (f"; dt {min(sim._dt_taken):.3g}-{max(sim._dt_taken):.3g} s" if adaptive else ""))
     fronts = {round(t_, 3): f / a for t_, f in zip(h["t"], h["front"])}
-    print(f"{label:8s}: front x/a at t = 0.1, 0.2, 0.3, 0.4, 0.5 s: "
+    print(f"{label:12s}: front x/a at t = 0.1, 0.2, 0.3, 0.4, 0.5 s: "
           + ", ".join(f"{fronts.get(t_, float('nan')):.3f}" for t_ in (0.1, 0.2, 0.3, 0.4, 0.5)))
     return wall / simulated
 
