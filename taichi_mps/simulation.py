@@ -223,14 +223,15 @@ class Simulation:
 
     # ------------------------------------------------------------------ changing parameters between runs
     #: keys that take effect at the next step; everything else is compiled into the kernels
-    RUNTIME_KEYS = ("time.dt", "time.end", "time.adaptive", "time.courant", "time.dt_min", "solver.tolerance", "solver.max_iterations", "wavemaker.height",
-                    "wavemaker.period", "bodies[i].mass", "bodies[i].inertia", "bodies[i].free",
-                    "sponges[i].strength", "output.*")
+    RUNTIME_KEYS = ("time.dt", "time.end", "time.adaptive", "time.courant", "time.dt_min", "solver.tolerance",
+                    "solver.max_iterations", "wavemaker.height", "wavemaker.period", "bodies[i].mass",
+                    "bodies[i].inertia", "bodies[i].free", "sponges[i].strength", "output.*")
 
     def set_parameter(self, key: str, value):
         """Change a parameter between ``run`` calls, e.g. ``sim.set_parameter("wavemaker.height", 0.04)``.
 
-        Allowed: ``time.dt``, ``time.end``, ``time.adaptive``, ``.courant``, ``.dt_min``, ``solver.tolerance``, ``solver.max_iterations``, ``wavemaker.height``
+        Allowed: ``time.dt``, ``time.end``, ``time.adaptive``, ``.courant``, ``.dt_min``, ``solver.tolerance``,
+        ``solver.max_iterations``, ``wavemaker.height``
         and ``wavemaker.period`` (the piston continues from its current phase-free formula, so a change makes
         a jump unless made at a zero of the motion), ``bodies[i].mass``, ``.inertia``, ``.free``,
         ``sponges[i].strength`` and any ``output.*`` key.  Physical constants, the discretisation and the
