@@ -143,3 +143,24 @@ def test_switching_the_step_between_runs_keeps_outputs_on_the_interval():
     sim.run(until=0.15)
     t = sim.histories()["t"]
     np.testing.assert_allclose(t, 0.01 * np.arange(16), rtol=0, atol=1e-9)
+
+
+def test_adaptive_step_carries_a_light_free_body_through_a_dam_break():
+    """A density-500 box free in surge, heave and roll, hit by a dam break (the added-mass stabiliser
+    with a step that changes every step): it completes, and through 0.3 s the box's centre stays within
+    one spacing of the fixed 1 ms run's (measured: 2 mm in x, 2.4 mm in y at 0.3 s)."""
+    def scene(**time):
+        return load_scene({"name": "fb", "discretisation": {"spacing": 0.01}, "time": {"end": 0.3, **time},
+                           "tank": {"length": 0.8, "height": 0.5},
+                           "water": {"blocks": [{"x": [0.0, 0.2], "y": [0.0, 0.3]}, {"x": [0.2, 0.8], "y": [0.0, 0.1]}]},
+                           "bodies": [{"name": "b", "size": [0.1, 0.05], "center": [0.5, 0.1], "density": 500,
+                                       "free": ["surge", "heave", "roll"]}]})
+    fixed = Simulation(scene(dt=0.001))
+    assert fixed.run() == "completed"
+    f = fixed.body_histories()["b"]
+    adaptive = Simulation(scene(dt=0.004, adaptive=True))
+    assert adaptive.run() == "completed", adaptive.diagnosis
+    a = adaptive.body_histories()["b"]
+    assert min(adaptive._dt_taken) < 0.001 < max(adaptive._dt_taken)
+    np.testing.assert_allclose(a["t"], f["t"], atol=1e-9)
+    assert np.abs(a["x"] - f["x"]).max() < 0.01 and np.abs(a["y"] - f["y"]).max() < 0.01
