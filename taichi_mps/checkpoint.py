@@ -41,7 +41,6 @@ def capture(sim, state: dict = None) -> dict:
         "cg_iterations": np.asarray(sim._cg_iterations, dtype=np.int64),
         "dt_taken": np.asarray(sim._dt_taken, dtype=np.float64),
         "max_speed": np.float64(m.max_speed),
-        "last_dt": np.float64(m.last_dt),
         "cg_residual_max": np.float64(sim._cg_residual_max),
         "wall_time_s": np.float64(sim._wall_time),
         "n_particles": np.int64(m.n),
@@ -99,7 +98,6 @@ def restore(sim, state: dict):
     sim._dt_taken = [float(v) for v in state.get("dt_taken", [])]
     if "max_speed" in state:            # the adaptive step of the next step is read from it
         m.max_speed = float(state["max_speed"])
-        m.last_dt = float(state["last_dt"])
     else:
         fluid = m.particles.kind == FLUID
         m.max_speed = float(np.linalg.norm(state["velocity"][fluid], axis=1).max(initial=0.0))

@@ -90,7 +90,7 @@ def diagnostics(scene, model, state: dict) -> dict:
         "cg_iterations": model.last_cg_iterations,
         "cg_residual": model.last_cg_residual,
         "courant": getattr(model, "last_courant", 0.0),
-        "dt": getattr(model, "dt_limit", getattr(model, "last_dt", 0.0)),
+        "dt": model.dt_limit,
     }
 
 

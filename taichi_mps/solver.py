@@ -157,7 +157,8 @@ class MPSModel:
         self.grounded = ti.field(ti.i32, n)
         self.flags = ti.field(ti.i32, 2)    # 0: neighbour overflow, 1: particles outside the grid
         self.max_speed = 0.0
-        self.last_dt = scene.time.dt
+        #: the step the run sizes its steps to (set by Simulation.next_dt; written to diagnostics.csv)
+        self.dt_limit = scene.time.dt
 
         self.position.from_numpy(particles.position)
         self.rest_position.from_numpy(particles.position)
@@ -907,7 +908,6 @@ class MPSModel:
         if self.has_bodies:
             self.advance_bodies(dt)
         self.time += dt
-        self.last_dt = dt
         self.step_count += 1
         self.check_state(dt)
 
