@@ -84,7 +84,7 @@ def cmd_check(args) -> int:
     if scene.time.adaptive:
         t = scene.time
         print(f"  adaptive step    dt <= {dt} s at Courant {t.courant} (at least {steps} steps to t = {t.end} s), "
-              f"stops below {t.dt_min if t.dt_min is not None else 1e-3 * dt:.3g} s")
+              f"stops below {t.smallest_step:.3g} s")
     else:
         print(f"  steps            {steps} of dt = {dt} s to t = {scene.time.end} s")
     if scene.water.depth is not None:

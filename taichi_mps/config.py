@@ -72,6 +72,11 @@ class Time(_Section):
     courant: float = Field(0.2, gt=0, le=0.5, description="target Courant number of the adaptive step")
     dt_min: Optional[float] = Field(None, gt=0, description="adaptive: stop below this step (default dt / 1000)")
 
+    @property
+    def smallest_step(self) -> float:
+        """``dt_min``, or ``dt / 1000`` where it is not given."""
+        return self.dt_min if self.dt_min is not None else 1e-3 * self.dt
+
 
 class Tank(_Section):
     length: float = Field(gt=0)

@@ -207,7 +207,7 @@ class Simulation:
         speed = self.model.max_speed
         if speed > 0.0:
             dt = min(dt, t.courant * self.scene.spacing / speed)
-        dt_min = t.dt_min if t.dt_min is not None else 1e-3 * self.dt
+        dt_min = t.smallest_step
         if dt < dt_min:
             raise DivergenceError(f"step {self.steps}, t = {self.time:.5g} s: the adaptive step {dt:.3g} s fell below "
                                   f"time.dt_min = {dt_min:.3g} s (max speed {speed:.3g} m/s)")
