@@ -15,6 +15,13 @@ aggregation under-corrects smooth errors; a factor 1.8 restores the convergence 
 times more sweeps on the coarsest level.  Jacobi sweeps from a zero guess and the symmetric pre/post
 pairing make ``M`` symmetric, so it preconditions CG.  Empty cells (no unknowns) have a zero diagonal
 and are skipped.
+
+Layout: all cell levels live in flat fields (level ``l`` at ``offset[l]``), their shapes in small fields
+too, so one piece of code serves every level.  On a CPU every cell level runs serially, and the
+V-cycle's cell hierarchy is one serial task with a run-time loop over the levels: its code no longer
+grows with the number of levels, which took the V-cycle kernel's cold compile from 16.9 s to ~2 s for a
+0.8 m tank (5 levels).  Where cell levels run in parallel (a GPU), each level is statically unrolled
+into its own top-level loops, as a parallel loop must be.
 """
 import math
 
@@ -30,6 +37,8 @@ OVERCORRECTION = 1.8
 MIN_CELLS = 16
 #: levels with fewer cells run their loops serially (a parallel dispatch costs more than the work)
 SERIAL_CELLS = 8192
+#: the 3 x 3 stencil's centre entry
+CENTRE = 4
 
 
 @ti.data_oriented
@@ -50,42 +59,190 @@ class CellMultigrid:
                 break
             nx, ny = (nx + 1) // 2, (ny + 1) // 2
         self.levels = len(self.shape)
-        self.radius = [1] * self.levels
-        self.A = []
-        self.r = []
-        self.e = []
-        self.t = []
-        for (nx, ny), R in zip(self.shape, self.radius):
-            s = 2 * R + 1
-            self.A.append(ti.field(ti.f64, (nx * ny, s * s)))
-            self.r.append(ti.field(ti.f64, nx * ny))
-            self.e.append(ti.field(ti.f64, nx * ny))
-            self.t.append(ti.field(ti.f64, nx * ny))
+        self.offsets = [0]
+        for nx, ny in self.shape:
+            self.offsets.append(self.offsets[-1] + nx * ny)
+        total = self.offsets[-1]
+        self.A = ti.field(ti.f64, (total, 9))
+        self.r = ti.field(ti.f64, total)
+        self.e = ti.field(ti.f64, total)
+        self.t = ti.field(ti.f64, total)
+        self.level_offset = ti.field(ti.i32, self.levels + 1)
+        self.level_nx = ti.field(ti.i32, self.levels)
+        self.level_ny = ti.field(ti.i32, self.levels)
+        for l, (nx, ny) in enumerate(self.shape):
+            self.level_nx[l] = nx
+            self.level_ny[l] = ny
+        for l, off in enumerate(self.offsets):
+            self.level_offset[l] = off
         self.fine_cell = ti.field(ti.i32, model.n)
         self.fine_cell_xy = ti.Vector.field(2, ti.i32, model.n)
         self.fine_tmp = ti.field(ti.f64, model.n)
         self.serial = model.serial
         self.streaming_serial = model.streaming_serial
         self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
+        #: every cell level serial (always on a CPU): the hierarchy runs as one task with a run-time level loop
+        self.hierarchy_serial = all(self.level_serial)
 
     def field_bytes(self) -> int:
-        total = 0
-        for (nx, ny), R in zip(self.shape, self.radius):
-            total += nx * ny * ((2 * R + 1) ** 2 + 3) * 8
-        return total + self.model.n * 12
+        return self.offsets[-1] * (9 + 3) * 8 + self.model.n * 12
+
+    # ------------------------------------------------------------------ level-generic cell operations
+    @ti.func
+    def stencil_apply(self, l, x: ti.template(), c):
+        """(A_l x)_c for the cell with local index c of level l (x a flat field over all levels)."""
+        off = self.level_offset[l]
+        nx = self.level_nx[l]
+        ny = self.level_ny[l]
+        cx, cy = c // ny, c % ny
+        y = 0.0
+        for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+            nxx, nyy = cx + ox, cy + oy
+            if 0 <= nxx < nx and 0 <= nyy < ny:
+                y += self.A[off + c, (ox + 1) * 3 + oy + 1] * x[off + nxx * ny + nyy]
+        return y
+
+    @ti.func
+    def jacobi_update(self, l, c):
+        """t = e + omega (r - A e) / diag on cell c of level l (empty cells skipped)."""
+        g = self.level_offset[l] + c
+        d = self.A[g, CENTRE]
+        if d > 0.0:
+            self.t[g] = self.e[g] + OMEGA * (self.r[g] - self.stencil_apply(l, self.e, c)) / d
+
+    @ti.func
+    def accept_update(self, l, c):
+        g = self.level_offset[l] + c
+        if self.A[g, CENTRE] > 0.0:
+            self.e[g] = self.t[g]
+
+    @ti.func
+    def first_sweep(self, l, c):
+        """The first damped-Jacobi sweep from e = 0: e = omega r / diag."""
+        g = self.level_offset[l] + c
+        d = self.A[g, CENTRE]
+        self.e[g] = OMEGA * self.r[g] / d if d > 0.0 else 0.0
+
+    @ti.func
+    def parent(self, l, c):
+        """Flat index of cell c's parent on level l + 1."""
+        ny = self.level_ny[l]
+        cx, cy = c // ny, c % ny
+        return self.level_offset[l + 1] + (cx // 2) * self.level_ny[l + 1] + cy // 2
+
+    @ti.func
+    def restrict_residual(self, l, c):
+        g = self.level_offset[l] + c
+        if self.A[g, CENTRE] > 0.0:
+            ti.atomic_add(self.r[self.parent(l, c)], self.r[g] - self.stencil_apply(l, self.e, c))
+
+    @ti.func
+    def prolong_correction(self, l, c):
+        g = self.level_offset[l] + c
+        if self.A[g, CENTRE] > 0.0:
+            self.e[g] += OVERCORRECTION * self.e[self.parent(l, c)]
+
+    @ti.func
+    def galerkin_restrict(self, l, c):
+        """Add cell c's stencil row of A_l into its parent's row of A_{l+1} (A_{l+1} = P^T A_l P)."""
+        g = self.level_offset[l] + c
+        if self.A[g, CENTRE] != 0.0:
+            ny = self.level_ny[l]
+            cx, cy = c // ny, c % ny
+            C = self.parent(l, c)
+            for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+                a = self.A[g, (ox + 1) * 3 + oy + 1]
+                if a != 0.0:
+                    Ox = (cx + ox) // 2 - cx // 2
+                    Oy = (cy + oy) // 2 - cy // 2
+                    ti.atomic_add(self.A[C, (Ox + 1) * 3 + Oy + 1], a)
+
+    @ti.func
+    def level_cells(self, l):
+        return self.level_nx[l] * self.level_ny[l]
+
+    # the serial hierarchy: bodies of one serial task, run-time loops over levels, sweeps and cells
+    @ti.func
+    def smooth_serial(self, l, sweeps):
+        for sweep in range(sweeps):
+            for c in range(self.level_cells(l)):
+                self.jacobi_update(l, c)
+            for c in range(self.level_cells(l)):
+                self.accept_update(l, c)
+
+    @ti.func
+    def cell_hierarchy_serial(self):
+        """Levels 0 .. L of the V-cycle on the restricted residual r_0, as 2L + 1 stages over one body
+        (the code of a sweep is written once: each inlined copy costs seconds of compile): stages 0 .. L-1
+        go down (the first sweep from zero, SWEEPS - 1 more, the residual restricted to the parent
+        level), stage L is the coarsest level (COARSEST_SWEEPS from zero: the first is the same first
+        sweep), stages L+1 .. 2L go up (the parent's correction prolonged, SWEEPS sweeps)."""
+        L = self.levels - 1
+        for stage in range(2 * L + 1):
+            l = stage if stage <= L else 2 * L - stage
+            sweeps = SWEEPS
+            if stage < L:
+                sweeps = SWEEPS - 1
+            elif stage == L:
+                sweeps = COARSEST_SWEEPS - 1
+            if stage <= L:
+                for c in range(self.level_cells(l)):
+                    self.first_sweep(l, c)
+            else:
+                for c in range(self.level_cells(l)):
+                    self.prolong_correction(l, c)
+            self.smooth_serial(l, sweeps)
+            if stage < L:
+                for c in range(self.level_cells(l)):
+                    self.restrict_residual(l, c)
+
+    # the parallel hierarchy (cell levels run in parallel, e.g. on a GPU): each level unrolled
+    @ti.func
+    def smooth_static(self, l: ti.template(), sweeps: ti.template()):
+        n = ti.static(self.shape[l][0] * self.shape[l][1])
+        serial = ti.static(self.level_serial[l])
+        for _ in ti.static(range(sweeps)):
+            ti.loop_config(serialize=serial)
+            for c in range(n):
+                self.jacobi_update(l, c)
+            ti.loop_config(serialize=serial)
+            for c in range(n):
+                self.accept_update(l, c)
+
+    @ti.func
+    def cell_hierarchy_unrolled(self):
+        for l in ti.static(range(self.levels - 1)):
+            n = ti.static(self.shape[l][0] * self.shape[l][1])
+            ti.loop_config(serialize=self.level_serial[l])
+            for c in range(n):
+                self.first_sweep(l, c)
+            if ti.static(SWEEPS > 1):
+                self.smooth_static(l, SWEEPS - 1)
+            ti.loop_config(serialize=self.level_serial[l])
+            for c in range(n):
+                self.restrict_residual(l, c)
+        L = ti.static(self.levels - 1)
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            for c in range(ti.static(self.shape[L][0] * self.shape[L][1])):
+                self.first_sweep(L, c)
+            self.smooth_serial(L, COARSEST_SWEEPS - 1)
+        for k in ti.static(range(self.levels - 1)):
+            l = ti.static(self.levels - 2 - k)
+            n = ti.static(self.shape[l][0] * self.shape[l][1])
+            ti.loop_config(serialize=self.level_serial[l])
+            for c in range(n):
+                self.prolong_correction(l, c)
+            self.smooth_static(l, SWEEPS)
 
     # ------------------------------------------------------------------ setup: Galerkin operators
-    @ti.func
-    def cell_xy(self, l: ti.template(), c):
-        ny = self.shape[l][1]
-        return c // ny, c % ny
-
     @ti.kernel
     def build(self):
         nx1, ny1 = ti.static(self.shape[0])
-        for l in ti.static(range(self.levels)):
-            for c, k in self.A[l]:
-                self.A[l][c, k] = 0.0
+        ti.loop_config(serialize=self.streaming_serial)
+        for g in range(self.offsets[-1]):
+            for k in ti.static(range(9)):
+                self.A[g, k] = 0.0
         ti.loop_config(serialize=self.serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
@@ -102,100 +259,31 @@ class CellMultigrid:
             if c >= 0:
                 me = self.fine_cell_xy[i]
                 row = ti.Vector([0.0] * 9)
-                row[4] = self.model.diag[i]
+                row[CENTRE] = self.model.diag[i]
                 for q in range(self.model.row_start[i], self.model.row_start[i + 1]):
                     other = self.fine_cell_xy[self.model.matrix_col[q]]
                     ox = other[0] - me[0]
                     oy = other[1] - me[1]
-                    k = 4            # lumped into the diagonal unless a neighbour cell: see the module docstring
+                    k = CENTRE       # lumped into the diagonal unless a neighbour cell: see the module docstring
                     if -1 <= ox <= 1 and -1 <= oy <= 1:
                         k = (ox + 1) * 3 + oy + 1
                     row[k] -= self.model.matrix_val[q]
                 for k in ti.static(range(9)):
                     if row[k] != 0.0:
-                        ti.atomic_add(self.A[0][c, k], row[k])
-        for l in ti.static(range(self.levels - 1)):
-            R = ti.static(self.radius[l])
-            s = ti.static(2 * R + 1)
-            nx, ny = ti.static(self.shape[l])
-            NX, NY = ti.static(self.shape[l + 1])
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                if self.A[l][c, R * s + R] != 0.0:
-                    cx, cy = c // ny, c % ny
-                    C = (cx // 2) * NY + cy // 2
-                    for ox, oy in ti.ndrange((-R, R + 1), (-R, R + 1)):
-                        a = self.A[l][c, (ox + R) * s + oy + R]
-                        if a != 0.0:
-                            Ox = (cx + ox) // 2 - cx // 2
-                            Oy = (cy + oy) // 2 - cy // 2
-                            ti.atomic_add(self.A[l + 1][C, (Ox + 1) * 3 + Oy + 1], a)
-
-    # ------------------------------------------------------------------ the V-cycle
-    @ti.func
-    def stencil_apply(self, l: ti.template(), x: ti.template(), c):
-        R = ti.static(self.radius[l])
-        s = ti.static(2 * R + 1)
-        nx, ny = ti.static(self.shape[l])
-        cx, cy = c // ny, c % ny
-        y = 0.0
-        for ox, oy in ti.static(ti.ndrange((-R, R + 1), (-R, R + 1))):
-            nxx, nyy = cx + ox, cy + oy
-            if 0 <= nxx < nx and 0 <= nyy < ny:
-                y += self.A[l][c, (ox + R) * s + oy + R] * x[nxx * ny + nyy]
-        return y
-
-    @ti.func
-    def jacobi_update(self, l: ti.template(), c):
-        """t = e + omega (r - A e) / diag on cell c of level l (empty cells skipped)."""
-        d = self.A[l][c, ti.static(self.radius[l] * (2 * self.radius[l] + 1) + self.radius[l])]
-        if d > 0.0:
-            self.t[l][c] = self.e[l][c] + OMEGA * (self.r[l][c] - self.stencil_apply(l, self.e[l], c)) / d
-
-    @ti.func
-    def accept_update(self, l: ti.template(), c):
-        if self.A[l][c, ti.static(self.radius[l] * (2 * self.radius[l] + 1) + self.radius[l])] > 0.0:
-            self.e[l][c] = self.t[l][c]
-
-    @ti.func
-    def smooth(self, l: ti.template(), sweeps: ti.template()):
-        """``sweeps`` damped-Jacobi sweeps on A_l e = r_l (from the current e)."""
-        nx, ny = ti.static(self.shape[l])
-        if ti.static(self.level_serial[l]):
-            # one serial task with a run-time sweep loop: unrolled, each sweep is more code for LLVM
-            # (two sweeps unrolled on every level doubled the cold compile, 7.0 -> 15.7 s)
+                        ti.atomic_add(self.A[c, k], row[k])
+        if ti.static(self.hierarchy_serial):
             ti.loop_config(serialize=True)
             for _ in range(1):
-                for sweep in range(sweeps):
-                    for c in range(nx * ny):
-                        self.jacobi_update(l, c)
-                    for c in range(nx * ny):
-                        self.accept_update(l, c)
+                for l in range(self.levels - 1):
+                    for c in range(self.level_cells(l)):
+                        self.galerkin_restrict(l, c)
         else:
-            for _ in ti.static(range(sweeps)):
-                ti.loop_config(serialize=False)
-                for c in range(nx * ny):
-                    self.jacobi_update(l, c)
-                ti.loop_config(serialize=False)
-                for c in range(nx * ny):
-                    self.accept_update(l, c)
+            for l in ti.static(range(self.levels - 1)):
+                ti.loop_config(serialize=self.level_serial[l])
+                for c in range(ti.static(self.shape[l][0] * self.shape[l][1])):
+                    self.galerkin_restrict(l, c)
 
-    @ti.func
-    def coarsest_solve(self):
-        """COARSEST_SWEEPS damped-Jacobi sweeps from zero on the coarsest grid, in one serial task (a
-        statically unrolled sweep loop would make the kernel slow to compile)."""
-        L = ti.static(self.levels - 1)
-        nx, ny = ti.static(self.shape[L])
-        ti.loop_config(serialize=True)
-        for _ in range(1):
-            for c in range(nx * ny):
-                self.e[L][c] = 0.0
-            for sweep in range(COARSEST_SWEEPS):
-                for c in range(nx * ny):
-                    self.jacobi_update(L, c)
-                for c in range(nx * ny):
-                    self.accept_update(L, c)
-
+    # ------------------------------------------------------------------ the V-cycle
     @ti.func
     def fine_residual(self, r: ti.template(), z: ti.template()):
         """fine_tmp = r - A z on the unknowns."""
@@ -212,55 +300,27 @@ class CellMultigrid:
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 z[i] = OMEGA * r[i] / self.model.diag[i]
-        for l in ti.static(range(self.levels)):
-            nx, ny = ti.static(self.shape[l])
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                self.r[l][c] = 0.0
+        ti.loop_config(serialize=self.streaming_serial)
+        for g in range(self.offsets[-1]):
+            self.r[g] = 0.0
         self.fine_residual(r, z)
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                ti.atomic_add(self.r[0][c], self.fine_tmp[i])
-        # down
-        for l in ti.static(range(self.levels - 1)):
-            R = ti.static(self.radius[l])
-            centre = ti.static(R * (2 * R + 1) + R)
-            nx, ny = ti.static(self.shape[l])
-            NY = ti.static(self.shape[l + 1][1])
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):          # the first sweep from zero
-                d = self.A[l][c, centre]
-                self.e[l][c] = OMEGA * self.r[l][c] / d if d > 0.0 else 0.0
-            if ti.static(SWEEPS > 1):
-                self.smooth(l, SWEEPS - 1)
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                if self.A[l][c, centre] > 0.0:
-                    res = self.r[l][c] - self.stencil_apply(l, self.e[l], c)
-                    cx, cy = c // ny, c % ny
-                    ti.atomic_add(self.r[l + 1][(cx // 2) * NY + cy // 2], res)
-        self.coarsest_solve()
-        # up
-        for k in ti.static(range(self.levels - 1)):
-            l = ti.static(self.levels - 2 - k)
-            R = ti.static(self.radius[l])
-            centre = ti.static(R * (2 * R + 1) + R)
-            nx, ny = ti.static(self.shape[l])
-            NY = ti.static(self.shape[l + 1][1])
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(nx * ny):
-                if self.A[l][c, centre] > 0.0:
-                    cx, cy = c // ny, c % ny
-                    self.e[l][c] += OVERCORRECTION * self.e[l + 1][(cx // 2) * NY + cy // 2]
-            self.smooth(l, SWEEPS)
+                ti.atomic_add(self.r[c], self.fine_tmp[i])
+        if ti.static(self.hierarchy_serial):
+            ti.loop_config(serialize=True)
+            for _ in range(1):
+                self.cell_hierarchy_serial()
+        else:
+            self.cell_hierarchy_unrolled()
         # back to the fine level: prolongation and post-smoothing
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                z[i] += OVERCORRECTION * self.e[0][c]
+                z[i] += OVERCORRECTION * self.e[c]
         self.fine_residual(r, z)
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):

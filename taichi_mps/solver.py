@@ -41,7 +41,7 @@ MAX_NEIGHBOURS = 48
 MATRIX_ENTRIES_PER_PARTICLE = 32
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
 CG_BLOCK = 8
-#: particle count from which kernels run their loops in parallel
+#: particle count from which kernels run their loops in parallel on a CPU (on a GPU they always do)
 PARALLEL_THRESHOLD = 30000
 #: on a CPU, run the CG's streaming loops (axpy, dot products, restriction, prolongation) serially even
 #: above PARALLEL_THRESHOLD: measured on the 2-core machine here (Taichi 1.7.4), one pass over 137,000
@@ -95,8 +95,8 @@ class MPSModel:
         self.collision_restitution = d.collision_restitution
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
-        self.serial = bool(serial) if serial is not None else n < PARALLEL_THRESHOLD
         on_cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
+        self.serial = bool(serial) if serial is not None else (on_cpu and n < PARALLEL_THRESHOLD)
         self.streaming_serial = self.serial or (SERIAL_STREAMING_LOOPS_ON_CPU and on_cpu)
 
         # background grid of cells of size re for the neighbour search
@@ -305,6 +305,10 @@ class MPSModel:
 
     @ti.kernel
     def count_cells(self):
+        self._count_cells()
+
+    @ti.func
+    def _count_cells(self):
         ti.loop_config(serialize=self.serial)
         for c in range(self.ncx * self.ncy):
             self.cell_count[c] = 0
@@ -319,6 +323,10 @@ class MPSModel:
 
     @ti.kernel
     def sort_into_cells(self):
+        self._sort_into_cells()
+
+    @ti.func
+    def _sort_into_cells(self):
         """Counting sort: serial prefix sum and serial scatter, so the order within a cell is the
         particle order (deterministic neighbour lists)."""
         ti.loop_config(serialize=True)
@@ -335,6 +343,10 @@ class MPSModel:
 
     @ti.kernel
     def build_neighbour_lists(self):
+        self._build_neighbour_lists()
+
+    @ti.func
+    def _build_neighbour_lists(self):
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             count = 0
@@ -387,6 +399,10 @@ class MPSModel:
     # ------------------------------------------------------------------ explicit stage (eqs. 13-14)
     @ti.kernel
     def viscous_and_body_forces(self):
+        self._viscous_and_body_forces()
+
+    @ti.func
+    def _viscous_and_body_forces(self):
         """a_i = nu lap(u)_i + g, with the standard Laplacian of eqs. 7-8.  With bodies, each fluid-body
         pair's viscous force is added, reversed, to that body's load (Fx, Fy, M about G)."""
         coeff = 2.0 * DIM / (self.n0 * self.lam)
@@ -417,6 +433,10 @@ class MPSModel:
 
     @ti.kernel
     def advance_explicit(self, dt: ti.f64):
+        self._advance_explicit(dt)
+
+    @ti.func
+    def _advance_explicit(self, dt):
         """u* = (u + dt a) / (1 + dt phi);  r* = r + dt u*  (fluid only).
 
         The sponge term of eq. 21, written with the damping sign ``du/dt = ... - phi u`` (the paper's
@@ -432,6 +452,10 @@ class MPSModel:
     # ------------------------------------------------------------------ number density and free surface
     @ti.kernel
     def compute_number_density(self):
+        self._compute_number_density()
+
+    @ti.func
+    def _compute_number_density(self):
         """n_i = sum_j W(r_ij), eq. 6."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
@@ -443,6 +467,10 @@ class MPSModel:
 
     @ti.kernel
     def detect_surface(self):
+        self._detect_surface()
+
+    @ti.func
+    def _detect_surface(self):
         """Eqs. 17-19: n < beta_low n0 surface; n > beta n0 interior; between, surface if |F| > alpha |F|0."""
         low = self.surface_low
         high = self.surface_high
@@ -470,6 +498,10 @@ class MPSModel:
     # ------------------------------------------------------------------ pressure Poisson equation (eq. 12)
     @ti.kernel
     def count_matrix_entries(self):
+        self._count_matrix_entries()
+
+    @ti.func
+    def _count_matrix_entries(self):
         """Off-diagonal entries of each unknown's row (its unknown neighbours), then their prefix sum."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
@@ -487,16 +519,22 @@ class MPSModel:
 
     def assemble_pressure_equation(self, dt: float):
         self.count_matrix_entries()
-        entries = int(self.row_start[self.n])
+        self._check_matrix_capacity(int(self.row_start[self.n]))
+        self.fill_pressure_equation(dt)
+
+    def _check_matrix_capacity(self, entries: int):
         if entries > self.matrix_capacity:
             raise DivergenceError(
                 f"step {self.step_count}, t = {self.time:.5g} s: the pressure equation has {entries} off-diagonal "
                 f"entries, more than its capacity {self.matrix_capacity} ({MATRIX_ENTRIES_PER_PARTICLE} a particle): "
                 "particles are clustering")
-        self.fill_pressure_equation(dt)
 
     @ti.kernel
     def fill_pressure_equation(self, dt: ti.f64):
+        self._fill_pressure_equation(dt)
+
+    @ti.func
+    def _fill_pressure_equation(self, dt):
         """Rows of -lap(P) = -[(1-gamma) rho/dt div(u*) - gamma rho/dt^2 (n*-n0)/n0] for each unknown.
 
         Off-diagonal entries are stored only for unknown neighbours (compact rows); Dirichlet (surface)
@@ -539,6 +577,10 @@ class MPSModel:
     # --- groups of unknowns with no Dirichlet neighbour (the matrix would be singular there)
     @ti.kernel
     def init_groups(self):
+        self._init_groups()
+
+    @ti.func
+    def _init_groups(self):
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             self.group[i] = i if self.is_unknown[i] == 1 else -1
@@ -546,6 +588,10 @@ class MPSModel:
 
     @ti.kernel
     def propagate_groups(self) -> ti.i32:
+        return self._propagate_groups()
+
+    @ti.func
+    def _propagate_groups(self):
         """Min-label propagation along matrix edges plus pointer jumping (labels only decrease)."""
         changed = 0
         ti.loop_config(serialize=self.serial)
@@ -562,6 +608,10 @@ class MPSModel:
 
     @ti.kernel
     def pin_floating_groups(self) -> ti.i32:
+        return self._pin_floating_groups()
+
+    @ti.func
+    def _pin_floating_groups(self):
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.is_unknown[i] == 1 and self.dirichlet_weight[i] > 1e-12 * self.diag[i]:
@@ -592,6 +642,10 @@ class MPSModel:
     # CG scalars live in ``self.cg_scalar``: 0 r.z, 1 r.r, 2 target r.r, 3 beta, 4 converged, 5 iterations
     @ti.kernel
     def cg_start(self, tolerance: ti.f64) -> ti.f64:
+        return self._cg_start(tolerance)
+
+    @ti.func
+    def _cg_start(self, tolerance):
         """r = b - A x0 (warm start: x0 is the previous pressure), z = r / diag, p = 0; returns ||b||."""
         rz = 0.0
         rr = 0.0
@@ -616,58 +670,69 @@ class MPSModel:
         self.cg_scalar[5] = 0.0
         return ti.sqrt(bb)
 
+    @ti.func
+    def cg_jacobi_iteration(self):
+        """One Jacobi-PCG iteration on the fields (nothing after convergence or breakdown)."""
+        active = self.cg_scalar[4] == 0.0
+        beta = self.cg_scalar[3]
+        ti.loop_config(serialize=self.streaming_serial)
+        for i in range(self.n):
+            if active and self.is_unknown[i] == 1:
+                self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
+        pAp = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if active and self.is_unknown[i] == 1:
+                ap = self.matvec_row(self.cg_p, i)
+                self.cg_Ap[i] = ap
+                pAp += self.cg_p[i] * ap
+        if active and pAp <= 0.0:
+            self.cg_scalar[4] = 2.0     # breakdown: the matrix is not definite
+        update = self.cg_scalar[4] == 0.0
+        alpha = 0.0
+        if update:
+            alpha = self.cg_scalar[0] / pAp
+        rz = 0.0
+        rr = 0.0
+        ti.loop_config(serialize=self.streaming_serial)
+        for i in range(self.n):
+            if update and self.is_unknown[i] == 1:
+                self.pressure[i] += alpha * self.cg_p[i]
+                r = self.cg_r[i] - alpha * self.cg_Ap[i]
+                self.cg_r[i] = r
+                z = r / self.diag[i]
+                self.cg_z[i] = z
+                rz += r * z
+                rr += r * r
+        if update:
+            self.cg_scalar[3] = rz / self.cg_scalar[0]
+            self.cg_scalar[0] = rz
+            self.cg_scalar[1] = rr
+            self.cg_scalar[5] += 1.0
+            if rr <= self.cg_scalar[2]:
+                self.cg_scalar[4] = 1.0
+
     @ti.kernel
-    def cg_iterations(self, count: ti.template()) -> ti.f64:
+    def cg_iterations(self, count: ti.template()):
         """``count`` Jacobi-PCG iterations in one launch (statically unrolled; each pass is a parallel
-        loop).  Iterations after convergence do nothing.  Returns r.r."""
+        loop).  Iterations after convergence do nothing."""
         for _ in ti.static(range(count)):
-            active = self.cg_scalar[4] == 0.0
-            beta = self.cg_scalar[3]
-            ti.loop_config(serialize=self.streaming_serial)
-            for i in range(self.n):
-                if active and self.is_unknown[i] == 1:
-                    self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
-            pAp = 0.0
-            ti.loop_config(serialize=self.serial)
-            for i in range(self.n):
-                if active and self.is_unknown[i] == 1:
-                    ap = self.matvec_row(self.cg_p, i)
-                    self.cg_Ap[i] = ap
-                    pAp += self.cg_p[i] * ap
-            if active and pAp <= 0.0:
-                self.cg_scalar[4] = 2.0     # breakdown: the matrix is not definite
-            update = self.cg_scalar[4] == 0.0
-            alpha = 0.0
-            if update:
-                alpha = self.cg_scalar[0] / pAp
-            rz = 0.0
-            rr = 0.0
-            ti.loop_config(serialize=self.streaming_serial)
-            for i in range(self.n):
-                if update and self.is_unknown[i] == 1:
-                    self.pressure[i] += alpha * self.cg_p[i]
-                    r = self.cg_r[i] - alpha * self.cg_Ap[i]
-                    self.cg_r[i] = r
-                    z = r / self.diag[i]
-                    self.cg_z[i] = z
-                    rz += r * z
-                    rr += r * r
-            if update:
-                self.cg_scalar[3] = rz / self.cg_scalar[0]
-                self.cg_scalar[0] = rz
-                self.cg_scalar[1] = rr
-                self.cg_scalar[5] += 1.0
-                if rr <= self.cg_scalar[2]:
-                    self.cg_scalar[4] = 1.0
-        return self.cg_scalar[1]
+            self.cg_jacobi_iteration()
+
+    @ti.kernel
+    def cg_solve_serial(self, max_iterations: ti.i32):
+        """The whole Jacobi-PCG loop in one launch, for serial models: loops nested in a ``while`` run
+        serially, and a launch from Python costs more than a small model's iteration (~0.2 ms)."""
+        while self.cg_scalar[4] == 0.0 and self.cg_scalar[5] < max_iterations:
+            self.cg_jacobi_iteration()
 
     @ti.kernel
     def cg_status(self) -> ti.types.vector(3, ti.f64):
         return ti.Vector([self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]])
 
-    @ti.kernel
-    def mg_step_matrix(self) -> ti.f64:
-        """Multigrid-PCG, first half of an iteration: Ap, alpha, x += alpha p, r -= alpha Ap; returns r.r."""
+    @ti.func
+    def mg_matrix_half(self):
+        """Multigrid-PCG, first half of an iteration: Ap, alpha, x += alpha p, r -= alpha Ap."""
         pAp = 0.0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
@@ -693,10 +758,9 @@ class MPSModel:
             self.cg_scalar[5] += 1.0
             if rr <= self.cg_scalar[2]:
                 self.cg_scalar[4] = 1.0
-        return rr
 
-    @ti.kernel
-    def mg_step_precondition(self):
+    @ti.func
+    def mg_precondition_half(self):
         """Second half: z = M^-1 r (V-cycle), beta = r.z / r.z_old, p = z + beta p."""
         self.mg.vcycle(self.cg_r, self.cg_z)
         rz = 0.0
@@ -711,10 +775,33 @@ class MPSModel:
             if self.is_unknown[i] == 1:
                 self.cg_p[i] = self.cg_z[i] + beta * self.cg_p[i]
 
+    @ti.kernel
+    def mg_step_matrix(self):
+        self.mg_matrix_half()
+
+    @ti.kernel
+    def mg_step_precondition(self):
+        self.mg_precondition_half()
+
+    @ti.kernel
+    def mg_solve_serial(self, max_iterations: ti.i32):
+        """The whole multigrid-PCG loop in one launch, for serial models (see :meth:`cg_solve_serial`);
+        the same iterations as :meth:`solve_pressure_multigrid`'s host loop."""
+        # precondition, matrix half, precondition, ...: the V-cycle written once (it is most of the code)
+        go = 1
+        while go == 1:
+            self.mg_precondition_half()       # the first: p = z = M^-1 r0 (cg_start left p = 0)
+            self.mg_matrix_half()
+            go = 1 if self.cg_scalar[4] == 0.0 and self.cg_scalar[5] < max_iterations else 0
+
     def solve_pressure_multigrid(self, bnorm: float) -> tuple[int, float]:
         self.mg.build()
-        self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
         max_it = self.scene.solver.max_iterations
+        if self.serial:
+            self.mg_solve_serial(max_it)
+            rr, state, its = self.cg_status()
+            return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+        self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
         state = 0.0
         its = 0
         while its < max_it:
@@ -725,12 +812,14 @@ class MPSModel:
             self.mg_step_precondition()
         return int(its), math.sqrt(max(rr, 0.0)) / bnorm
 
-    def solve_pressure(self) -> tuple[int, float]:
+    def solve_pressure(self, bnorm: Optional[float] = None) -> tuple[int, float]:
         """Preconditioned CG on A P = b, warm-started from the previous pressure, to
         ``||r|| <= tolerance ||b||`` (relative to the right-hand side, not to the first residual, which a
         warm start makes small).  Jacobi, or the multigrid V-cycle of :mod:`taichi_mps.multigrid`.
-        Returns (iterations, relative residual)."""
-        bnorm = self.cg_start(self.scene.solver.tolerance)
+        ``bnorm``: ``||b||`` from a ``cg_start`` already made (the step's fused kernels); without it CG is
+        started here.  Returns (iterations, relative residual)."""
+        if bnorm is None:
+            bnorm = self.cg_start(self.scene.solver.tolerance)
         if bnorm == 0.0:
             return 0, 0.0
         if self.mg is not None:
@@ -739,6 +828,10 @@ class MPSModel:
                 return 0, math.sqrt(max(rr0, 0.0)) / bnorm
             return self.solve_pressure_multigrid(bnorm)
         max_it = self.scene.solver.max_iterations
+        if self.serial:
+            self.cg_solve_serial(max_it)
+            rr, state, its = self.cg_status()
+            return int(its), math.sqrt(max(rr, 0.0)) / bnorm
         done = 0
         while done < max_it:
             self.cg_iterations(CG_BLOCK)
@@ -750,6 +843,10 @@ class MPSModel:
 
     @ti.kernel
     def extrapolate_dummy_pressure(self):
+        self._extrapolate_dummy_pressure()
+
+    @ti.func
+    def _extrapolate_dummy_pressure(self):
         """P_d = max(0, P_w - rho g.(r_w - r_d)) from the nearest wall particle w (DESIGN 3.1)."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
@@ -762,6 +859,10 @@ class MPSModel:
     # ------------------------------------------------------------------ correction (eqs. 15-16)
     @ti.kernel
     def pressure_acceleration(self):
+        self._pressure_acceleration()
+
+    @ti.func
+    def _pressure_acceleration(self):
         """-grad(P)/rho: ``sum_j dP_ij (r_j - r_i) w(r_ij)`` normalised to be exact for linear fields on
         the lattice; ``dP_ij = P_j - P_hat_i`` (default) or ``P_i + P_j`` (eq. 5); pressures clipped at 0.
 
@@ -818,6 +919,10 @@ class MPSModel:
 
     @ti.kernel
     def collision_impulses(self, restitution: ti.f64):
+        self._collision_impulses(restitution)
+
+    @ti.func
+    def _collision_impulses(self, restitution):
         """Collision model (Lee et al. 2011): a fluid pair closer than ``collision_distance`` dp that
         is still approaching loses (1 + e)/2 of its normal relative velocity each (a boundary
         particle counts as infinitely heavy, so the fluid one loses all of it).  It is what stops fluid
@@ -841,6 +946,10 @@ class MPSModel:
 
     @ti.kernel
     def apply_collisions(self, dt: ti.f64):
+        self._apply_collisions(dt)
+
+    @ti.func
+    def _apply_collisions(self, dt):
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -849,6 +958,10 @@ class MPSModel:
 
     @ti.kernel
     def correct(self, dt: ti.f64) -> ti.f64:
+        return self._correct(dt)
+
+    @ti.func
+    def _correct(self, dt):
         """u = u* - dt/rho grad P;  r = r_n + dt u."""
         speed = 0.0
         ti.loop_config(serialize=self.serial)
@@ -861,6 +974,10 @@ class MPSModel:
 
     @ti.kernel
     def count_escaped(self, left: ti.f64, right: ti.f64, bottom: ti.f64) -> ti.i32:
+        return self._count_escaped(left, right, bottom)
+
+    @ti.func
+    def _count_escaped(self, left, right, bottom):
         """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``)."""
         count = 0
         ti.loop_config(serialize=self.serial)
@@ -882,6 +999,55 @@ class MPSModel:
             if strength > 0:
                 self.sponge_rates(0 if side == "left" else 1, length, strength, self.scene.tank.length)
 
+    # ------------------------------------------------------------------ one step, in few launches
+    # A launch from Python costs ~0.2 ms here, more than most of a small model's loops, so a step runs as
+    # a handful of kernels, each a sequence of the named stages above (every top-level loop keeps its own
+    # parallel or serial setting, so the arithmetic is that of the stages launched one by one).
+    @ti.kernel
+    def predict(self, dt: ti.f64) -> ti.i32:
+        """Explicit stage, neighbour lists at r*, number density, free surface and the PPE's row sizes
+        (DESIGN 3.4 steps 2-4); returns the number of off-diagonal matrix entries."""
+        self.flags[0] = 0
+        self.flags[1] = 0
+        self._viscous_and_body_forces()
+        self._advance_explicit(dt)
+        self._count_cells()
+        self._sort_into_cells()
+        self._build_neighbour_lists()
+        self._compute_number_density()
+        self._detect_surface()
+        self._count_matrix_entries()
+        return self.row_start[self.n]
+
+    @ti.kernel
+    def pressure_system_serial(self, dt: ti.f64, tolerance: ti.f64) -> ti.types.vector(2, ti.f64):
+        """Serial models: fill the PPE, pin groups with no Dirichlet neighbour, start CG; returns
+        (||b||, pinned unknowns).  (The group propagation's ``while`` would serialise a parallel model.)"""
+        self._fill_pressure_equation(dt)
+        self._init_groups()
+        changed = 1
+        while changed > 0:
+            changed = self._propagate_groups()
+        pinned = self._pin_floating_groups()
+        bnorm = self._cg_start(tolerance)
+        return ti.Vector([bnorm, ti.cast(pinned, ti.f64)])
+
+    @ti.kernel
+    def finish_step(self, dt: ti.f64, restitution: ti.f64, left: ti.f64, right: ti.f64,
+                    bottom: ti.f64) -> ti.types.vector(4, ti.f64):
+        """Dummy pressures, the pressure gradient, the correction, collisions (DESIGN 3.4 steps 6-7) and
+        the checks; returns (max fluid speed after the correction, neighbour overflows, particles off the
+        grid, fluid particles through a wall)."""
+        self._extrapolate_dummy_pressure()
+        self._pressure_acceleration()
+        speed = self._correct(dt)
+        if ti.static(self.collision_distance > 0.0):
+            self._collision_impulses(restitution)
+            self._apply_collisions(dt)
+        escaped = self._count_escaped(left, right, bottom)
+        return ti.Vector([speed, ti.cast(self.flags[0], ti.f64), ti.cast(self.flags[1], ti.f64),
+                          ti.cast(escaped, ti.f64)])
+
     def step(self, dt: float):
         """Advance by ``dt`` in the order of DESIGN 3.4; raises :class:`DivergenceError`."""
         if self.piston is not None:
@@ -889,29 +1055,28 @@ class MPSModel:
             self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
         if self.has_sponges:
             self.update_sponges()
-        self.viscous_and_body_forces()
-        self.advance_explicit(dt)
-        self.flags.fill(0)
-        self.update_neighbours()
-        self.compute_number_density()
-        self.detect_surface()
-        self.assemble_pressure_equation(dt)
-        self.last_floating_groups = self.handle_floating_groups()
-        its, res = self.solve_pressure()
+        entries = self.predict(dt)
+        self._check_matrix_capacity(entries)
+        tolerance = self.scene.solver.tolerance
+        if self.serial:
+            bnorm, pinned = self.pressure_system_serial(dt, tolerance)
+            self.last_floating_groups = int(pinned)
+        else:
+            self.fill_pressure_equation(dt)
+            self.last_floating_groups = self.handle_floating_groups()
+            bnorm = self.cg_start(tolerance)
+        its, res = self.solve_pressure(bnorm)
         self.last_cg_iterations, self.last_cg_residual = its, res
-        self.extrapolate_dummy_pressure()
-        self.pressure_acceleration()
-        self.max_speed = self.correct(dt)
-        if self.collision_distance > 0.0:
-            self.collision_impulses(self.collision_restitution)
-            self.apply_collisions(dt)
+        speed, overflow, out_of_grid, escaped = self.finish_step(
+            dt, self.collision_restitution, self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
+        self.max_speed = speed
         if self.has_bodies:
             self.advance_bodies(dt)
         self.time += dt
         self.step_count += 1
-        self.check_state(dt)
+        self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
 
-    def check_state(self, dt: float):
+    def check_state(self, dt: float, overflow=None, out_of_grid=None, escaped=None):
         speed = self.max_speed
         courant = speed * dt / self.dp
         self.last_courant = courant
@@ -919,11 +1084,13 @@ class MPSModel:
             raise DivergenceError(self._locate_bad("non-finite velocity or pressure"))
         if courant > 1.0:
             raise DivergenceError(self._locate_bad(f"Courant number {courant:.3g} > 1 (max speed {speed:.3g} m/s)"))
-        overflow, out_of_grid = self.read_flags()
+        if overflow is None:
+            overflow, out_of_grid = self.read_flags()
         if overflow > 0:
             raise DivergenceError(f"step {self.step_count}, t = {self.time:.5g} s: {overflow} neighbours beyond "
                                   f"the list capacity {MAX_NEIGHBOURS}: particles are clustering")
-        escaped = self.count_escaped(self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
+        if escaped is None:
+            escaped = self.count_escaped(self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
         if escaped > 0 or out_of_grid > 0:
             raise DivergenceError(self._locate_bad(f"{max(escaped, out_of_grid)} fluid particle(s) left the tank"))
 
