@@ -45,6 +45,9 @@ class Discretisation(_Section):
         "inverse_distance", description="pair weight of the gradient: W/r (stable shear), or eq. 5's W/r^2")
     gradient_correction: bool = Field(
         True, description="correct the gradient with each particle's moment matrix (exact for linear fields)")
+    gradient_dry_boundary: bool = Field(
+        True, description="dry wall, dummy and body particles (zero pressure: above the free surface) in the "
+        "(P_j - P_hat_i) gradient's sums and moment matrix; false leaves them out (README, Stability, round 5)")
     collision_distance: float = Field(
         0.98, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")

@@ -91,6 +91,7 @@ class MPSModel:
         self.local_gradient_density = d.gradient_density == "local"
         self.inverse_distance_gradient = d.gradient_weight == "inverse_distance"
         self.gradient_correction = bool(d.gradient_correction)
+        self.skip_dry_boundary = not d.gradient_dry_boundary and not self.conservative_gradient
         self.collision_distance = d.collision_distance
         self.collision_restitution = d.collision_restitution
         self.n = n = particles.kind.size
@@ -880,7 +881,17 @@ class MPSModel:
         a linear field exact on any support: a surface particle then feels exactly ``rho g`` in still
         water instead of 75 % of it, the top row no longer sinks, and the surface waves that sinking
         excited at the walls never start.  Without it, ``gradient_density: local`` divides by the
-        particle's own sum instead of the lattice's (README, "Stability")."""
+        particle's own sum instead of the lattice's (README, "Stability").
+
+        Dry boundary particles (wall, dummy or body particles with zero pressure: above the free surface,
+        Dirichlet or clipped) can be left out of the sums and of ``M_i`` (``gradient_dry_boundary:
+        false``; with the ``P_j - P_hat_i`` form only).  Their pair term is zero anyway (``P_hat_i`` is
+        0 next to them), but as samples of a pressure of 0 above the surface they make the field the
+        moment matrix fits kinked on the wall side only, and tilt the gradient of the top rows next to a
+        wall away from it.  Left out, 10 s of still water at dp = 0.02 no longer grows a circulation in
+        its surface corners (largest speed 2.28 % of sqrt(gh) instead of 2.90 %, median 0.46 % instead of
+        0.81 %), but at dp = 0.01 it is worse (3.16 % / 1.34 % against 2.18 % / 0.97 %), so they stay in by
+        default (README, Stability, round 5)."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -895,6 +906,9 @@ class MPSModel:
                 local_norm = 0.0
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
+                    if ti.static(self.skip_dry_boundary):
+                        if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
+                            continue
                     dx = self.position[j] - self.position[i]
                     r = dx.norm()
                     pj = ti.max(self.pressure[j], 0.0)

@@ -98,3 +98,29 @@ def test_manufactured_pressure_solution_converges():
     assert errors[-1] < 0.025
     for a, b in zip(errors[:-1], errors[1:]):
         assert a / b > 1.8
+
+
+def test_dry_boundary_particles_tilt_the_corner_gradient_unless_left_out():
+    """Hydrostatic pressure (clipped at 0 above the top row) in the still-water tank: with the dry wall
+    particles above the surface in the gradient (the default), the top-row particle next to each wall is
+    pushed away from it (0.093 g) and held by 85 % of g; with ``gradient_dry_boundary: false`` the
+    corrected gradient is exact there (0 and g), and only the 10 particles within reach of a dry wall
+    particle change."""
+    acc = {}
+    for dry in (True, False):
+        scene = box_scene(0.02, length=0.8, height=0.6, depth=0.4, **{"discretisation.gradient_dry_boundary": dry})
+        model, particles = model_for(scene)
+        y = particles.position[:, 1]
+        model.pressure.from_numpy(np.maximum(0.0, 1000.0 * 9.81 * (0.4 - 0.01 - y)))
+        model.pressure_acceleration()
+        acc[dry] = model.acceleration.to_numpy() / 9.81
+    fl = particles.kind == FLUID
+    x, y = particles.position[:, 0], particles.position[:, 1]
+    corner = fl & (y > 0.385) & ((x < 0.015) | (x > 0.785))
+    assert corner.sum() == 2
+    assert np.allclose(acc[False][corner], [0.0, 1.0], atol=1e-9)
+    away = np.sign(0.4 - x[corner])                         # +x at the left wall, -x at the right one
+    assert np.all(acc[True][corner, 0] * away > 0.05)
+    assert np.all(acc[True][corner, 1] < 0.9)
+    changed = fl & np.any(acc[True] != acc[False], axis=1)
+    assert 0 < changed.sum() <= 12 and y[changed].min() > 0.34
