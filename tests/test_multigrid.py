@@ -60,3 +60,28 @@ def test_multigrid_dam_break_with_a_floating_box_runs():
     sim = Simulation(scene)
     assert sim.run() == "completed", sim.diagnosis
     assert sim._cg_residual_max <= 1e-8 * 1.0001
+
+
+@pytest.mark.parametrize("preconditioner", ["jacobi", "multigrid"])
+def test_parallel_loops_give_the_serial_step(preconditioner):
+    """Models above PARALLEL_THRESHOLD (and every model on a GPU) run parallel loops and drive the CG from
+    Python; small ones run the fused serial kernels.  The same 40 dam-break steps both ways: the same CG
+    iterations and positions to round-off (parallel reductions may add in another order)."""
+    from taichi_mps.scene import build_particles
+    from taichi_mps.simulation import init_taichi
+    from taichi_mps.solver import MPSModel
+
+    scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": preconditioner})
+    init_taichi("cpu")
+    runs = []
+    for serial in (True, False):
+        model = MPSModel(scene, build_particles(scene), serial=serial)
+        its = []
+        for _ in range(40):
+            model.step(scene.time.dt)
+            its.append(model.last_cg_iterations)
+        runs.append((model.position.to_numpy(), its, model.max_speed))
+    (x_serial, its_serial, v_serial), (x_parallel, its_parallel, v_parallel) = runs
+    assert its_serial == its_parallel and min(its_serial) > 0
+    assert np.abs(x_serial - x_parallel).max() < 1e-12
+    assert v_parallel == pytest.approx(v_serial, rel=1e-9) and v_serial > 0.1
