@@ -66,7 +66,9 @@ def test_multigrid_dam_break_with_a_floating_box_runs():
 def test_parallel_loops_give_the_serial_step(preconditioner):
     """Models above PARALLEL_THRESHOLD (and every model on a GPU) run parallel loops and drive the CG from
     Python; small ones run the fused serial kernels.  The same 40 dam-break steps both ways: the same CG
-    iterations and positions to round-off (parallel reductions may add in another order)."""
+    iterations and positions to round-off (parallel reductions may add in another order).  (With the
+    parallel model's cell levels also unrolled, ``model.mg.hierarchy_serial = False``, the GPU form, this
+    passed too, but compiling that V-cycle takes ~50 s: not in the suite.)"""
     from taichi_mps.scene import build_particles
     from taichi_mps.simulation import init_taichi
     from taichi_mps.solver import MPSModel
@@ -85,3 +87,4 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
     assert its_serial == its_parallel and min(its_serial) > 0
     assert np.abs(x_serial - x_parallel).max() < 1e-12
     assert v_parallel == pytest.approx(v_serial, rel=1e-9) and v_serial > 0.1
+
