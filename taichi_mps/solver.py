@@ -986,10 +986,6 @@ class MPSModel:
                 speed = ti.max(speed, self.velocity[i].norm())
         return speed
 
-    @ti.kernel
-    def count_escaped(self, left: ti.f64, right: ti.f64, bottom: ti.f64) -> ti.i32:
-        return self._count_escaped(left, right, bottom)
-
     @ti.func
     def _count_escaped(self, left, right, bottom):
         """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``)."""
@@ -1001,10 +997,6 @@ class MPSModel:
                 if p[0] < left or p[0] > right or p[1] < bottom:
                     count += 1
         return count
-
-    @ti.kernel
-    def read_flags(self) -> ti.types.vector(2, ti.i32):
-        return ti.Vector([self.flags[0], self.flags[1]])
 
     # ------------------------------------------------------------------ one step
     def update_sponges(self):
@@ -1090,7 +1082,9 @@ class MPSModel:
         self.step_count += 1
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
 
-    def check_state(self, dt: float, overflow=None, out_of_grid=None, escaped=None):
+    def check_state(self, dt: float, overflow: int, out_of_grid: int, escaped: int):
+        """Stop on NaN, Courant > 1, neighbour-list overflow or fluid through a wall (counts from
+        :meth:`finish_step`)."""
         speed = self.max_speed
         courant = speed * dt / self.dp
         self.last_courant = courant
@@ -1098,13 +1092,9 @@ class MPSModel:
             raise DivergenceError(self._locate_bad("non-finite velocity or pressure"))
         if courant > 1.0:
             raise DivergenceError(self._locate_bad(f"Courant number {courant:.3g} > 1 (max speed {speed:.3g} m/s)"))
-        if overflow is None:
-            overflow, out_of_grid = self.read_flags()
         if overflow > 0:
             raise DivergenceError(f"step {self.step_count}, t = {self.time:.5g} s: {overflow} neighbours beyond "
                                   f"the list capacity {MAX_NEIGHBOURS}: particles are clustering")
-        if escaped is None:
-            escaped = self.count_escaped(self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
         if escaped > 0 or out_of_grid > 0:
             raise DivergenceError(self._locate_bad(f"{max(escaped, out_of_grid)} fluid particle(s) left the tank"))
 
