@@ -290,6 +290,11 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         problems.append(("time.dt_min", scene.time.dt_min, f"must be below time.dt = {scene.time.dt}"))
     if 4 * dp > min(L, H):
         problems.append(("discretisation.spacing", dp, f"must be at most a quarter of the tank's smaller side ({min(L, H)})"))
+        return problems          # the checks below scale with dp and mean nothing (or overflow) beyond this
+    if dp < 1e-4 * min(L, H):
+        problems.append(("discretisation.spacing", dp, f"must be at least 1e-4 of the tank's smaller side ({min(L, H)}): "
+                         "finer would be over 10^8 particles"))
+        return problems
     if scene.water.depth is not None:
         if scene.water.depth > H:
             problems.append(("water.depth", scene.water.depth, f"must not exceed tank.height = {H}"))
