@@ -48,7 +48,9 @@ def timed(name, fn):
     return out
 
 
-for _ in range(args.steps):
+def staged_step():
+    """One step through the stage kernels (model.step runs fused ones), each phase timed."""
+    global iterations
     timed("explicit", lambda: (model.viscous_and_body_forces(), model.advance_explicit(dt)))
     timed("neighbours", model.update_neighbours)
     timed("density+surface", lambda: (model.compute_number_density(), model.detect_surface()))
@@ -58,8 +60,22 @@ for _ in range(args.steps):
     iterations += its
     timed("correction", lambda: (model.extrapolate_dummy_pressure(), model.pressure_acceleration(), model.correct(dt)))
     timed("collisions", lambda: (model.collision_impulses(model.collision_restitution), model.apply_collisions(dt)))
+
+
+# The stage kernels are not the ones model.step launches: one untimed staged step compiles them.
+staged_step()
+for k in phases:
+    phases[k] = 0.0
+iterations = 0
+for _ in range(args.steps):
+    staged_step()
 total = sum(phases.values())
 print(f"{'phase':18s} {'ms/step':>9s} {'share':>6s}")
 for k, v in phases.items():
     print(f"{k:18s} {v / args.steps * 1e3:9.2f} {v / total * 100:5.1f}%")
 print(f"{'total':18s} {total / args.steps * 1e3:9.2f}   ({iterations / args.steps:.0f} CG iterations per step, warm start)")
+t = time.perf_counter()
+for _ in range(args.steps):
+    model.step(dt)
+ti.sync()
+print(f"model.step (the fused kernels a run launches): {(time.perf_counter() - t) / args.steps * 1e3:.2f} ms/step")
