@@ -115,19 +115,32 @@ def cmd_check(args) -> int:
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
     from .config import scene_warnings
-    from .solver import PARALLEL_THRESHOLD, field_bytes_per_particle
+    from .solver import field_bytes_per_particle
     per = field_bytes_per_particle()
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
-    # run-time estimate from bench/step.py and the demo on this machine: CG dominates, about
-    # 1.5 sqrt(N) warm-started iterations a step, 1.4e-8 s per particle-iteration in parallel
-    # (136,788 particles: 1.08 s a step), about 5e-8 s serially (1,418 particles: 5.7 ms a step)
-    n = c["total"]
-    per_step = (1.4e-8 if n >= PARALLEL_THRESHOLD else 5e-8) * n * 1.5 * math.sqrt(n)
+    per_step = estimated_step_seconds(c["total"], scene.solver.preconditioner)
     print(f"  run time (rough) {per_step:.3g} s a step, {per_step * steps / 3600:.3g} h in all on 2 cores "
-          f"(from this machine's benchmarks; within a factor of two)")
+          f"({scene.solver.preconditioner}; from the benchmarks on 2-core hosts; within a factor of two)")
     for w in scene_warnings(scene):
         print(f"  warning: {w}")
     return EXIT_OK
+
+
+def estimated_step_seconds(particles: int, preconditioner: str) -> float:
+    """Rough wall time of one step on 2 CPU cores, from the benchmarks (README, Performance).
+
+    Jacobi: CG dominates, about 1.5 sqrt(N) warm-started iterations a step at 1.4e-8 s per particle-
+    iteration in parallel (bench/step.py: 136,788 particles, 1.08 s a step), 5e-8 s serially (1,418
+    particles: 5.7 ms).  Multigrid: 15-23 iterations whatever the size, so about linear in N: 1.7 us a
+    particle in parallel (bench/step.py, 136,788 particles: 233 ms a step on the 2026-12-16 AMD EPYC host,
+    1.9-3.0 us in bench/scaling.py from 23,000 to 539,000 particles on earlier hosts) and 6 us serially
+    (bench/small_scene.py: 1,118 particles, 6.9 ms; the wave tank of the tests, 5,265 particles, 31 ms)."""
+    from .solver import PARALLEL_THRESHOLD
+
+    n = particles
+    if preconditioner == "multigrid":
+        return (1.7e-6 if n >= PARALLEL_THRESHOLD else 6e-6) * n
+    return (1.4e-8 if n >= PARALLEL_THRESHOLD else 5e-8) * n * 1.5 * math.sqrt(n)
 
 
 def cmd_run(args) -> int:
