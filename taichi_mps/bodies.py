@@ -108,22 +108,35 @@ def default_added_mass(body: Body, scene: Scene) -> tuple[float, float, float]:
     return (rho * math.pi * draft ** 2 / 2, rho * math.pi * b * b / 2, rho * math.pi * b ** 4 / 16)
 
 
+def equilibrium_draft(body: Body, scene: Scene) -> float:
+    """Draft at which the upright box's buoyancy carries its weight, ``m / (rho B)`` (may exceed its height:
+    then it sinks)."""
+    return body.body_mass / (scene.physics.density * body.size[0])
+
+
 def box_hydrostatics(body: Body, scene: Scene) -> dict:
-    """Upright box floating at the still level: displaced area, buoyancy, KB, BM, GM and C44 (wall-sided)."""
+    """Upright box at the still level: draft, displaced area, buoyancy, KB, BM, GM and C44 (wall-sided).
+
+    The draft is the one the box is placed at (``placed_draft``) where it cannot heave (held, forced, or
+    heave not free: the paper's cases), and its equilibrium draft where it heaves freely (``draft_from``
+    says which), since that is where it rolls; the centre of gravity keeps its height above the keel."""
     rho, g = scene.physics.density, scene.physics.gravity
     B, Hb = body.size
     bottom = body.center[1] - 0.5 * Hb
     depth = scene.water.depth
     if depth is None:
         return {}
-    d = min(max(depth - bottom, 0.0), Hb)
+    placed = min(max(depth - bottom, 0.0), Hb)
+    d, draft_from = placed, "placement"
+    if "heave" in body.free and body.motion is None and 0.0 < equilibrium_draft(body, scene) < Hb:
+        d, draft_from = equilibrium_draft(body, scene), "equilibrium"
     area = B * d
-    gy = body.gravity_centre[1]
+    kg = body.gravity_centre[1] - bottom           # centre of gravity above the keel
     kb = 0.5 * d
     bm = B * B / (12 * d) if d > 0 else math.inf
-    gm = kb + bm - (gy - bottom)
-    return {"draft": d, "area": area, "buoyancy": rho * g * area, "KB": kb, "BM": bm, "GM": gm,
-            "C44": rho * g * area * gm}
+    gm = kb + bm - kg
+    return {"draft": d, "placed_draft": placed, "draft_from": draft_from, "area": area, "buoyancy": rho * g * area,
+            "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm}
 
 
 def wall_sided_moment(body: Body, scene: Scene, theta: float) -> float:

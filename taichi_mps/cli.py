@@ -109,7 +109,8 @@ def cmd_check(args) -> int:
                   f"kg m^2 about G, free {b.free or 'none'}" + (f", forced {b.motion.dof}" if b.motion else ""))
             h = box_hydrostatics(b, scene) if scene.water.depth is not None else {}
             if h:
-                print(f"                   upright at the still level: draft {h['draft']:.4g} m, buoyancy "
+                where = "floating upright" if h["draft_from"] == "equilibrium" else "upright as placed"
+                print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy "
                       f"{h['buoyancy']:.4g} N/m (weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, "
                       f"C44 {h['C44']:.4g} N m/rad")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "

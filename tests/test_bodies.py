@@ -55,6 +55,28 @@ def test_reference_hydrostatics_of_the_box():
         assert wall_sided_moment(scene.bodies[0], scene, math.radians(deg)) == pytest.approx(ref, rel=2e-4)
 
 
+def test_a_box_free_to_heave_rolls_about_its_floating_draft_not_its_placement():
+    """A box placed off its floating draft: held (roll only) it keeps the placed draft; free to heave, the
+    hydrostatics are those of weight = buoyancy, with G still at its height above the keel."""
+    from taichi_mps.config import scene_warnings
+
+    # density 600 placed at a draft of 0.05 m; it floats at 0.06 m: KB 0.03, BM 0.09 / (12 0.06), KG 0.05
+    held = _scene(density=600.0, free=["roll"]).bodies[0]
+    scene = _scene(density=600.0, free=["heave", "roll"])
+    h_held = box_hydrostatics(held, scene)
+    h = box_hydrostatics(scene.bodies[0], scene)
+    assert h_held["draft"] == pytest.approx(0.05) and h_held["draft_from"] == "placement"
+    assert h["draft"] == pytest.approx(0.06) and h["draft_from"] == "equilibrium" and h["placed_draft"] == pytest.approx(0.05)
+    assert h["buoyancy"] == pytest.approx(scene.bodies[0].body_mass * scene.physics.gravity)
+    assert h["GM"] == pytest.approx(0.03 + 0.09 / 0.72 - 0.05)
+    warnings = scene_warnings(scene)
+    assert any("bodies[0].center" in w and "0.06 m" in w and "center y = 0.19" in w for w in warnings), warnings
+    assert not any("bodies[0]" in w for w in scene_warnings(_scene(free=["heave", "roll"])))   # placed floating
+    assert not any("bodies[0]" in w for w in scene_warnings(_scene(density=600.0, free=["roll"])))
+    sinking = scene_warnings(_scene(density=1100.0, free=["heave"]))
+    assert any("bodies[0].density = 1100" in w and "sinks" in w for w in sinking), sinking
+
+
 def test_fluid_is_removed_from_the_box():
     scene = _scene(roll=10.0)
     p = build_particles(scene)
