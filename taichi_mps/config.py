@@ -431,6 +431,14 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
         if 2 * math.pi / k < 20 * dp:
             out.append(f"wavemaker.period = {w.period}: the wavelength is only {2 * math.pi / k / dp:.3g} spacings")
+        if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
+            from .wavemaker import group_velocity
+
+            far_end = "beach" if scene.beach is not None else "wall"
+            back = 2 * scene.tank.length / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
+            if back < scene.time.end:
+                out.append(f"sponges: none on the right, so the far end ({far_end}) sends the waves back; the "
+                           f"reflection reaches the paddle after about {back:.3g} s of the {scene.time.end:g} s run")
     if scene.water.depth is not None:
         courant = math.sqrt(scene.physics.gravity * scene.water.depth) * scene.time.dt / dp
         if courant > 0.5:

@@ -118,3 +118,22 @@ def test_near_breaking_wave_warns_in_check(tmp_path):
     path.write_text(yaml.safe_dump(dict(WAVES, wavemaker={"period": 1.0, "height": 0.17})))
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", str(path)], capture_output=True, text=True)
     assert r.returncode == 0 and "warning: wavemaker.height" in r.stdout and "stroke" in r.stdout
+
+
+def test_a_wave_tank_without_a_far_sponge_warns_when_the_reflection_returns_in_the_run():
+    from taichi_mps.config import scene_warnings
+    from taichi_mps.wavemaker import group_velocity
+
+    waves = dict(WAVES, wavemaker={"period": 1.0, "height": 0.05})
+    scene = load_scene(dict(waves, sponges=[]))
+    back = 2 * scene.tank.length / group_velocity(1.0, 0.4, scene.physics.gravity)
+    long_run = load_scene(dict(waves, sponges=[], time={"dt": 1e-3, "end": 2 * back}))
+    assert any(w.startswith("sponges: none on the right") and f"{back:.3g} s" in w for w in scene_warnings(long_run))
+    short_run = load_scene(dict(waves, sponges=[], time={"dt": 1e-3, "end": 0.5 * back}))
+    assert not any(w.startswith("sponges") for w in scene_warnings(short_run))
+    left_only = load_scene(dict(waves, sponges=[{"side": "left", "length": 0.5, "strength": 10.0}],
+                                time={"dt": 1e-3, "end": 2 * back}))
+    assert any(w.startswith("sponges") for w in scene_warnings(left_only))
+    absorbed = load_scene(dict(waves, sponges=[{"side": "right", "length": 0.5, "strength": 10.0}],
+                               time={"dt": 1e-3, "end": 2 * back}))
+    assert not any(w.startswith("sponges") for w in scene_warnings(absorbed))
