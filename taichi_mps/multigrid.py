@@ -20,8 +20,11 @@ Layout: all cell levels live in flat fields (level ``l`` at ``offset[l]``), thei
 too, so one piece of code serves every level.  On a CPU every cell level runs serially, and the
 V-cycle's cell hierarchy is one serial task with a run-time loop over the levels: its code no longer
 grows with the number of levels, which took the V-cycle kernel's cold compile from 16.9 s to ~2 s for a
-0.8 m tank (5 levels).  Where cell levels run in parallel (a GPU), each level is statically unrolled
-into its own top-level loops, as a parallel loop must be.
+0.8 m tank (5 levels).  Where cell levels run in parallel (a GPU, levels of 8,192 cells or more), each
+such level is statically unrolled into its own top-level loops, as a parallel loop must be, and the
+smaller levels below them run as the same serial task (from ``first_serial_level``): each unrolled level
+costs ~3 s of compile on a CPU's LLVM (all six of the dam-break tank's: 27 s), and the paper-size tank
+has two large levels of eight.
 """
 import math
 
@@ -81,8 +84,11 @@ class CellMultigrid:
         self.serial = model.serial
         self.streaming_serial = model.streaming_serial
         self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
-        #: every cell level serial (always on a CPU): the hierarchy runs as one task with a run-time level loop
-        self.hierarchy_serial = all(self.level_serial)
+        #: levels from this one down run serially (levels only shrink), as one task with a run-time level
+        #: loop; the levels above it (none on a CPU) are unrolled into parallel loops
+        self.first_serial_level = self.level_serial.index(True) if True in self.level_serial else self.levels
+        #: every cell level serial (always on a CPU)
+        self.hierarchy_serial = self.first_serial_level == 0
 
     def field_bytes(self) -> int:
         return self.offsets[-1] * (9 + 3) * 8 + self.model.n * 12
@@ -171,15 +177,15 @@ class CellMultigrid:
                 self.accept_update(l, c)
 
     @ti.func
-    def cell_hierarchy_serial(self):
-        """Levels 0 .. L of the V-cycle on the restricted residual r_0, as 2L + 1 stages over one body
-        (the code of a sweep is written once: each inlined copy costs seconds of compile): stages 0 .. L-1
-        go down (the first sweep from zero, SWEEPS - 1 more, the residual restricted to the parent
-        level), stage L is the coarsest level (COARSEST_SWEEPS from zero: the first is the same first
-        sweep), stages L+1 .. 2L go up (the parent's correction prolonged, SWEEPS sweeps)."""
-        L = self.levels - 1
+    def cell_hierarchy_serial(self, first):
+        """Levels first .. L of the V-cycle on the restricted residual r_first, as 2 (L - first) + 1 stages
+        over one body (the code of a sweep is written once: each inlined copy costs seconds of compile):
+        the first L - first go down (the first sweep from zero, SWEEPS - 1 more, the residual restricted
+        to the parent level), the middle one is the coarsest level (COARSEST_SWEEPS from zero: the first
+        is the same first sweep), the rest go up (the parent's correction prolonged, SWEEPS sweeps)."""
+        L = self.levels - 1 - first
         for stage in range(2 * L + 1):
-            l = stage if stage <= L else 2 * L - stage
+            l = first + (stage if stage <= L else 2 * L - stage)
             sweeps = SWEEPS
             if stage < L:
                 sweeps = SWEEPS - 1
@@ -211,7 +217,9 @@ class CellMultigrid:
 
     @ti.func
     def cell_hierarchy_unrolled(self):
-        for l in ti.static(range(self.levels - 1)):
+        """The levels above ``first_serial_level`` unrolled into parallel loops, the rest as one serial task."""
+        first = ti.static(self.first_serial_level)
+        for l in ti.static(range(first)):
             n = ti.static(self.shape[l][0] * self.shape[l][1])
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
@@ -221,14 +229,12 @@ class CellMultigrid:
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.restrict_residual(l, c)
-        L = ti.static(self.levels - 1)
-        ti.loop_config(serialize=True)
-        for _ in range(1):
-            for c in range(ti.static(self.shape[L][0] * self.shape[L][1])):
-                self.first_sweep(L, c)
-            self.smooth_serial(L, COARSEST_SWEEPS - 1)
-        for k in ti.static(range(self.levels - 1)):
-            l = ti.static(self.levels - 2 - k)
+        if ti.static(first < self.levels):
+            ti.loop_config(serialize=True)
+            for _ in range(1):
+                self.cell_hierarchy_serial(first)
+        for k in ti.static(range(first)):
+            l = ti.static(first - 1 - k)
             n = ti.static(self.shape[l][0] * self.shape[l][1])
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
@@ -271,16 +277,15 @@ class CellMultigrid:
                 for k in ti.static(range(9)):
                     if row[k] != 0.0:
                         ti.atomic_add(self.A[c, k], row[k])
-        if ti.static(self.hierarchy_serial):
-            ti.loop_config(serialize=True)
-            for _ in range(1):
-                for l in range(self.levels - 1):
-                    for c in range(self.level_cells(l)):
-                        self.galerkin_restrict(l, c)
-        else:
-            for l in ti.static(range(self.levels - 1)):
-                ti.loop_config(serialize=self.level_serial[l])
-                for c in range(ti.static(self.shape[l][0] * self.shape[l][1])):
+        first = ti.static(min(self.first_serial_level, self.levels - 1))
+        for l in ti.static(range(first)):
+            ti.loop_config(serialize=self.level_serial[l])
+            for c in range(ti.static(self.shape[l][0] * self.shape[l][1])):
+                self.galerkin_restrict(l, c)
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            for l in range(first, self.levels - 1):
+                for c in range(self.level_cells(l)):
                     self.galerkin_restrict(l, c)
 
     # ------------------------------------------------------------------ the V-cycle
@@ -312,7 +317,7 @@ class CellMultigrid:
         if ti.static(self.hierarchy_serial):
             ti.loop_config(serialize=True)
             for _ in range(1):
-                self.cell_hierarchy_serial()
+                self.cell_hierarchy_serial(0)
         else:
             self.cell_hierarchy_unrolled()
         # back to the fine level: prolongation and post-smoothing

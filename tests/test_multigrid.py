@@ -66,9 +66,10 @@ def test_multigrid_dam_break_with_a_floating_box_runs():
 def test_parallel_loops_give_the_serial_step(preconditioner):
     """Models above PARALLEL_THRESHOLD (and every model on a GPU) run parallel loops and drive the CG from
     Python; small ones run the fused serial kernels.  The same 40 dam-break steps both ways: the same CG
-    iterations and positions to round-off (parallel reductions may add in another order).  (With the
-    parallel model's cell levels also unrolled, ``model.mg.hierarchy_serial = False``, the GPU form, this
-    passed too, but compiling that V-cycle takes ~50 s: not in the suite.)"""
+    iterations and positions to round-off (parallel reductions may add in another order).  With
+    multigrid also the GPU form of the cell hierarchy: the large levels unrolled into parallel loops (here
+    the finest, forced), the rest one serial task (each unrolled level adds ~3 s of compile on a CPU: all
+    six took 27 s, so one is tested)."""
     from taichi_mps.scene import build_particles
     from taichi_mps.simulation import init_taichi
     from taichi_mps.solver import MPSModel
@@ -76,15 +77,21 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
     scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": preconditioner})
     init_taichi("cpu")
     runs = []
-    for serial in (True, False):
-        model = MPSModel(scene, build_particles(scene), serial=serial)
+    for variant in ("serial", "parallel") + (("parallel, finest cell level unrolled",) if preconditioner == "multigrid" else ()):
+        model = MPSModel(scene, build_particles(scene), serial=variant == "serial")
+        if variant.endswith("unrolled"):
+            mg = model.mg
+            assert mg.hierarchy_serial and mg.levels > 2
+            mg.first_serial_level, mg.hierarchy_serial, mg.level_serial[0] = 1, False, False
         its = []
         for _ in range(40):
             model.step(scene.time.dt)
             its.append(model.last_cg_iterations)
         runs.append((model.position.to_numpy(), its, model.max_speed))
-    (x_serial, its_serial, v_serial), (x_parallel, its_parallel, v_parallel) = runs
-    assert its_serial == its_parallel and min(its_serial) > 0
-    assert np.abs(x_serial - x_parallel).max() < 1e-12
-    assert v_parallel == pytest.approx(v_serial, rel=1e-9) and v_serial > 0.1
+    x_serial, its_serial, v_serial = runs[0]
+    assert min(its_serial) > 0 and v_serial > 0.1
+    for x_parallel, its_parallel, v_parallel in runs[1:]:
+        assert its_serial == its_parallel
+        assert np.abs(x_serial - x_parallel).max() < 1e-12
+        assert v_parallel == pytest.approx(v_serial, rel=1e-9)
 
