@@ -800,17 +800,18 @@ class MPSModel:
         max_it = self.scene.solver.max_iterations
         if self.serial:
             self.mg_solve_serial(max_it)
-            rr, state, its = self.cg_status()
-            return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+            return self._cg_result(bnorm)
         self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
-        state = 0.0
-        its = 0
-        while its < max_it:
+        while True:
             self.mg_step_matrix()
-            rr, state, its = self.cg_status()
-            if state != 0.0:
-                break
+            _, state, its = self.cg_status()
+            if state != 0.0 or its >= max_it:
+                return self._cg_result(bnorm)
             self.mg_step_precondition()
+
+    def _cg_result(self, bnorm: float) -> tuple[int, float]:
+        """(iterations, ||r|| / ||b||) from the CG scalars."""
+        rr, _, its = self.cg_status()
         return int(its), math.sqrt(max(rr, 0.0)) / bnorm
 
     def solve_pressure(self, bnorm: Optional[float] = None) -> tuple[int, float]:
@@ -831,16 +832,14 @@ class MPSModel:
         max_it = self.scene.solver.max_iterations
         if self.serial:
             self.cg_solve_serial(max_it)
-            rr, state, its = self.cg_status()
-            return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+            return self._cg_result(bnorm)
         done = 0
         while done < max_it:
             self.cg_iterations(CG_BLOCK)
             done += CG_BLOCK
-            rr, state, its = self.cg_status()
-            if state != 0.0:
+            if self.cg_status()[1] != 0.0:
                 break
-        return int(its), math.sqrt(max(rr, 0.0)) / bnorm
+        return self._cg_result(bnorm)
 
     @ti.kernel
     def extrapolate_dummy_pressure(self):
