@@ -6,7 +6,7 @@ this script runs the two ends of the range, each in its own tank sized to its wa
 one wavelength from the paddle, a pair a quarter wavelength apart for the reflection, a beach under a
 sponge about a wavelength long), and prints period, height, phase against linear theory and reflection:
 
-    python bench/wave_conditions.py [--only deep|long] [--threads N] [--out DIR]
+    python bench/wave_conditions.py [--only deep|long|long_sponge] [--threads N] [--out DIR]
 
 Every condition keeps H/dp = 4 (as the test's) and the long-wave Courant number
 ``sqrt(g h) dt / dp`` near 0.2.
@@ -49,6 +49,9 @@ CONDITIONS = dict([
     # long period: L = 2.34 m, kh = 0.80 (towards shallow water), H/L = 0.017; gauges 1.0 / 1.585 m
     condition("long", period=1.5, depth=0.3, height=0.04, spacing=0.01, dt=1e-3, end=12.0,
               tank_length=4.6, beach_start=3.4, beach_slope=0.3, sponge_length=1.6, gauges=[1.0, 1.585]),
+    # the same long wave with a sponge of about one wavelength (2.4 m, from 3.0 m as above) over the beach
+    condition("long_sponge", period=1.5, depth=0.3, height=0.04, spacing=0.01, dt=1e-3, end=12.0,
+              tank_length=5.4, beach_start=4.2, beach_slope=0.3, sponge_length=2.4, gauges=[1.0, 1.585]),
 ])
 
 
