@@ -122,5 +122,7 @@ def test_dry_boundary_particles_tilt_the_corner_gradient_unless_left_out():
     away = np.sign(0.4 - x[corner])                         # +x at the left wall, -x at the right one
     assert np.all(acc[True][corner, 0] * away > 0.05)
     assert np.all(acc[True][corner, 1] < 0.9)
-    changed = fl & np.any(acc[True] != acc[False], axis=1)
+    # "changed" beyond round-off: the two variants are different compiled kernels, whose floating-point
+    # contractions may differ by CPU (on an AMD EPYC host every particle differed in the last bits)
+    changed = fl & np.any(np.abs(acc[True] - acc[False]) > 1e-9, axis=1)
     assert 0 < changed.sum() <= 12 and y[changed].min() > 0.34
