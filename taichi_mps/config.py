@@ -450,19 +450,20 @@ def scene_warnings(scene: Scene) -> list[str]:
 def _floating_body_warnings(scene: Scene) -> list[str]:
     """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
     and one heavier than the water it can displace sinks."""
+    from .bodies import box_hydrostatics, equilibrium_draft
+
     out = []
-    depth, rho = scene.water.depth, scene.physics.density
     for i, b in enumerate(scene.bodies):
         if "heave" not in b.free or b.motion is not None:
             continue
         B, Hb = b.size
-        floating = b.body_mass / (rho * B)
-        placed = min(max(depth - (b.center[1] - 0.5 * Hb), 0.0), Hb)
+        floating = equilibrium_draft(b, scene)
+        placed = box_hydrostatics(b, scene)["placed_draft"]
         if floating >= Hb:
             out.append(f"bodies[{i}].density = {b.body_mass / (B * Hb):.4g} kg/m^3 (mass {b.body_mass:.4g} kg/m): "
-                       f"not less than the water's {rho:g}, so the box, free to heave, sinks")
+                       f"not less than the water's {scene.physics.density:g}, so the box, free to heave, sinks")
         elif abs(placed - floating) > scene.spacing:
-            y = depth - floating + 0.5 * Hb
+            y = scene.water.depth - floating + 0.5 * Hb
             out.append(f"bodies[{i}].center = {list(b.center)}: placed at a draft of {placed:.4g} m, its floating "
                        f"draft is {floating:.4g} m, so it starts by heaving; center y = {y:.4g} starts it at rest")
     return out
