@@ -366,8 +366,10 @@ class Simulation:
         if self.model.bodies:
             self._finish_bodies()
         if self.frame_count:
-            self.log(f"frames: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
-                     f"(snapshot + render + PNG); steps: {self._wall_time / max(self.steps, 1) * 1e3:.2f} ms each")
+            what = "frames" if self.frames else "snapshots (no frames rendered)"
+            cost = "snapshot + render + PNG" if self.frames else "snapshot"
+            self.log(f"{what}: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
+                     f"({cost}); steps: {self._wall_time / max(self.steps, 1) * 1e3:.2f} ms each")
 
     def _finish_bodies(self):
         """Roll analyses and plots, and with waves the phase image, at the end of a run with bodies."""
