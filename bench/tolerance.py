@@ -24,5 +24,5 @@ for case in sorted(CASES):
         h = sim.body_histories()["box"]
         d = np.abs(h["theta_deg"] - stored[:, 1]).max()
         m = np.sqrt(np.mean((h["M_B"] - stored[:, 2]) ** 2))
-        print(f"{case:13s} tol {tol:.0e}: CG its mean {np.mean(sim._cg_iterations):.2f}, max roll diff {d:.2e} deg, "
+        print(f"{case:13s} tol {tol:.0e}: CG its mean {sim.summary()['cg_iterations_mean']:.2f}, max roll diff {d:.2e} deg, "
               f"moment rms diff {m:.2e} N m", flush=True)

@@ -87,8 +87,11 @@ class CellMultigrid:
         #: levels from this one down run serially (levels only shrink), as one task with a run-time level
         #: loop; the levels above it (none on a CPU) are unrolled into parallel loops
         self.first_serial_level = self.level_serial.index(True) if True in self.level_serial else self.levels
-        #: every cell level serial (always on a CPU)
-        self.hierarchy_serial = self.first_serial_level == 0
+
+    @property
+    def hierarchy_serial(self) -> bool:
+        """Every cell level serial (always on a CPU)."""
+        return self.first_serial_level == 0
 
     def field_bytes(self) -> int:
         return self.offsets[-1] * (9 + 3) * 8 + self.model.n * 12
@@ -202,7 +205,7 @@ class CellMultigrid:
                 for c in range(self.level_cells(l)):
                     self.restrict_residual(l, c)
 
-    # the parallel hierarchy (cell levels run in parallel, e.g. on a GPU): each level unrolled
+    # the large levels where cell levels run in parallel (e.g. on a GPU): each one unrolled
     @ti.func
     def smooth_static(self, l: ti.template(), sweeps: ti.template()):
         n = ti.static(self.shape[l][0] * self.shape[l][1])
@@ -216,8 +219,9 @@ class CellMultigrid:
                 self.accept_update(l, c)
 
     @ti.func
-    def cell_hierarchy_unrolled(self):
-        """The levels above ``first_serial_level`` unrolled into parallel loops, the rest as one serial task."""
+    def cell_hierarchy(self):
+        """The levels above ``first_serial_level`` unrolled into parallel loops (none on a CPU), the rest as
+        one serial task."""
         first = ti.static(self.first_serial_level)
         for l in ti.static(range(first)):
             n = ti.static(self.shape[l][0] * self.shape[l][1])
@@ -314,12 +318,7 @@ class CellMultigrid:
             c = self.fine_cell[i]
             if c >= 0:
                 ti.atomic_add(self.r[c], self.fine_tmp[i])
-        if ti.static(self.hierarchy_serial):
-            ti.loop_config(serialize=True)
-            for _ in range(1):
-                self.cell_hierarchy_serial(0)
-        else:
-            self.cell_hierarchy_unrolled()
+        self.cell_hierarchy()
         # back to the fine level: prolongation and post-smoothing
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):

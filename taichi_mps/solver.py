@@ -800,18 +800,19 @@ class MPSModel:
         max_it = self.scene.solver.max_iterations
         if self.serial:
             self.mg_solve_serial(max_it)
-            return self._cg_result(bnorm)
+            return self._cg_result(self.cg_status(), bnorm)
         self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
         while True:
             self.mg_step_matrix()
-            _, state, its = self.cg_status()
-            if state != 0.0 or its >= max_it:
-                return self._cg_result(bnorm)
+            status = self.cg_status()
+            if status[1] != 0.0 or status[2] >= max_it:
+                return self._cg_result(status, bnorm)
             self.mg_step_precondition()
 
-    def _cg_result(self, bnorm: float) -> tuple[int, float]:
-        """(iterations, ||r|| / ||b||) from the CG scalars."""
-        rr, _, its = self.cg_status()
+    @staticmethod
+    def _cg_result(status, bnorm: float) -> tuple[int, float]:
+        """(iterations, ||r|| / ||b||) from :meth:`cg_status`'s (r.r, state, iterations)."""
+        rr, _, its = status
         return int(its), math.sqrt(max(rr, 0.0)) / bnorm
 
     def solve_pressure(self, bnorm: Optional[float] = None) -> tuple[int, float]:
@@ -832,14 +833,14 @@ class MPSModel:
         max_it = self.scene.solver.max_iterations
         if self.serial:
             self.cg_solve_serial(max_it)
-            return self._cg_result(bnorm)
+            return self._cg_result(self.cg_status(), bnorm)
         done = 0
-        while done < max_it:
+        while True:
             self.cg_iterations(CG_BLOCK)
             done += CG_BLOCK
-            if self.cg_status()[1] != 0.0:
-                break
-        return self._cg_result(bnorm)
+            status = self.cg_status()
+            if status[1] != 0.0 or done >= max_it:
+                return self._cg_result(status, bnorm)
 
     @ti.kernel
     def extrapolate_dummy_pressure(self):

@@ -82,7 +82,7 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
         if variant.endswith("unrolled"):
             mg = model.mg
             assert mg.hierarchy_serial and mg.levels > 2
-            mg.first_serial_level, mg.hierarchy_serial, mg.level_serial[0] = 1, False, False
+            mg.first_serial_level, mg.level_serial[0] = 1, False
         its = []
         for _ in range(40):
             model.step(scene.time.dt)
