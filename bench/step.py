@@ -79,3 +79,38 @@ for _ in range(args.steps):
     model.step(dt)
 ti.sync()
 print(f"model.step (the fused kernels a run launches): {(time.perf_counter() - t) / args.steps * 1e3:.2f} ms/step")
+
+# The same fused step, each of its launches timed (wrapped with a sync, so a little slower than above).
+fused = collections.OrderedDict()
+
+
+def timing(name, fn):
+    def wrapped(*a, **k):
+        t0 = time.perf_counter()
+        out = fn(*a, **k)
+        ti.sync()
+        fused[name] = fused.get(name, 0.0) + time.perf_counter() - t0
+        return out
+    return wrapped
+
+
+names = {"predict": "predict (explicit, neighbours, density, surface, row sizes)",
+         "fill_pressure_equation": "PPE fill", "handle_floating_groups": "singular groups",
+         "cg_start": "CG start", "solve_pressure": "CG (with the multigrid setup)",
+         "finish_step": "finish (gradient, correction, collisions, checks)"}
+if model.mg is not None:
+    names = {**names, "solve_pressure": "CG"}
+    model.mg.build = timing("multigrid setup", model.mg.build)
+for attr, name in names.items():
+    setattr(model, attr, timing(name, getattr(model, attr)))
+t = time.perf_counter()
+for _ in range(args.steps):
+    model.step(dt)
+ti.sync()
+total = time.perf_counter() - t
+print(f"{'fused launch':52s} {'ms/step':>9s}")
+for k, v in fused.items():
+    if k == "CG" and "multigrid setup" in fused:
+        v -= fused["multigrid setup"]
+    print(f"{k:52s} {v / args.steps * 1e3:9.2f}")
+print(f"{'total (with Python between launches)':52s} {total / args.steps * 1e3:9.2f}")

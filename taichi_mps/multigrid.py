@@ -9,34 +9,58 @@ structured grid of 3 x 3 entries.  A fine pair in cells two apart (possible once
 lattice: on it, pairs in 2-dp cells two apart are at least 3 dp apart) is lumped into the diagonals of its
 two cells (row sums and symmetry kept), so level 1 needs no 5 x 5 stencil.
 
-One application ``z = M r`` is a symmetric V-cycle: ``nu`` damped-Jacobi sweeps (weight ``omega``) before
-and after the coarse correction on every level, the correction scaled by ``overcorrection`` (unsmoothed
-aggregation under-corrects smooth errors; a factor 1.8 restores the convergence rate), and ``nu``
-times more sweeps on the coarsest level.  Jacobi sweeps from a zero guess and the symmetric pre/post
-pairing make ``M`` symmetric, so it preconditions CG.  Empty cells (no unknowns) have a zero diagonal
-and are skipped.
+One application ``z = M r`` is a symmetric V-cycle.  On the particles: one damped-Jacobi sweep (weight
+``FINE_OMEGA``, 0.9) from zero before the coarse correction and one after.  On every cell level: ``SWEEPS``
+Gauss-Seidel sweeps before the coarse correction and as many after, in the opposite order (lexicographic
+forward down the V, backward up it), the correction scaled by ``overcorrection`` (unsmoothed aggregation
+under-corrects smooth errors; a factor 1.8 restores the convergence rate), and ``COARSEST_GS_PAIRS``
+forward + backward pairs on the coarsest level.  A backward sweep is the adjoint of a forward one, so
+the V-cycle is symmetric and preconditions CG.  (``smoother="jacobi"`` keeps the previous cell smoother,
+``SWEEPS`` damped-Jacobi sweeps and ``COARSEST_SWEEPS`` on the coarsest level, for comparison.)  Empty
+cells (no unknowns) have a zero diagonal and are skipped.
+
+Why Gauss-Seidel on the cells (bench/multigrid_smoother.py, paper-size still-water tank, the two
+smoothers interleaved in one process): 10.5 CG iterations a step instead of 14.5 and a step of 160 ms
+instead of 205.  A sweep updates in place, so it needs no second pass to copy the new values, and each
+update already sees its neighbours' new ones; the serial sweeps visit only the box of cells that can
+hold unknowns (``occupied``).  Where cell levels run in parallel (a
+GPU's large levels, below), the sweep visits the four colours of a 2 x 2 colouring in turn (no two cells
+of a colour are stencil neighbours, so each colour is one parallel loop): a valid Gauss-Seidel, but in
+another order, and 1.6 iterations a step weaker than the lexicographic one on a CPU.
 
 Layout: all cell levels live in flat fields (level ``l`` at ``offset[l]``), their shapes in small fields
-too, so one piece of code serves every level.  On a CPU every cell level runs serially, and the
-V-cycle's cell hierarchy is one serial task with a run-time loop over the levels: its code no longer
-grows with the number of levels, which took the V-cycle kernel's cold compile from 16.9 s to ~2 s for a
-0.8 m tank (5 levels).  Where cell levels run in parallel (a GPU, levels of 8,192 cells or more), each
-such level is statically unrolled into its own top-level loops, as a parallel loop must be, and the
-smaller levels below them run as the same serial task (from ``first_serial_level``): each unrolled level
-costs ~3 s of compile on a CPU's LLVM (all six of the dam-break tank's: 27 s), and the paper-size tank
-has two large levels of eight.
+too, so one piece of code serves every level.  The flat fields have a zero margin of more than a cell
+column at both ends, so the 3 x 3 stencil reads its nine values with no bounds checks: a neighbour off
+the grid (past the level's first or last column, or the wrap-around past a column's end) is a cell of
+the margin or of the level beside it, always finite, and its stencil entry is zero.
+
+On a CPU every cell level runs serially, and the V-cycle's cell hierarchy is one serial task with a
+run-time loop over the levels: its code no longer grows with the number of levels, which took the
+V-cycle kernel's cold compile from 16.9 s to ~2 s for a 0.8 m tank (5 levels).  Where cell levels run
+in parallel (a GPU, levels of 8,192 cells or more), each such level is statically unrolled into its own
+top-level loops, as a parallel loop must be, and the smaller levels below them run as the same serial
+task (from ``first_serial_level``): each unrolled level costs ~3 s of compile on a CPU's LLVM (all six
+of the dam-break tank's: 27 s), and the paper-size tank has two large levels of eight.
 """
 import math
 
 import taichi as ti
 
-#: tuned on the paper-size still-water tank (bench/step.py, dp = 0.004, tolerance 1e-8): CG iterations per
-#: step 26.4 at (omega 0.7, 1 sweep, overcorrection 1.5), 19.1 at (0.8, 2, 1.5), 14.9 at (0.8, 2, 1.8),
-#: 16.8 at (0.8, 2, 2.0); a coarse correction scaled by 2 or more no longer reduces the error in the A-norm
+#: tuned on the paper-size still-water tank (bench/step.py, dp = 0.004, tolerance 1e-8), with damped Jacobi
+#: on the cells: CG iterations per step 26.4 at (omega 0.7, 1 sweep, overcorrection 1.5), 19.1 at
+#: (0.8, 2, 1.5), 14.9 at (0.8, 2, 1.8), 16.8 at (0.8, 2, 2.0); a coarse correction scaled by 2 or more no
+#: longer reduces the error in the A-norm.  With Gauss-Seidel on the cells (interleaved, one process):
+#: 1 sweep 14.50, 2 sweeps 11.45, 3 sweeps 10.45 iterations (but a slower step: 227 against 215 ms);
+#: at 2 sweeps overcorrection 1.6 13.50 and 2.0 12.60; 4 or 8 coarsest pairs the same 11.45; then the
+#: particles' Jacobi weight 0.7 12.80, 0.9 10.95, 1.0 11.80; at 0.9 overcorrection 1.9 10.55, 2.0 12.00,
+#: 2 coarsest pairs 10.50 (1 or 4 with overcorrection 1.9: 10.55)
 OMEGA = 0.8
+FINE_OMEGA = {"gauss-seidel": 0.9, "jacobi": OMEGA}
 SWEEPS = 2
 COARSEST_SWEEPS = 30
+COARSEST_GS_PAIRS = 2
 OVERCORRECTION = 1.8
+SMOOTHERS = ("gauss-seidel", "jacobi")
 MIN_CELLS = 16
 #: levels with fewer cells run their loops serially (a parallel dispatch costs more than the work)
 SERIAL_CELLS = 8192
@@ -46,8 +70,13 @@ CENTRE = 4
 
 @ti.data_oriented
 class CellMultigrid:
-    def __init__(self, model):
+    def __init__(self, model, smoother: str = "gauss-seidel"):
+        if smoother not in SMOOTHERS:
+            raise ValueError(f"multigrid smoother {smoother!r}: expected one of {SMOOTHERS}")
         self.model = model
+        self.smoother = smoother
+        #: the damped-Jacobi weight on the particles
+        self.fine_omega = FINE_OMEGA[smoother]
         dp = model.dp
         width = model.ncx * model.cell_size
         height = model.ncy * model.cell_size
@@ -62,14 +91,20 @@ class CellMultigrid:
                 break
             nx, ny = (nx + 1) // 2, (ny + 1) // 2
         self.levels = len(self.shape)
-        self.offsets = [0]
+        #: the zero margin at each end of the flat fields (see the module docstring)
+        self.margin = self.shape[0][1] + 2
+        self.offsets = [self.margin]
         for nx, ny in self.shape:
             self.offsets.append(self.offsets[-1] + nx * ny)
-        total = self.offsets[-1]
+        total = self.offsets[-1] + self.margin
+        self.total = total
         self.A = ti.field(ti.f64, (total, 9))
         self.r = ti.field(ti.f64, total)
         self.e = ti.field(ti.f64, total)
         self.t = ti.field(ti.f64, total)
+        self.inverse_diagonal = ti.field(ti.f64, total)
+        #: the finest level's cells holding unknowns lie in columns box[0]..box[1], rows box[2]..box[3]
+        self.box = ti.field(ti.i32, 4)
         self.level_offset = ti.field(ti.i32, self.levels + 1)
         self.level_nx = ti.field(ti.i32, self.levels)
         self.level_ny = ti.field(ti.i32, self.levels)
@@ -94,21 +129,18 @@ class CellMultigrid:
         return self.first_serial_level == 0
 
     def field_bytes(self) -> int:
-        return self.offsets[-1] * (9 + 3) * 8 + self.model.n * 12
+        return self.total * (9 + 4) * 8 + self.model.n * 12
 
     # ------------------------------------------------------------------ level-generic cell operations
     @ti.func
     def stencil_apply(self, l, x: ti.template(), c):
-        """(A_l x)_c for the cell with local index c of level l (x a flat field over all levels)."""
-        off = self.level_offset[l]
-        nx = self.level_nx[l]
+        """(A_l x)_c for the cell with local index c of level l (x a flat field over all levels; no bounds
+        checks: see the module docstring)."""
+        g = self.level_offset[l] + c
         ny = self.level_ny[l]
-        cx, cy = c // ny, c % ny
         y = 0.0
         for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
-            nxx, nyy = cx + ox, cy + oy
-            if 0 <= nxx < nx and 0 <= nyy < ny:
-                y += self.A[off + c, (ox + 1) * 3 + oy + 1] * x[off + nxx * ny + nyy]
+            y += self.A[g, (ox + 1) * 3 + oy + 1] * x[g + ox * ny + oy]
         return y
 
     @ti.func
@@ -167,6 +199,39 @@ class CellMultigrid:
                     ti.atomic_add(self.A[C, (Ox + 1) * 3 + Oy + 1], a)
 
     @ti.func
+    def gauss_seidel_update(self, l, c, fresh: ti.template()):
+        """e_c = (r_c - sum_{j != c} a_cj e_j) / a_cc in place on cell c of level l (an empty cell's inverse
+        diagonal is zero, so it stays at zero).  ``fresh``: the offset in y (-1 or +1) of the neighbour the
+        previous update wrote, whose term is added last so that the chain from one update to the next is
+        one multiply-add long; 0 where there is none (a colour of the parallel sweep)."""
+        g = self.level_offset[l] + c
+        ny = self.level_ny[l]
+        y = self.r[g]
+        for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+            if ti.static((ox, oy) != (0, 0) and (ox, oy) != (0, fresh)):
+                y -= self.A[g, (ox + 1) * 3 + oy + 1] * self.e[g + ox * ny + oy]
+        if ti.static(fresh != 0):
+            y -= self.A[g, CENTRE + fresh] * self.e[g + fresh]
+        self.e[g] = y * self.inverse_diagonal[g]
+
+    @ti.func
+    def colour_cell(self, l, colour, j):
+        """Local index of the j-th cell of a colour of level l's 2 x 2 colouring."""
+        ny = self.level_ny[l]
+        ax, ay = colour // 2, colour % 2
+        per_column = (ny - ay + 1) // 2
+        return (ax + 2 * (j // per_column)) * ny + ay + 2 * (j % per_column)
+
+    @ti.func
+    def colour_cells(self, l, colour):
+        ax, ay = colour // 2, colour % 2
+        return ((self.level_nx[l] - ax + 1) // 2) * ((self.level_ny[l] - ay + 1) // 2)
+
+    @ti.func
+    def zero_correction(self, l, c):
+        self.e[self.level_offset[l] + c] = 0.0
+
+    @ti.func
     def level_cells(self, l):
         return self.level_nx[l] * self.level_ny[l]
 
@@ -180,7 +245,65 @@ class CellMultigrid:
                 self.accept_update(l, c)
 
     @ti.func
+    def occupied(self, l):
+        """Columns x0..x1 and rows y0..y1 of level l that can hold unknowns (the finest level's box, halved
+        per level): the serial Gauss-Seidel hierarchy visits only these; every cell outside has a zero row
+        and zero couplings, so its stale values are multiplied by zero."""
+        return (self.box[0] >> l, self.box[1] >> l, self.box[2] >> l, self.box[3] >> l)
+
+    @ti.func
+    def gauss_seidel_serial(self, l, sweeps, backward: ti.template()):
+        """Lexicographic Gauss-Seidel sweeps on the occupied cells of level l, backward (the adjoint of
+        forward) if ``backward``."""
+        x0, x1, y0, y1 = self.occupied(l)
+        ny = self.level_ny[l]
+        for sweep in range(sweeps):
+            for kx in range(x1 - x0 + 1):
+                for ky in range(y1 - y0 + 1):
+                    if ti.static(backward):
+                        self.gauss_seidel_update(l, (x1 - kx) * ny + y1 - ky, 1)
+                    else:
+                        self.gauss_seidel_update(l, (x0 + kx) * ny + y0 + ky, -1)
+
+    @ti.func
     def cell_hierarchy_serial(self, first):
+        if ti.static(self.smoother == "jacobi"):
+            self.cell_hierarchy_serial_jacobi(first)
+        else:
+            self.cell_hierarchy_serial_gauss_seidel(first)
+
+    @ti.func
+    def cell_hierarchy_serial_gauss_seidel(self, first):
+        """Levels first .. L of the V-cycle on the restricted residual r_first, as 2 (L - first) + 1 stages
+        over one body: down (from zero, SWEEPS forward sweeps, the residual restricted to the parent
+        level), the coarsest level (from zero, COARSEST_GS_PAIRS forward + backward pairs), up (the
+        parent's correction prolonged, SWEEPS backward sweeps)."""
+        L = self.levels - 1 - first
+        for stage in range(2 * L + 1):
+            l = first + (stage if stage <= L else 2 * L - stage)
+            x0, x1, y0, y1 = self.occupied(l)
+            ny = self.level_ny[l]
+            if stage <= L:
+                for cx in range(x0, x1 + 1):
+                    for cy in range(y0, y1 + 1):
+                        self.zero_correction(l, cx * ny + cy)
+                if stage < L:
+                    self.gauss_seidel_serial(l, SWEEPS, False)
+                    for cx in range(x0, x1 + 1):
+                        for cy in range(y0, y1 + 1):
+                            self.restrict_residual(l, cx * ny + cy)
+                else:
+                    for pair in range(COARSEST_GS_PAIRS):
+                        self.gauss_seidel_serial(l, 1, False)
+                        self.gauss_seidel_serial(l, 1, True)
+            else:
+                for cx in range(x0, x1 + 1):
+                    for cy in range(y0, y1 + 1):
+                        self.prolong_correction(l, cx * ny + cy)
+                self.gauss_seidel_serial(l, SWEEPS, True)
+
+    @ti.func
+    def cell_hierarchy_serial_jacobi(self, first):
         """Levels first .. L of the V-cycle on the restricted residual r_first, as 2 (L - first) + 1 stages
         over one body (the code of a sweep is written once: each inlined copy costs seconds of compile):
         the first L - first go down (the first sweep from zero, SWEEPS - 1 more, the residual restricted
@@ -219,17 +342,34 @@ class CellMultigrid:
                 self.accept_update(l, c)
 
     @ti.func
+    def gauss_seidel_colours_static(self, l: ti.template(), backward: ti.template()):
+        """One Gauss-Seidel sweep of an unrolled level: the four colours in turn, each a parallel loop."""
+        for k in ti.static(range(4)):
+            colour = ti.static(3 - k if backward else k)
+            ti.loop_config(serialize=self.level_serial[l])
+            for j in range(self.colour_cells(l, colour)):
+                self.gauss_seidel_update(l, self.colour_cell(l, colour, j), 0)
+
+    @ti.func
     def cell_hierarchy(self):
         """The levels above ``first_serial_level`` unrolled into parallel loops (none on a CPU), the rest as
         one serial task."""
         first = ti.static(self.first_serial_level)
+        gauss_seidel = ti.static(self.smoother == "gauss-seidel")
         for l in ti.static(range(first)):
             n = ti.static(self.shape[l][0] * self.shape[l][1])
-            ti.loop_config(serialize=self.level_serial[l])
-            for c in range(n):
-                self.first_sweep(l, c)
-            if ti.static(SWEEPS > 1):
-                self.smooth_static(l, SWEEPS - 1)
+            if ti.static(gauss_seidel):
+                ti.loop_config(serialize=self.level_serial[l])
+                for c in range(n):
+                    self.zero_correction(l, c)
+                for _ in ti.static(range(SWEEPS)):
+                    self.gauss_seidel_colours_static(l, False)
+            else:
+                ti.loop_config(serialize=self.level_serial[l])
+                for c in range(n):
+                    self.first_sweep(l, c)
+                if ti.static(SWEEPS > 1):
+                    self.smooth_static(l, SWEEPS - 1)
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.restrict_residual(l, c)
@@ -243,14 +383,18 @@ class CellMultigrid:
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.prolong_correction(l, c)
-            self.smooth_static(l, SWEEPS)
+            if ti.static(gauss_seidel):
+                for _ in ti.static(range(SWEEPS)):
+                    self.gauss_seidel_colours_static(l, True)
+            else:
+                self.smooth_static(l, SWEEPS)
 
     # ------------------------------------------------------------------ setup: Galerkin operators
     @ti.kernel
     def build(self):
         nx1, ny1 = ti.static(self.shape[0])
         ti.loop_config(serialize=self.streaming_serial)
-        for g in range(self.offsets[-1]):
+        for g in range(self.total):
             for k in ti.static(range(9)):
                 self.A[g, k] = 0.0
         ti.loop_config(serialize=self.serial)
@@ -259,8 +403,9 @@ class CellMultigrid:
                 p = self.model.position[i]
                 cx = ti.max(0, ti.min(nx1 - 1, int(ti.floor((p[0] - self.x0) / self.h1))))
                 cy = ti.max(0, ti.min(ny1 - 1, int(ti.floor((p[1] - self.y0) / self.h1))))
-                self.fine_cell[i] = cx * ny1 + cy
+                self.fine_cell[i] = self.offsets[0] + cx * ny1 + cy
                 self.fine_cell_xy[i] = ti.Vector([cx, cy])
+
             else:
                 self.fine_cell[i] = -1
         ti.loop_config(serialize=self.serial)
@@ -291,6 +436,22 @@ class CellMultigrid:
             for l in range(first, self.levels - 1):
                 for c in range(self.level_cells(l)):
                     self.galerkin_restrict(l, c)
+        # the inverse diagonals, and the box of the finest level's occupied cells (a loop of no atomic
+        # contention where streaming loops are serial, as on a CPU)
+        self.box[0] = nx1
+        self.box[1] = -1
+        self.box[2] = ny1
+        self.box[3] = -1
+        ti.loop_config(serialize=self.streaming_serial)
+        for g in range(self.offsets[0], self.offsets[-1]):
+            d = self.A[g, CENTRE]
+            self.inverse_diagonal[g] = 1.0 / d if d > 0.0 else 0.0
+            if d > 0.0 and g < self.offsets[1]:
+                c = g - self.offsets[0]
+                ti.atomic_min(self.box[0], c // ny1)
+                ti.atomic_max(self.box[1], c // ny1)
+                ti.atomic_min(self.box[2], c % ny1)
+                ti.atomic_max(self.box[3], c % ny1)
 
     # ------------------------------------------------------------------ the V-cycle
     @ti.func
@@ -308,9 +469,9 @@ class CellMultigrid:
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
-                z[i] = OMEGA * r[i] / self.model.diag[i]
+                z[i] = self.fine_omega * r[i] / self.model.diag[i]
         ti.loop_config(serialize=self.streaming_serial)
-        for g in range(self.offsets[-1]):
+        for g in range(self.offsets[0], self.offsets[-1]):
             self.r[g] = 0.0
         self.fine_residual(r, z)
         ti.loop_config(serialize=self.streaming_serial)
@@ -329,4 +490,4 @@ class CellMultigrid:
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
-                z[i] += OMEGA * self.fine_tmp[i] / self.model.diag[i]
+                z[i] += self.fine_omega * self.fine_tmp[i] / self.model.diag[i]

@@ -69,7 +69,10 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
     iterations and positions to round-off (parallel reductions may add in another order).  With
     multigrid also the GPU form of the cell hierarchy: the large levels unrolled into parallel loops (here
     the finest, forced), the rest one serial task (each unrolled level adds ~3 s of compile on a CPU: all
-    six took 27 s, so one is tested)."""
+    six took 27 s, so one is tested).  An unrolled level's Gauss-Seidel sweeps go colour by colour, not
+    in the serial hierarchy's order, so that preconditioner is another one: the CG still stops at the
+    same tolerance, within an iteration of the serial one each step, and the positions agree to far below
+    what the tolerance allows (1e-8 of the pressure equation's right-hand side)."""
     from taichi_mps.scene import build_particles
     from taichi_mps.simulation import init_taichi
     from taichi_mps.solver import MPSModel
@@ -87,10 +90,15 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
         for _ in range(40):
             model.step(scene.time.dt)
             its.append(model.last_cg_iterations)
-        runs.append((model.position.to_numpy(), its, model.max_speed))
-    x_serial, its_serial, v_serial = runs[0]
+        runs.append((variant, model.position.to_numpy(), its, model.max_speed))
+    _, x_serial, its_serial, v_serial = runs[0]
     assert min(its_serial) > 0 and v_serial > 0.1
-    for x_parallel, its_parallel, v_parallel in runs[1:]:
+    for variant, x_parallel, its_parallel, v_parallel in runs[1:]:
+        if variant.endswith("unrolled"):
+            assert max(abs(a - b) for a, b in zip(its_serial, its_parallel)) <= 1
+            assert np.abs(x_serial - x_parallel).max() < 1e-10
+            assert v_parallel == pytest.approx(v_serial, rel=1e-8)
+            continue
         assert its_serial == its_parallel
         assert np.abs(x_serial - x_parallel).max() < 1e-12
         assert v_parallel == pytest.approx(v_serial, rel=1e-9)
