@@ -464,7 +464,7 @@ class CellMultigrid:
 
     @ti.func
     def vcycle(self, r: ti.template(), z: ti.template()):
-        """z = M^{-1} r (r, z: fine fields over the particles)."""
+        """z = M^{-1} r (r, z: fine fields over the particles); returns r.z (summed in the last pass)."""
         # fine pre-smoothing from zero, residual, restriction to level 1
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
@@ -487,7 +487,10 @@ class CellMultigrid:
             if c >= 0:
                 z[i] += OVERCORRECTION * self.e[c]
         self.fine_residual(r, z)
+        rz = 0.0
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 z[i] += self.fine_omega * self.fine_tmp[i] / self.model.diag[i]
+                rz += r[i] * z[i]
+        return rz

@@ -31,7 +31,8 @@ import numpy as np
 import taichi as ti
 
 from .config import Scene
-from .operators import DIM, LatticeConstants, kernel_weight, laplacian_weight
+from .operators import (DIM, LatticeConstants, kernel_weight, kernel_weight_from, laplacian_weight_from,
+                        pair_reciprocals)
 from .scene import DUMMY, FIRST_BODY, FLUID, PISTON, WALL, ParticleSet, boundary_layers, piston_reach
 
 MAX_NEIGHBOURS = 48
@@ -348,24 +349,37 @@ class MPSModel:
 
     @ti.func
     def _build_neighbour_lists(self):
+        """Each particle's neighbours within re, in cell order, and (as the same sum over the same list,
+        in the same order, as :meth:`_compute_number_density`) its number density, eq. 6.  A candidate's
+        distance is taken (a square root) only when its square is within a hair of re^2, so the test is
+        ``|r_j - r_i| < re`` exactly as written, for a third of the candidates."""
+        re = self.re
+        re_sq_slack = re * re * (1.0 + 1e-9)
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             count = 0
+            density = 0.0
             if self.kind[i] != DUMMY:
-                cx, cy, inside = self.cell_index(self.position[i])
+                pi = self.position[i]
+                cx, cy, inside = self.cell_index(pi)
                 for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
                     nx, ny = cx + ox, cy + oy
                     if 0 <= nx < self.ncx and 0 <= ny < self.ncy:
                         c = nx * self.ncy + ny
                         for s in range(self.cell_start[c], self.cell_start[c + 1]):
                             j = self.cell_sorted[s]
-                            if j != i and (self.position[j] - self.position[i]).norm() < self.re:
-                                if count < MAX_NEIGHBOURS:
-                                    self.neighbour[i, count] = j
-                                    count += 1
-                                else:
-                                    self.flags[0] += 1
+                            d = self.position[j] - pi
+                            if j != i and d.norm_sqr() < re_sq_slack:
+                                r = d.norm()
+                                if r < re:
+                                    if count < MAX_NEIGHBOURS:
+                                        self.neighbour[i, count] = j
+                                        count += 1
+                                        density += kernel_weight(r, re)
+                                    else:
+                                        self.flags[0] += 1
             self.neighbour_count[i] = count
+            self.number_density[i] = density
 
     def update_neighbours(self):
         self.count_cells()
@@ -489,7 +503,9 @@ class MPSModel:
                         j = self.neighbour[i, k]
                         dx = self.position[i] - self.position[j]
                         r = dx.norm()
-                        F += dx / r * kernel_weight(r, self.re)
+                        if r < self.re:
+                            inv_r, inv_s = pair_reciprocals(r, self.re)
+                            F += dx * inv_r * kernel_weight_from(inv_s, self.re)
                     F *= DIM / self.n0
                     if F.norm() > f_limit:
                         surface = 1
@@ -543,6 +559,7 @@ class MPSModel:
         """
         scale = self.laplacian_scale
         div_coeff = DIM / self.n0
+        re = self.re
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             m = self.row_start[i]
@@ -551,20 +568,28 @@ class MPSModel:
             b = 0.0
             if self.is_unknown[i] == 1:
                 div = 0.0
+                pi = self.position[i]
+                vi = self.velocity[i]
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
-                    if self.kind[j] != DUMMY:
-                        dx = self.position[j] - self.position[i]
+                    kind = self.kind[j]
+                    if kind != DUMMY:
+                        dx = self.position[j] - pi
                         r = dx.norm()
-                        c = scale * laplacian_weight(r, self.re, ti.static(self.paper_laplacian))
+                        c = 0.0
+                        w = 0.0
+                        if r < re:      # (every listed pair is, at these positions)
+                            inv_r, inv_s = pair_reciprocals(r, re)
+                            c = scale * laplacian_weight_from(inv_r, inv_s, re, ti.static(self.paper_laplacian))
+                            w = kernel_weight_from(inv_s, re) * inv_r * inv_r
                         diag += c
                         if self.is_unknown[j] == 1:
                             self.matrix_col[m] = j
                             self.matrix_val[m] = c
                             offsum += c
                             m += 1
-                        if self.kind[j] == FLUID:
-                            div += (self.velocity[j] - self.velocity[i]).dot(dx) / (r * r) * kernel_weight(r, self.re)
+                        if kind == FLUID:
+                            div += (self.velocity[j] - vi).dot(dx) * w
                 div *= div_coeff
                 compression = (self.number_density[i] - self.n0) / self.n0
                 source = (1.0 - self.gamma) * self.rho / dt * div - self.gamma * self.rho / (dt * dt) * compression
@@ -763,12 +788,7 @@ class MPSModel:
     @ti.func
     def mg_precondition_half(self):
         """Second half: z = M^-1 r (V-cycle), beta = r.z / r.z_old, p = z + beta p."""
-        self.mg.vcycle(self.cg_r, self.cg_z)
-        rz = 0.0
-        ti.loop_config(serialize=self.streaming_serial)
-        for i in range(self.n):
-            if self.is_unknown[i] == 1:
-                rz += self.cg_r[i] * self.cg_z[i]
+        rz = self.mg.vcycle(self.cg_r, self.cg_z)
         beta = rz / self.cg_scalar[0]
         self.cg_scalar[0] = rz
         ti.loop_config(serialize=self.streaming_serial)
@@ -913,8 +933,9 @@ class MPSModel:
                     r = dx.norm()
                     pj = ti.max(self.pressure[j], 0.0)
                     pair = pj + pi if ti.static(self.conservative_gradient) else pj - p_ref
-                    w = kernel_weight(r, self.re)
-                    g = w / r if ti.static(self.inverse_distance_gradient) else w / (r * r)
+                    inv_r, inv_s = pair_reciprocals(r, self.re)
+                    w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
+                    g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
                     grad += pair * g * dx
                     local_norm += g * r * r
                     if ti.static(self.gradient_correction):
@@ -1019,8 +1040,7 @@ class MPSModel:
         self._advance_explicit(dt)
         self._count_cells()
         self._sort_into_cells()
-        self._build_neighbour_lists()
-        self._compute_number_density()
+        self._build_neighbour_lists()      # and the number density
         self._detect_surface()
         self._count_matrix_entries()
         return self.row_start[self.n]
