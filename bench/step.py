@@ -4,6 +4,7 @@ Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N] [--precondi
 """
 import argparse
 import collections
+import statistics
 import time
 
 from common import paper_tank
@@ -80,27 +81,30 @@ for _ in range(args.steps):
 ti.sync()
 print(f"model.step (the fused kernels a run launches): {(time.perf_counter() - t) / args.steps * 1e3:.2f} ms/step")
 
-# The same fused step, each of its launches timed (wrapped with a sync, so a little slower than above).
+# The same fused step, each of its launches timed alone (wrapped in syncs).  This host's timings are noisy
+# (a launch's median is 1.3-1.5x its fastest call), so each launch reports its fastest and median call.
 fused = collections.OrderedDict()
 
 
 def timing(name, fn):
     def wrapped(*a, **k):
+        ti.sync()
         t0 = time.perf_counter()
         out = fn(*a, **k)
         ti.sync()
-        fused[name] = fused.get(name, 0.0) + time.perf_counter() - t0
+        fused.setdefault(name, []).append(time.perf_counter() - t0)
         return out
     return wrapped
 
 
 names = {"predict": "predict (explicit, neighbours, density, surface, row sizes)",
          "fill_pressure_equation": "PPE fill", "handle_floating_groups": "singular groups",
-         "cg_start": "CG start", "solve_pressure": "CG (with the multigrid setup)",
-         "finish_step": "finish (gradient, correction, collisions, checks)"}
+         "cg_start": "CG start", "finish_step": "finish (gradient, correction, collisions, checks)"}
 if model.mg is not None:
-    names = {**names, "solve_pressure": "CG"}
     model.mg.build = timing("multigrid setup", model.mg.build)
+    names.update({"mg_step_precondition": "CG: V-cycle half", "mg_step_matrix": "CG: matrix half"})
+else:
+    names["solve_pressure"] = "CG"
 for attr, name in names.items():
     setattr(model, attr, timing(name, getattr(model, attr)))
 t = time.perf_counter()
@@ -108,9 +112,13 @@ for _ in range(args.steps):
     model.step(dt)
 ti.sync()
 total = time.perf_counter() - t
-print(f"{'fused launch':52s} {'ms/step':>9s}")
+print(f"{'fused launch':52s} {'fastest':>8s} {'median':>8s} {'a step':>7s}")
+sum_fast = sum_median = 0.0
 for k, v in fused.items():
-    if k == "CG" and "multigrid setup" in fused:
-        v -= fused["multigrid setup"]
-    print(f"{k:52s} {v / args.steps * 1e3:9.2f}")
-print(f"{'total (with Python between launches)':52s} {total / args.steps * 1e3:9.2f}")
+    calls = len(v) / args.steps
+    fastest, median = min(v) * 1e3, statistics.median(v) * 1e3
+    sum_fast += fastest * calls
+    sum_median += median * calls
+    print(f"{k:52s} {fastest:8.2f} {median:8.2f} {calls:6.1f}x")
+print(f"{'a step from the fastest calls / the medians':52s} {sum_fast:8.1f} {sum_median:8.1f}")
+print(f"{'a step by the wall clock (syncs between launches)':52s} {total / args.steps * 1e3:8.1f}")
