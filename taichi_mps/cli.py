@@ -132,10 +132,12 @@ def estimated_step_seconds(particles: int, preconditioner: str) -> float:
 
     Jacobi: CG dominates, about 1.5 sqrt(N) warm-started iterations a step at 1.4e-8 s per particle-
     iteration in parallel (bench/step.py: 136,788 particles, 1.08 s a step), 5e-8 s serially (1,418
-    particles: 5.7 ms).  Multigrid: 15-23 iterations whatever the size, so about linear in N: 1.7 us a
-    particle in parallel (bench/step.py, 136,788 particles: 233 ms a step on the 2026-12-16 AMD EPYC host,
-    1.9-3.0 us in bench/scaling.py from 23,000 to 539,000 particles on earlier hosts) and 6 us serially
-    (bench/small_scene.py: 1,118 particles, 6.9 ms; the wave tank of the tests, 5,265 particles, 31 ms)."""
+    particles: 5.7 ms).  Multigrid: 10-23 iterations whatever the size, so about linear in N: 1.7 us a
+    particle in parallel (still water, bench/step.py, 136,788 particles: 150-220 ms a step on the AMD EPYC
+    host of 2026-12-17, 10.5-12 iterations; the box in waves shortened to 2.8 m, 141,607 particles: 286 ms
+    by the wall clock over its first 300 steps, 14.6 iterations, so a wave tank with a body costs more,
+    and the estimate is pitched between) and 6 us serially (bench/small_scene.py: 1,118 particles, 6.9
+    ms; the wave tank of the tests, 5,265 particles, 31 ms)."""
     from .solver import PARALLEL_THRESHOLD
 
     n = particles
