@@ -37,6 +37,46 @@ def test_multigrid_pcg_solves_the_same_system_in_far_fewer_iterations(spacing):
     assert results["multigrid"][1] * 4 < results["jacobi"][1]
 
 
+@pytest.mark.parametrize("variant", ["gauss-seidel", "jacobi", "gauss-seidel, finest level in colours"])
+def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
+    """CG needs ``M`` symmetric and positive definite: ``x.(M y) = y.(M x)`` and ``x.(M x) > 0`` for random
+    vectors on the unknowns of a dam break (water on part of the floor, so the occupied box is not the
+    grid).  Fails if a backward sweep stops being the adjoint of its forward one (the way up made forward
+    too: 3e-4 of the product of the norms, against the 1e-12 allowed) or the stencil reads a wrong
+    neighbour."""
+    import taichi as ti
+
+    from taichi_mps.multigrid import CellMultigrid
+
+    scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": "multigrid"})
+    model = _assembled(scene, steps=2)
+    model.mg = mg = CellMultigrid(model, smoother=variant.split(",")[0])
+    if variant.endswith("colours"):
+        mg.first_serial_level, mg.level_serial[0] = 1, False
+    mg.build()
+    box = mg.box.to_numpy()
+    assert 0 < box[1] - box[0] + 1 < mg.shape[0][0] and 0 < box[3] - box[2] + 1 < mg.shape[0][1]
+    r, z = ti.field(ti.f64, model.n), ti.field(ti.f64, model.n)
+
+    @ti.kernel
+    def apply():
+        mg.vcycle(r, z)
+
+    unknown = model.is_unknown.to_numpy() == 1
+    rng = np.random.default_rng(3)
+    x, y = (np.where(unknown, rng.standard_normal(model.n), 0.0) for _ in range(2))
+
+    def precondition(v):
+        r.from_numpy(v)
+        z.fill(0.0)
+        apply()
+        return np.where(unknown, z.to_numpy(), 0.0)
+
+    mx, my = precondition(x), precondition(y)
+    assert abs(x @ my - y @ mx) < 1e-12 * np.linalg.norm(x) * np.linalg.norm(my)
+    assert x @ mx > 0 and y @ my > 0
+
+
 def test_multigrid_still_water_is_hydrostatic():
     scene = box_scene(0.01, length=0.8, height=0.6, depth=0.4, end=0.2, **{"solver.preconditioner": "multigrid"})
     sim = Simulation(scene)
