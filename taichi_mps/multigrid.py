@@ -23,10 +23,10 @@ Why Gauss-Seidel on the cells (bench/multigrid_smoother.py, paper-size still-wat
 smoothers interleaved in one process): 10.5 CG iterations a step instead of 14.5 and a step of 160 ms
 instead of 205.  A sweep updates in place, so it needs no second pass to copy the new values, and each
 update already sees its neighbours' new ones; the serial sweeps visit only the box of cells that can
-hold unknowns (``occupied``).  Where cell levels run in parallel (a
-GPU's large levels, below), the sweep visits the four colours of a 2 x 2 colouring in turn (no two cells
-of a colour are stencil neighbours, so each colour is one parallel loop): a valid Gauss-Seidel, but in
-another order, and 1.6 iterations a step weaker than the lexicographic one on a CPU.
+hold unknowns (``occupied``).  Where cell levels run in parallel (a GPU's large levels, below), the
+sweep visits the four colours of a 2 x 2 colouring in turn (no two cells of a colour are stencil
+neighbours, so each colour is one parallel loop): a valid Gauss-Seidel, but in another order, and 1.6
+iterations a step weaker than the lexicographic one on a CPU.
 
 Layout: all cell levels live in flat fields (level ``l`` at ``offset[l]``), their shapes in small fields
 too, so one piece of code serves every level.  The flat fields have a zero margin of more than a cell
@@ -405,7 +405,6 @@ class CellMultigrid:
                 cy = ti.max(0, ti.min(ny1 - 1, int(ti.floor((p[1] - self.y0) / self.h1))))
                 self.fine_cell[i] = self.offsets[0] + cx * ny1 + cy
                 self.fine_cell_xy[i] = ti.Vector([cx, cy])
-
             else:
                 self.fine_cell[i] = -1
         ti.loop_config(serialize=self.serial)
