@@ -33,7 +33,6 @@ model.step(dt)                        # one real step so the system is a real on
 model.viscous_and_body_forces()
 model.advance_explicit(dt)
 model.update_neighbours()
-model.compute_number_density()
 model.detect_surface()
 model.assemble_pressure_equation(dt)
 A, b, unknown = model.export_matrix()

@@ -36,7 +36,7 @@ t_first = time.perf_counter() - t
 print(f"particles: {particles.count}; scene build {t_build:.2f} s; model + first step (compile) {t_first:.2f} s")
 
 phases = collections.OrderedDict((k, 0.0) for k in
-                                 ["explicit", "neighbours", "density+surface", "assembly", "groups", "cg", "correction",
+                                 ["explicit", "neighbours+density", "surface", "assembly", "groups", "cg", "correction",
                                   "collisions"])
 iterations = 0
 
@@ -53,8 +53,8 @@ def staged_step():
     """One step through the stage kernels (model.step runs fused ones), each phase timed."""
     global iterations
     timed("explicit", lambda: (model.viscous_and_body_forces(), model.advance_explicit(dt)))
-    timed("neighbours", model.update_neighbours)
-    timed("density+surface", lambda: (model.compute_number_density(), model.detect_surface()))
+    timed("neighbours+density", model.update_neighbours)
+    timed("surface", model.detect_surface)
     timed("assembly", lambda: model.assemble_pressure_equation(dt))
     timed("groups", model.handle_floating_groups)
     its, _ = timed("cg", model.solve_pressure)

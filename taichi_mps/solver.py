@@ -194,7 +194,6 @@ class MPSModel:
 
             self.mg = CellMultigrid(self)
         self.update_neighbours()
-        self.compute_number_density()
         self.detect_surface()
 
     def _init_bodies(self, scene: Scene, particles: ParticleSet):
@@ -350,7 +349,7 @@ class MPSModel:
     @ti.func
     def _build_neighbour_lists(self):
         """Each particle's neighbours within re, in cell order, and (as the same sum over the same list,
-        in the same order, as :meth:`_compute_number_density`) its number density, eq. 6.  A candidate's
+        in the same order, as the list) its number density ``n_i = sum_j W(r_ij)``, eq. 6.  A candidate's
         distance is taken (a square root) only when its square is within a hair of re^2, so the test is
         ``|r_j - r_i| < re`` exactly as written, for a third of the candidates."""
         re = self.re
@@ -382,6 +381,7 @@ class MPSModel:
             self.number_density[i] = density
 
     def update_neighbours(self):
+        """Cell lists, neighbour lists and number densities at the current positions."""
         self.count_cells()
         self.sort_into_cells()
         self.build_neighbour_lists()
@@ -465,21 +465,6 @@ class MPSModel:
                 self.position[i] += dt * self.velocity[i]
 
     # ------------------------------------------------------------------ number density and free surface
-    @ti.kernel
-    def compute_number_density(self):
-        self._compute_number_density()
-
-    @ti.func
-    def _compute_number_density(self):
-        """n_i = sum_j W(r_ij), eq. 6."""
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.n):
-            n = 0.0
-            for k in range(self.neighbour_count[i]):
-                j = self.neighbour[i, k]
-                n += kernel_weight((self.position[j] - self.position[i]).norm(), self.re)
-            self.number_density[i] = n
-
     @ti.kernel
     def detect_surface(self):
         self._detect_surface()

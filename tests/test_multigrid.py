@@ -16,7 +16,6 @@ def _assembled(scene, steps=3):
     model.viscous_and_body_forces()
     model.advance_explicit(dt)
     model.update_neighbours()
-    model.compute_number_density()
     model.detect_surface()
     model.assemble_pressure_equation(dt)
     return model

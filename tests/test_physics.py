@@ -96,7 +96,6 @@ def test_pcg_matches_scipy_on_the_still_water_system():
     model.viscous_and_body_forces()
     model.advance_explicit(scene.time.dt)
     model.update_neighbours()
-    model.compute_number_density()
     model.detect_surface()
     model.assemble_pressure_equation(scene.time.dt)
     A, b, unknown = model.export_matrix()
