@@ -452,16 +452,21 @@ class MPSModel:
 
     @ti.func
     def _advance_explicit(self, dt):
-        """u* = (u + dt a) / (1 + dt phi);  r* = r + dt u*  (fluid only).
+        """u* = u / (1 + dt phi) + dt a;  r* = r + dt u*  (fluid only).
 
         The sponge term of eq. 21, written with the damping sign ``du/dt = ... - phi u`` (the paper's
-        ``-phi V`` on the left-hand side would amplify), is taken implicitly: for ``phi dt`` small it is
-        ``u* = u + dt (a - phi u)`` and it can never overshoot."""
+        ``-phi V`` on the left-hand side would amplify), is taken implicitly on the velocity the particle
+        carries into the step: for ``phi dt`` small it is ``u* = u + dt (a - phi u)`` and it can never
+        overshoot.  Only ``u`` is damped, not the step's acceleration: damping ``u + dt a`` as a whole
+        would take the fraction ``dt phi / (1 + dt phi)`` of gravity's increment away inside the layer
+        while the pressure correction still returns all of it, so water at rest in a sponge would feel
+        gravity reduced by that fraction (2 % at phi = 10 1/s and dt = 2 ms) and drift out of
+        hydrostatic balance (``tests/test_wave_tank.py`` holds still water in a sponge still)."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             self.position_n[i] = self.position[i]
             if self.kind[i] == FLUID:
-                self.velocity[i] = (self.velocity[i] + dt * self.acceleration[i]) / (1.0 + dt * self.sponge_rate[i])
+                self.velocity[i] = self.velocity[i] / (1.0 + dt * self.sponge_rate[i]) + dt * self.acceleration[i]
                 self.position[i] += dt * self.velocity[i]
 
     # ------------------------------------------------------------------ number density and free surface
