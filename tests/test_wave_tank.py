@@ -87,7 +87,8 @@ def test_no_fluid_lost_and_none_below_the_beach(tank_run):
 
 
 def test_sponge_damps_velocity_at_its_rate():
-    """One explicit stage in a sponge: u* = (u + dt a) / (1 + dt phi), phi = strength |x - x0| / length."""
+    """One explicit stage in a sponge: u* = u / (1 + dt phi) + dt a, phi = strength |x - x0| / length:
+    the carried velocity is damped, gravity's increment is not."""
     from taichi_mps.simulation import init_taichi
     from taichi_mps.scene import build_particles
     from taichi_mps.solver import MPSModel
@@ -109,5 +110,32 @@ def test_sponge_damps_velocity_at_its_rate():
     x = ps.position[fl, 0]
     phi = 20.0 * np.clip(x - 0.6, 0, None) / 0.4
     assert np.allclose(got, 1.0 / (1.0 + 0.001 * phi), rtol=1e-12)
+    assert np.allclose(m.velocity.to_numpy()[fl, 1], -9.81 * 0.001, rtol=1e-12)
     # energy removed per unit time where phi = 20/s: 1 - 1/(1+0.02)^2 = 3.9 % per step of 1 ms
     assert got[np.argmax(x)] < 0.985
+
+
+def test_still_water_in_sponges_stays_in_hydrostatic_balance(tmp_path):
+    """Still water with strong sponges at both ends (20 1/s over 0.5 m, dt = 2 ms: dt phi up to 0.04).
+
+    A sponge that damped gravity's increment with the velocity (``(u + dt a) / (1 + dt phi)``) made the
+    water inside it up to 4 % lighter while the pressure correction still took all of gravity away:
+    measured when found, the level in the sponge stood 3.3-3.9 mm (0.2 dp) above the middle's over
+    0.5-1.0 s and the kinetic energy was 7e-3 J/m at 1 s; with the carried velocity damped alone,
+    0.1-0.7 mm and 2.9e-4 J/m.  Bound: 1 mm (a twentieth of a spacing, against gauges read from
+    particle centres) and 2e-3 J/m."""
+    scene = load_scene({"name": "still_sponge", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 1.0},
+                        "tank": {"length": 1.6, "height": 0.6}, "water": {"depth": 0.4},
+                        "sponges": [{"side": "left", "length": 0.5, "strength": 20.0},
+                                    {"side": "right", "length": 0.5, "strength": 20.0}],
+                        "gauges": [{"name": "in_sponge", "type": "elevation", "x": 0.15},
+                                   {"name": "middle", "type": "elevation", "x": 0.8}],
+                        "solver": {"preconditioner": "multigrid"}, "output": {"interval": 0.02}})
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    assert sim.run() == "completed"
+    sim.close()
+    g = np.genfromtxt(tmp_path / "run" / "gauges.csv", delimiter=",", names=True)
+    d = np.genfromtxt(tmp_path / "run" / "diagnostics.csv", delimiter=",", names=True)
+    late = g["t"] > 0.5
+    assert abs(g["in_sponge"][late].mean() - g["middle"][late].mean()) < 1e-3
+    assert d["kinetic_energy"][-1] < 2e-3
