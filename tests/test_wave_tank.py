@@ -6,7 +6,9 @@ Tolerances: the period within 2 % (one to two zero-up-crossing intervals sampled
 height within 15 % (the surface is read from particle centres, about dp/4 = 2.5 mm on crest and
 trough each at this spacing: 12.5 % of H).  Measured when written (Jacobi PCG): T = 1.003 / 1.006 s,
 H = 0.0383 / 0.0403 m, phase -0.000 / -0.013 T against linear theory at 0.5 / 0.8 m, reflection 0.070;
-with the multigrid preconditioner used here since: T = 0.998 / 1.002 s, H = 0.0381 / 0.0399 m.
+with the multigrid preconditioner used here since: T = 0.998 / 1.002 s, H = 0.0381 / 0.0399 m; after
+the sponge fix (the carried velocity damped, not gravity's increment): T = 0.989 / 0.990 s,
+H = 0.0369 / 0.0399 m, phase +0.003 / -0.011 T, reflection 0.069.
 """
 import numpy as np
 import pytest
