@@ -185,8 +185,9 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
 
     Measured when written: added inertia 0.145 kg m^2 against the BEM 0.115 (+25 %; the same +25 % at
     dp = 0.01 in a 2.4 m tank, so it is not a resolution error), damping 2.5x the radiation value (eddies
-    shed at the sharp corners, which potential flow has not).  The issue's 15 % is not met; the test holds
-    the coupling to 35 % and the damping above the radiation value."""
+    shed at the sharp corners, which potential flow has not).  After the sponge fix: 0.1446 (+25.5 %),
+    damping 0.60 (3.1x).  The issue's 15 % is not met (README, Floating bodies: +21 % over 20 periods
+    at dp = 0.01); the test holds the coupling to 35 % and the damping above the radiation value."""
     from taichi_mps.roll_analysis import analyze_bodies
 
     period = 0.8
