@@ -238,9 +238,17 @@ class MPSModel:
             self.velocity[i] = ti.Vector([u - omega * d[1], v + omega * d[0]])
 
     @ti.func
-    def face_pressure(self, i, normal):
+    def face_pressure(self, i, normal, normal_acceleration):
         """Pressure on the face segment of ring particle ``i`` with outward ``normal`` (bodies.py):
-        ``P_i + rho g (dp/2) (1 - n_y)`` when wetted, else 0."""
+        ``P_i + rho (dp/2) (g (1 - n_y) - a_n)`` when wetted, else 0.
+
+        The ring particle sits ``dp/2`` inside the face; its pressure is carried out to the face with
+        the normal gradient the fluid has there, ``dP/dn = -rho (g n_y + a_n)``, ``a_n`` the face's own
+        acceleration along ``n`` (the fluid's normal acceleration at a wall is the wall's), plus the
+        ``rho g dp/2`` offset of the discrete free surface.  Without ``a_n`` the carried pressure
+        overstates the pressure a face's acceleration makes, by ``rho a_n dp/2``: for the paper's box in
+        roll that is an added inertia of ``rho (dp/2) B^3/12``, +20 % of the potential-flow value at
+        dp = 0.02 and +10 % at 0.01 (README, Floating bodies)."""
         p = ti.max(self.pressure[i], 0.0)
         wetted = p > 0.0
         if not wetted:
@@ -251,13 +259,15 @@ class MPSModel:
                     wetted = True
         out = 0.0
         if wetted:
-            out = p - self.rho * self.gravity_y * 0.5 * self.dp * (1.0 - normal[1])
+            out = ti.max(0.0, p - self.rho * 0.5 * self.dp * (self.gravity_y * (1.0 - normal[1]) + normal_acceleration))
         return out
 
     @ti.kernel
-    def body_pressure_load(self, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64,
-                           theta: ti.f64) -> ti.types.vector(3, ti.f64):
-        """(Fx, Fy, M about G) of the face pressures, ``-sum P n dp`` over the ring's face segments."""
+    def body_pressure_load(self, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
+                           omega: ti.f64, ax: ti.f64, ay: ti.f64, alpha: ti.f64) -> ti.types.vector(3, ti.f64):
+        """(Fx, Fy, M about G) of the face pressures, ``-sum P n dp`` over the ring's face segments;
+        ``(ax, ay, alpha)`` the body's acceleration, ``omega`` its roll rate (for the faces' own
+        accelerations, see :meth:`face_pressure`)."""
         c = ti.cos(theta)
         s = ti.sin(theta)
         force = ti.Vector([0.0, 0.0])
@@ -269,8 +279,10 @@ class MPSModel:
                     nl = self.body_face_a[i - self.body_offset] if ti.static(f == 0) else self.body_face_b[i - self.body_offset]
                     if nl.norm() > 0.5:
                         n = ti.Vector([c * nl[0] - s * nl[1], s * nl[0] + c * nl[1]])
-                        fseg = -self.face_pressure(i, n) * self.dp * n
                         arm = self.position[i] + 0.5 * self.dp * n - ti.Vector([cx, cy])
+                        a_face = ti.Vector([ax - alpha * arm[1] - omega * omega * arm[0],
+                                            ay + alpha * arm[0] - omega * omega * arm[1]])
+                        fseg = -self.face_pressure(i, n, a_face.dot(n)) * self.dp * n
                         force += fseg
                         moment += arm[0] * fseg[1] - arm[1] * fseg[0]
         return ti.Vector([force[0], force[1], moment])
@@ -283,7 +295,9 @@ class MPSModel:
         """Fluid force and moment about G on ``body``: face pressures of this step plus the viscous
         reaction accumulated in this step's explicit stage."""
         x, y, th = body.state[:3]
-        load = np.array(self.body_pressure_load(body.start, body.end, x, y, th), dtype=float)
+        ax, ay, alpha = body.acceleration
+        load = np.array(self.body_pressure_load(body.start, body.end, x, y, th, body.state[5], ax, ay, alpha),
+                        dtype=float)
         return load + np.array(self.read_body_viscous(body.index), dtype=float)
 
     def advance_bodies(self, dt: float):
