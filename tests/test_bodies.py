@@ -181,17 +181,18 @@ def test_body_input_errors_name_the_key():
 
 
 def test_forced_roll_added_inertia_and_damping_against_potential_flow():
-    """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02.
+    """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02,
+    fitted over 1.6-6 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping above the
+    radiation value (eddies shed at the sharp corners, which potential flow has not).
 
-    Measured when written: added inertia 0.145 kg m^2 against the BEM 0.115 (+25 %; the same +25 % at
-    dp = 0.01 in a 2.4 m tank, so it is not a resolution error), damping 2.5x the radiation value (eddies
-    shed at the sharp corners, which potential flow has not).  After the sponge fix: 0.1446 (+25.5 %),
-    damping 0.60 (3.1x).  The issue's 15 % is not met (README, Floating bodies: +21 % over 20 periods
-    at dp = 0.01); the test holds the coupling to 35 % and the damping above the radiation value."""
+    Measured: 0.1272 kg m^2 (+10.4 %), damping 0.52 (2.7x).  Before the face pressure was carried to the
+    face with the face's acceleration (``solver.face_pressure``) it was 0.1504 (+30.6 %): the carry
+    without ``a_n`` adds ``rho (dp/2) B^3/12`` = 0.0225 kg m^2 at this spacing.  At dp = 0.01 over 20
+    periods: 0.1282 (+11.3 %)."""
     from taichi_mps.roll_analysis import analyze_bodies
 
     period = 0.8
-    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 3.2},
+    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 6.0},
                         "tank": {"length": 2.1, "height": 1.2}, "water": {"depth": 0.9},
                         "sponges": [{"side": "left", "length": 0.5, "strength": 10},
                                     {"side": "right", "length": 0.5, "strength": 10}],
@@ -208,8 +209,32 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
         sim.close()
         result = analyze_bodies(Path(tmp), scene, start=2 * period)["box"]["forced"]
     assert result["amplitude"] == pytest.approx(math.radians(5.0), rel=1e-3)
-    assert abs(result["added_inertia_error"]) < 0.35
+    assert abs(result["added_inertia_error"]) < 0.15
     assert result["damping"] > result["potential_flow"]["b44"]
+
+
+def test_face_pressure_is_carried_with_the_face_acceleration():
+    """The load's face pressure is the ring pressure carried dp/2 out with dP/dn = -rho (g n_y + a_n).
+    A held box in still water, its recorded acceleration set by hand: an upward a_y raises every
+    wetted bottom segment's pressure by rho (dp/2) a_y (the side faces' a_n is zero), so Fy grows by
+    rho (dp/2) a_y B exactly; a roll acceleration alpha changes M by +rho (dp/2) alpha sum(x^2 dp)
+    over the wetted faces (the carry a44 would otherwise add), for the bottom alone rho (dp/2) B^3/12
+    to O(dp^2)."""
+    scene = _scene(spacing=0.02, end=0.2)
+    sim = Simulation(scene)
+    assert sim.run() == "completed", sim.diagnosis
+    m, body = sim.model, sim.model.bodies[0]
+    dp, rho, width = 0.02, 1000.0, 0.3
+    body.acceleration[:] = 0.0
+    rest = m.body_load(body)
+    body.acceleration[:] = (0.0, 1.0, 0.0)
+    heave = m.body_load(body)
+    body.acceleration[:] = (0.0, 0.0, 1.0)
+    roll = m.body_load(body)
+    assert heave[1] - rest[1] == pytest.approx(rho * 0.5 * dp * 1.0 * width, rel=1e-9)
+    assert heave[0] == pytest.approx(rest[0], abs=1e-9) and heave[2] == pytest.approx(rest[2], abs=1e-9)
+    bottom = rho * 0.5 * dp * width ** 3 / 12
+    assert roll[2] - rest[2] == pytest.approx(bottom, rel=0.1)
 
 
 def test_two_bodies_in_one_scene_each_get_their_own_particles_loads_and_rows(tmp_path):
