@@ -1,7 +1,8 @@
 """Forced roll of the paper's box at several amplitudes: added inertia and damping against the BEM values.
 
 The scene of tests/test_bodies.py::test_forced_roll_added_inertia_and_damping_against_potential_flow
-(T = 0.8 s, 0.9 m of water, 2.1 m tank with 0.5 m sponges, multigrid), 4 s, analysed from 1.6 s.
+(T = 0.8 s, 0.9 m of water, 2.1 m tank with 0.5 m sponges, multigrid), 6 s, analysed from 1.6 s
+(the README's figures; a 20-period record: --end 16).
 Usage: python bench/forced_roll.py [--spacing 0.02] [--dt 0.002] [--period 0.8] 1 2.5 5 10
 """
 import argparse
@@ -15,7 +16,7 @@ ap.add_argument("amplitudes", type=float, nargs="+", help="roll amplitudes in de
 ap.add_argument("--spacing", type=float, default=0.02)
 ap.add_argument("--dt", type=float, default=0.002)
 ap.add_argument("--period", type=float, default=0.8)
-ap.add_argument("--end", type=float, default=4.0)
+ap.add_argument("--end", type=float, default=6.0)
 args = ap.parse_args()
 
 from taichi_mps.config import load_scene  # noqa: E402
