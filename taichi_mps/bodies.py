@@ -12,11 +12,12 @@ Choices (DESIGN.md 3.5), stated here and tested in ``tests/test_bodies.py``:
   The pairwise reaction of the default gradient (``P_j - P_hat_i``) cannot serve: it carries pressure
   *differences* only, so the buoyancy it gives is of order ``rho g dp`` per wetted particle instead of
   ``rho g d`` (measured in ``tests/test_bodies.py``).  ``P_face`` is the ring particle's pressure carried
-  hydrostatically to the face point (``dp/2`` outwards) plus the half-spacing offset of the discrete free
+  to the face point (``dp/2`` outwards) with the normal gradient ``-rho (g n_y + a_n)`` the fluid has at
+  a wall whose point accelerates by ``a_n`` along ``n``, plus the half-spacing offset of the discrete free
   surface: MPS sets ``P = 0`` on the centres of the top particles, ``dp/2`` below the water's true
   surface, so every pressure in the water is ``rho g dp/2`` short of the physical one.  Together:
-  ``P_face = P_j + rho g (dp/2) (1 - n_y)`` on a wetted face (``P_j > 0`` or a fluid particle within
-  1.1 dp), 0 on a dry one.  Momentum is therefore not exchanged pair by pair: the fluid feels the body
+  ``P_face = P_j + rho (dp/2) (g (1 - n_y) - a_n)`` on a wetted face (``P_j > 0`` or a fluid particle
+  within 1.1 dp), 0 on a dry one.  Momentum is therefore not exchanged pair by pair: the fluid feels the body
   through the ring and dummy pressures in its own gradient, the body feels the integrated face pressure.
   The viscous force is the exact pairwise reaction of the fluid's viscous term.
 * **Coupling: staggered with an added-mass stabiliser.**  The body is known at step ``n`` while the fluid
