@@ -40,4 +40,4 @@ for amp in args.amplitudes:
         r = analyze_bodies(Path(tmp), scene, start=2 * args.period)["box"]["forced"]
     pf = r["potential_flow"]
     print(f"amplitude {amp:5.2f} deg: a44 {r['added_inertia']:.4f} kg m^2 ({r['added_inertia_error']:+.1%} "
-          f"against {pf['a44']:.4f}), b44 {r['damping']:.3f} N m s (radiation {pf['b44']:.3f})", flush=True)
+          f"against {pf['added_inertia']:.4f}), b44 {r['damping']:.3f} N m s (radiation {pf['damping']:.3f})", flush=True)

@@ -236,13 +236,18 @@ def cmd_analyze(args) -> int:
             f = b["forced"]
             line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"
             if "potential_flow" in f:
-                line += f" (potential flow {f['potential_flow']['a44']:.4g}, {f['potential_flow']['b44']:.4g})"
+                line += (f" (potential flow {f['potential_flow']['added_inertia']:.4g}, "
+                         f"{f['potential_flow']['damping']:.4g})")
             print(line)
         if "waves" in b:
             w = b["waves"]
             line = f"{name}: steady roll amplitude {w['amplitude_deg']:.3g} deg, RAO {w['rao']:.3g}, M_B amplitude {w['M_B_amplitude']:.3g} N m"
+            if "phase_periods" in w:
+                line += f", phase {w['phase_periods']:+.3f} T against the linear incident wave at G"
             if "potential_flow" in b:
-                line += f" (potential flow {b['potential_flow']['amplitude_deg']:.3g} deg, {b['potential_flow']['M_B_amplitude']:.3g} N m)"
+                pf = b["potential_flow"]
+                line += (f" (potential flow {pf['amplitude_deg']:.3g} deg, {pf['M_B_amplitude']:.3g} N m, "
+                         f"phase {pf['phase_periods']:+.3f} T; {' + '.join(pf['free'])} free)")
             print(line)
             if "incident_height_measured" in w:
                 pf = b.get("potential_flow", {})

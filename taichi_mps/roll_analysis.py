@@ -8,7 +8,10 @@
   ``M = -(a44 theta'' + b44 theta' + C44 theta)``, ``a44 = (p + C44 A) / (omega^2 A)`` and
   ``b44 = -q / (omega A)`` (the same for heave and surge with C = rho g B and 0).
 * **Waves**: steady roll amplitude and phase by a harmonic fit at the wave frequency, RAO = amplitude /
-  (k a); the potential-flow RAO from the BEM coefficients of REFERENCE.md section 4.
+  (k a).
+* **Theory** for any surface-piercing box (``potential_flow``: eigenfunction matching, checked against the
+  BEM values of REFERENCE.md section 4): the damped period and radiation-only decay, the forced-motion
+  coefficients and the response of the free degrees of freedom in waves.
 """
 from __future__ import annotations
 
@@ -16,53 +19,85 @@ import math
 
 import numpy as np
 
-#: REFERENCE.md section 4 (Capytaine 3.0, box 0.3 m x 0.1 m rolling about G on the waterline, depth 0.9 m,
-#: per metre): omega (rad/s), a44 (kg m^2), b44 (N m s), wave moment per unit amplitude (N m / m)
-BEM_ROLL_TABLE = np.array([
-    [5.0, 0.1383, 0.0788, 42.23],
-    [6.0, 0.1324, 0.1409, 49.59],
-    [6.5, 0.1277, 0.1671, 51.36],
-    [7.0, 0.1227, 0.1842, 51.68],
-    [7.854, 0.1152, 0.1913, 49.45],
-    [9.0, 0.1089, 0.1667, 42.97],
-])
+
+def box_theory(spec, scene, modes: int = 40):
+    """The linear potential-flow model (``potential_flow.FloatingBox``) of a body upright at its draft
+    (``bodies.box_hydrostatics``: placed, or floating where heave is free), G where the scene puts it;
+    None where there is none: water given as blocks, or a box that does not pierce the surface."""
+    from .bodies import box_hydrostatics
+    from .potential_flow import FloatingBox
+
+    if scene.water.depth is None:
+        return None
+    hydro = box_hydrostatics(spec, scene)
+    d = hydro["draft"]
+    if not 0.0 < d < spec.size[1]:
+        return None
+    gx, gy = spec.gravity_centre
+    bottom = spec.center[1] - 0.5 * spec.size[1]
+    z_g = -d + (gy - bottom)                          # G above the still water, the keel at -d
+    return FloatingBox(spec.size[0], d, scene.water.depth, x_g=gx - spec.center[0], z_g=z_g,
+                       density=scene.physics.density, gravity=scene.physics.gravity, modes=modes)
 
 
-def bem_roll(omega: float) -> dict:
-    """a44, b44 and the wave moment per unit amplitude at ``omega``, linearly interpolated in the table."""
-    w = BEM_ROLL_TABLE[:, 0]
-    if not w[0] <= omega <= w[-1]:
-        raise ValueError(f"omega = {omega:.4g} rad/s outside the BEM table ({w[0]} to {w[-1]})")
-    a44, b44, f = (float(np.interp(omega, w, BEM_ROLL_TABLE[:, c])) for c in (1, 2, 3))
-    return {"a44": a44, "b44": b44, "wave_moment": f}
+def roll_coefficients(box, omega: float) -> dict:
+    """a44 (kg m^2), b44 (N m s) and the wave moment per unit wave amplitude (N m / m) at ``omega``."""
+    c = box.coefficients(omega)
+    return {"a44": float(c.added_mass[2, 2]), "b44": float(c.damping[2, 2]), "wave_moment": float(abs(c.exciting[2]))}
 
 
-def potential_flow_roll_amplitude(omega: float, inertia: float, c44: float, wave_amplitude: float,
-                                  extra_damping: float = 0.0) -> float:
-    """|theta| (rad) of ``(-omega^2 (I + a44) + i omega (b44 + b_extra) + C44) theta = F a``."""
-    c = bem_roll(omega)
-    z = complex(c44 - omega ** 2 * (inertia + c["a44"]), omega * (c["b44"] + extra_damping))
-    return c["wave_moment"] * wave_amplitude / abs(z)
+def _dof_indices(free) -> list[int]:
+    from .potential_flow import MODES
+
+    return [MODES.index(f) for f in MODES if f in set(free)]
 
 
-def is_reference_box(spec, scene) -> bool:
-    """The BEM table holds for the paper's box only: 0.3 m x 0.1 m, G on the still waterline."""
-    return (scene.water.depth is not None and abs(spec.size[0] - 0.3) < 1e-9 and abs(spec.size[1] - 0.1) < 1e-9
-            and abs(spec.gravity_centre[1] - scene.water.depth) < 1e-9
-            and abs(spec.gravity_centre[0] - spec.center[0]) < 1e-9 and abs(spec.center[1] - scene.water.depth) < 1e-9)
+def potential_flow_response(box, omega: float, free, mass: float, inertia: float, c44: float,
+                            wave_amplitude: float, extra_roll_damping: float = 0.0) -> dict:
+    """Complex amplitudes of the free degrees of freedom (``free``: any of surge, heave, roll; the others
+    held) in a regular wave of ``wave_amplitude`` from ``(-omega^2 (M + A) - i omega B + C) xi = X a``.
+    ``M`` = diag(mass, mass, inertia about G); ``C``: rho g B in heave, ``c44`` in roll and the heave-roll
+    coupling ``-rho g B x_G``.  Returns {dof: complex amplitude} (m, m, rad)."""
+    from .potential_flow import MODES
+
+    idx = _dof_indices(free)
+    if not idx:
+        return {}
+    c = box.coefficients(omega)
+    rgb = box.rho * box.g * 2 * box.b
+    M = np.diag([mass, mass, inertia])
+    C = np.zeros((3, 3))
+    C[1, 1], C[2, 2] = rgb, c44
+    C[1, 2] = C[2, 1] = -rgb * box.x_g
+    B = c.damping.copy()
+    B[2, 2] += extra_roll_damping
+    Z = -omega ** 2 * (M + c.added_mass) - 1j * omega * B + C
+    sel = np.ix_(idx, idx)
+    xi = np.linalg.solve(Z[sel], c.exciting[idx] * wave_amplitude)
+    return {MODES[i]: complex(v) for i, v in zip(idx, xi)}
 
 
-def potential_flow_decay(c44: float, inertia: float) -> dict:
-    """Damped period and radiation-only decay of free roll: ``omega = sqrt(C44 / (I + a44(omega)))``
-    by fixed-point iteration in the BEM table, damping ratio ``b44 / (2 sqrt(C44 (I + a44)))``."""
-    lo, hi = BEM_ROLL_TABLE[0, 0], BEM_ROLL_TABLE[-1, 0]
-    omega = min(max(math.sqrt(c44 / inertia), lo), hi)
-    for _ in range(50):
-        omega = min(max(math.sqrt(c44 / (inertia + bem_roll(omega)["a44"])), lo), hi)
-    c = bem_roll(omega)
+def potential_flow_roll_amplitude(box, omega: float, inertia: float, c44: float, wave_amplitude: float,
+                                  extra_damping: float = 0.0, free=("roll",), mass: float = 0.0) -> float:
+    """|theta| (rad) in a regular wave; roll alone (G held, the paper's case) unless ``free`` says more."""
+    xi = potential_flow_response(box, omega, free, mass, inertia, c44, wave_amplitude, extra_damping)
+    return abs(xi.get("roll", 0.0))
+
+
+def potential_flow_decay(box, c44: float, inertia: float) -> dict:
+    """Damped period and radiation-only decay of free roll (G held): ``omega = sqrt(C44 / (I + a44(omega)))``
+    by fixed-point iteration, damping ratio ``b44 / (2 sqrt(C44 (I + a44)))``."""
+    omega = math.sqrt(c44 / inertia)
+    for _ in range(40):
+        new = math.sqrt(c44 / (inertia + box.coefficients(omega).added_mass[2, 2]))
+        done = abs(new - omega) < 1e-7 * omega
+        omega = new
+        if done:
+            break
+    c = roll_coefficients(box, omega)
     zeta = c["b44"] / (2 * math.sqrt(c44 * (inertia + c["a44"])))
     return {"omega": omega, "period": 2 * math.pi / (omega * math.sqrt(1 - zeta ** 2)), "a44": c["a44"],
-            "radiation_damping_ratio": zeta,
+            "b44": c["b44"], "radiation_damping_ratio": zeta,
             "radiation_amplitude_ratio_per_cycle": math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta ** 2))}
 
 
@@ -222,18 +257,21 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 restoring = 0.0
             coeff = forced_motion_coefficients(t, disp, load, omega, restoring, t0, t1)
             entry["forced"] = {"dof": dof, "omega": omega, "restoring": restoring, **coeff}
-            if dof == "roll" and is_reference_box(spec, scene):
-                try:
-                    bem = bem_roll(omega)
-                    entry["forced"]["potential_flow"] = bem
-                    entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / bem["a44"] - 1
-                except ValueError:
-                    pass
+            box = box_theory(spec, scene)
+            if box is not None:
+                from .potential_flow import MODES
+
+                i = MODES.index(dof)
+                c = box.coefficients(omega)
+                pf = {"added_inertia": float(c.added_mass[i, i]), "damping": float(c.damping[i, i])}
+                entry["forced"]["potential_flow"] = pf
+                entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / pf["added_inertia"] - 1
         elif "roll" in spec.free and scene.wavemaker is None:
             d = decay_analysis(t, rec["theta_deg"])
             entry["decay"] = d
-            if hydro and is_reference_box(spec, scene):
-                theory = potential_flow_decay(hydro["C44"], inertia)
+            box = box_theory(spec, scene)
+            if hydro and box is not None and hydro["C44"] > 0:
+                theory = potential_flow_decay(box, hydro["C44"], inertia)
                 entry["potential_flow"] = theory
                 entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
         elif "roll" in spec.free and scene.wavemaker is not None:
@@ -250,14 +288,20 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 p, q, _ = harmonic_coefficients(t[(t >= t0) & (t <= t1)], rec["M_B"][(t >= t0) & (t <= t1)], piston.omega)
                 resp["M_B_amplitude"] = math.hypot(p, q)
                 entry["waves"] = resp
-                if hydro and is_reference_box(spec, scene):
-                    try:
-                        amp = potential_flow_roll_amplitude(piston.omega, inertia, hydro["C44"], 0.5 * w.height)
-                        theory = {"amplitude_deg": math.degrees(amp), "rao": amp / (piston.k * 0.5 * w.height),
-                                  "M_B_amplitude": inertia * piston.omega ** 2 * amp}
-                        entry["potential_flow"] = theory
-                    except ValueError:
-                        pass
+                box = box_theory(spec, scene)
+                if hydro and box is not None:
+                    xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia,
+                                                 hydro["C44"], 0.5 * w.height)
+                    amp = abs(xi["roll"])
+                    lag = (np.angle(xi["roll"]) - piston.k * box.x_g) / (2 * math.pi)   # behind the wave at G
+                    theory = {"amplitude_deg": math.degrees(amp), "rao": amp / (piston.k * 0.5 * w.height),
+                              "phase_periods": float(-lag + math.floor(lag + 0.5)),
+                              "M_B_amplitude": inertia * piston.omega ** 2 * amp,
+                              "free": list(spec.free)}
+                    for dof in ("surge", "heave"):
+                        if dof in xi:
+                            theory[f"{dof}_amplitude"] = abs(xi[dof])
+                    entry["potential_flow"] = theory
                 # M_B over the last whole period of the window, from an up-crossing of the roll
                 ts = t[(t >= t0) & (t <= t1)]
                 th = rec["theta_deg"][(t >= t0) & (t <= t1)]

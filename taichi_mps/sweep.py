@@ -167,7 +167,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
     import matplotlib.pyplot as plt
 
     from .bodies import box_hydrostatics
-    from .roll_analysis import BEM_ROLL_TABLE, is_reference_box, potential_flow_roll_amplitude
+    from .roll_analysis import box_theory, potential_flow_roll_amplitude
     from .wavemaker import wavenumber
 
     scene = load_scene(scene_path, overrides)
@@ -180,14 +180,18 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
             ax.set_xlabel(key)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
         spec = next(b for b in scene.bodies if b.name == name)
-        if key == "wavemaker.period" and is_reference_box(spec, scene):
+        box = box_theory(spec, scene) if key == "wavemaker.period" else None
+        if box is not None and pts:
             h = box_hydrostatics(spec, scene)
-            omegas = np.linspace(BEM_ROLL_TABLE[0, 0], BEM_ROLL_TABLE[-1, 0], 80)
+            periods = [p[0] for p in pts]
+            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 60)
             rao = []
-            for w in omegas:
-                k = wavenumber(2 * math.pi / w, scene.water.depth, scene.physics.gravity)
-                rao.append(potential_flow_roll_amplitude(w, spec.body_inertia, h["C44"], 1.0) / k)
-            ax.plot(2 * math.pi / omegas, rao, "k--", lw=0.9, label="potential flow (BEM, REFERENCE.md 4)")
+            for T in grid:
+                k = wavenumber(T, scene.water.depth, scene.physics.gravity)
+                amp = potential_flow_roll_amplitude(box, 2 * math.pi / T, spec.body_inertia, h["C44"], 1.0,
+                                                    free=spec.free, mass=spec.body_mass)
+                rao.append(amp / k)
+            ax.plot(grid, rao, "k--", lw=0.9, label="linear potential flow (taichi_mps.potential_flow)")
         ax.set_ylabel("roll RAO  theta / (k a)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

@@ -210,7 +210,7 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
         result = analyze_bodies(Path(tmp), scene, start=2 * period)["box"]["forced"]
     assert result["amplitude"] == pytest.approx(math.radians(5.0), rel=1e-3)
     assert abs(result["added_inertia_error"]) < 0.15
-    assert result["damping"] > result["potential_flow"]["b44"]
+    assert result["damping"] > result["potential_flow"]["damping"]
 
 
 def test_face_pressure_is_carried_with_the_face_acceleration():

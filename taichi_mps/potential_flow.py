@@ -1,0 +1,282 @@
+"""Linear potential flow about a floating rectangular box in water of finite depth (numpy only).
+
+The theory the analyses compare with, for any box the scene can hold: added mass, radiation damping
+and wave-exciting loads in sway, heave and roll about any centre of gravity, at any frequency.  The
+method is eigenfunction matching (the semi-analytical solution of a rectangular cylinder; e.g. Zheng,
+You & Shen 2004, Appl. Ocean Res. 26, 137-153):
+
+* time dependence ``Re{phi e^{-i omega t}}``; ``x`` from the box's centre, ``z`` up from the still
+  water, bottom at ``z = -h``, the box ``|x| <= b`` (``b`` half the beam) down to the draft ``z = -d``;
+* outside the box, ``phi = sum_n A_n Z_n(z) exp(-kappa_n (x - b))`` (and the mirror on the left), with
+  ``Z_0 = cosh k_0 (z + h) / cosh k_0 h``, ``kappa_0 = -i k_0`` (the outgoing progressive wave,
+  ``k_0 tanh k_0 h = omega^2 / g``) and ``Z_n = cos k_n (z + h)``, ``kappa_n = k_n`` (the evanescent
+  modes, ``k_n tan k_n h = -omega^2 / g``);
+* under the box, ``phi = phi_p + sum_m cos(m pi (z + h) / h1) [C_m f_m(x) + D_m g_m(x)]``
+  (``h1 = h - d``), ``phi_p`` a polynomial that carries the body bottom's normal velocity;
+* the normal velocity on the side walls and the continuity of ``phi`` and ``phi_x`` below them,
+  projected on the ``Z_n`` (over the whole depth) and on the ``cos`` modes (over the gap), give a square
+  linear system per mode.
+
+Loads: ``p = i omega rho phi``; the generalised normals are ``n_1 = n_x``, ``n_2 = n_z`` and
+``n_3 = (x - x_G) n_z - (z - z_G) n_x`` (counter-clockwise roll about G), with ``n`` out of the body;
+``-rho Int phi_j n_k dS = a_kj + i b_kj / omega``.  The exciting loads of a wave ``eta = a e^{i(k x -
+omega t)}`` travelling towards +x come from the radiation potentials by the Haskind relation, so no
+diffraction problem is solved.  Checked against REFERENCE.md section 4 (Capytaine, a boundary-element
+solver) for the paper's box in ``tests/test_potential_flow.py``.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .wavemaker import wavenumber
+
+MODES = ("surge", "heave", "roll")       # the scene's names for sway (x), heave (z) and roll
+
+
+def evanescent_wavenumbers(omega: float, depth: float, gravity: float, count: int) -> np.ndarray:
+    """The roots ``k_n`` (n = 1..count) of ``k tan(k h) = -omega^2 / g``, one in each
+    ``((n - 1/2) pi / h, n pi / h)`` (bisection, vectorised)."""
+    K = omega * omega / gravity
+    n = np.arange(1, count + 1, dtype=float)
+    lo = (n - 0.5) * math.pi / depth * (1 + 1e-12)
+    hi = n * math.pi / depth * (1 - 1e-15)
+    f = lambda k: k * np.tan(k * depth) + K                  # noqa: E731  (negative at lo, positive at hi)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        neg = f(mid) < 0
+        lo = np.where(neg, mid, lo)
+        hi = np.where(neg, hi, mid)
+    return 0.5 * (lo + hi)
+
+
+@functools.lru_cache(maxsize=8)
+def _legendre(points: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(points)
+
+
+def _gauss(a: float, b: float, points: int) -> tuple[np.ndarray, np.ndarray]:
+    x, w = _legendre(points)
+    return 0.5 * (b - a) * x + 0.5 * (b + a), 0.5 * (b - a) * w
+
+
+def _cosh_ratio(k, s, top):
+    """``cosh(k s) / cosh(k top)`` for ``0 <= s <= top`` without overflow (k >= 0, broadcast)."""
+    return np.exp(k * (s - top)) * (1 + np.exp(-2 * k * s)) / (1 + np.exp(-2 * k * top))
+
+
+def _sinh_cosh_ratio(k, s, top):
+    """``sinh(k s) / cosh(k top)`` for ``0 <= s <= top``."""
+    return np.exp(k * (s - top)) * (1 - np.exp(-2 * k * s)) / (1 + np.exp(-2 * k * top))
+
+
+def _sinh_ratio(k, x, top):
+    """``sinh(k x) / sinh(k top)`` for ``|x| <= top`` (k > 0)."""
+    a = np.abs(x)
+    return np.sign(x) * np.exp(k * (a - top)) * (1 - np.exp(-2 * k * a)) / (1 - np.exp(-2 * k * top))
+
+
+@dataclass
+class BoxCoefficients:
+    """Per metre of span at one frequency, in the order sway, heave, roll (about G): ``added_mass``
+    (3 x 3: kg, kg m, kg m^2), ``damping`` (3 x 3: N s/m ... N m s) and ``exciting`` (3, complex: N/m
+    and N m/m per metre of wave amplitude, for a wave travelling towards +x with its crest at the box
+    centre at t = 0)."""
+    omega: float
+    wavenumber: float
+    added_mass: np.ndarray
+    damping: np.ndarray
+    exciting: np.ndarray
+
+
+class FloatingBox:
+    """A surface-piercing box of ``beam`` and ``draft`` in water ``depth`` deep, G at ``(x_g, z_g)``
+    from the box's centre line and the still water level (z up).  ``modes``: evanescent and gap modes
+    kept in each expansion (60 gives the paper's box to 0.3 % of the converged added inertia; the test
+    checks the convergence)."""
+
+    def __init__(self, beam: float, draft: float, depth: float, x_g: float = 0.0, z_g: float = 0.0,
+                 density: float = 1000.0, gravity: float = 9.81, modes: int = 60):
+        if not 0.0 < draft < depth:
+            raise ValueError(f"draft = {draft:g} m: the box must pierce the surface and clear the bottom "
+                             f"(0 < draft < depth = {depth:g} m)")
+        if beam <= 0:
+            raise ValueError(f"beam = {beam:g} m must be positive")
+        self.b = 0.5 * beam
+        self.d = draft
+        self.h = depth
+        self.h1 = depth - draft
+        self.x_g = x_g
+        self.z_g = z_g
+        self.rho = density
+        self.g = gravity
+        self.N = modes
+        self.M = modes
+
+    # ------------------------------------------------------------------ the eigenfunction solution
+    def coefficients(self, omega: float) -> BoxCoefficients:
+        b, d, h, h1, N, M = self.b, self.d, self.h, self.h1, self.N, self.M
+        k0 = wavenumber(2 * math.pi / omega, h, self.g)
+        k = np.concatenate([[k0], evanescent_wavenumbers(omega, h, self.g, N)])
+        kappa = k.astype(complex)
+        kappa[0] = -1j * k0
+        lam = np.arange(M + 1) * math.pi / h1
+
+        # z quadratures: the wetted side [-d, 0] and the gap [-h, -d]
+        q = 8 * (N + M) + 200
+        zs, ws = _gauss(-d, 0.0, q)
+        zg, wg = _gauss(-h, -d, q)
+        xb, wb = _gauss(-b, b, q)
+
+        def Z(z):                                          # (N+1, len(z))
+            s = z[None, :] + h
+            return np.vstack([_cosh_ratio(k0, s, h), np.cos(k[1:, None] * s)])
+
+        def Y(z):                                          # (M+1, len(z))
+            return np.cos(lam[:, None] * (z[None, :] + h))
+
+        zfull, wfull = _gauss(-h, 0.0, q)
+        Zn = Z(zfull)
+        norm = (Zn * Zn * wfull).sum(axis=1)               # int_{-h}^0 Z_n^2
+        Zg, Yg = Z(zg), Y(zg)
+        coupling = (Yg[:, None, :] * Zg[None, :, :] * wg).sum(axis=2)     # (M+1, N+1): int_gap Y_m Z_n
+        ynorm = np.full(M + 1, 0.5 * h1)
+        ynorm[0] = h1
+        Zs = Z(zs)
+
+        # interior x-functions at x = +-b: values and derivatives
+        f_val = np.ones(M + 1)                              # f_m(+-b) (even)
+        f_der = np.zeros(M + 1)                             # f_m'(+b); f_m'(-b) = -f_m'(b)
+        g_val = np.ones(M + 1)                              # g_m(+b); g_m(-b) = -g_m(b)
+        g_der = np.zeros(M + 1)                             # g_m'(+-b) (even)
+        g_val[0], g_der[0] = b, 1.0
+        lb = lam[1:] * b
+        f_der[1:] = lam[1:] * np.tanh(lb)
+        g_der[1:] = lam[1:] / np.tanh(lb)
+
+        size = 2 * (N + 1) + 2 * (M + 1)
+        iA, iB = 0, N + 1
+        iC, iD = 2 * (N + 1), 2 * (N + 1) + M + 1
+        potentials = []
+        for mode in range(3):
+            A = np.zeros((size, size), dtype=complex)
+            rhs = np.zeros(size, dtype=complex)
+            u_side = self._side_velocity(mode, zs)                    # phi_x on both side walls
+            pp_r, ppx_r = self._particular(mode, b, zg)               # phi_p and phi_p,x at x = +b
+            pp_l, ppx_l = self._particular(mode, -b, zg)
+            row = 0
+            # velocity at x = +b over the whole depth, projected on Z_l
+            for l in range(N + 1):
+                A[row, iA + l] = -kappa[l] * norm[l]
+                A[row, iC:iC + M + 1] = -coupling[:, l] * f_der
+                A[row, iD:iD + M + 1] = -coupling[:, l] * g_der
+                rhs[row] = (u_side * Zs[l] * ws).sum() + (ppx_r * Zg[l] * wg).sum()
+                row += 1
+            # velocity at x = -b: phi_x = sum B_n kappa_n Z_n
+            for l in range(N + 1):
+                A[row, iB + l] = kappa[l] * norm[l]
+                A[row, iC:iC + M + 1] = coupling[:, l] * f_der          # f_m'(-b) = -f_m'(b), moved over
+                A[row, iD:iD + M + 1] = -coupling[:, l] * g_der
+                rhs[row] = (u_side * Zs[l] * ws).sum() + (ppx_l * Zg[l] * wg).sum()
+                row += 1
+            # potential continuity under the walls, projected on Y_m
+            for m in range(M + 1):
+                A[row, iA:iA + N + 1] = coupling[m, :]
+                A[row, iC + m] = -f_val[m] * ynorm[m]
+                A[row, iD + m] = -g_val[m] * ynorm[m]
+                rhs[row] = (pp_r * Yg[m] * wg).sum()
+                row += 1
+            for m in range(M + 1):
+                A[row, iB:iB + N + 1] = coupling[m, :]
+                A[row, iC + m] = -f_val[m] * ynorm[m]
+                A[row, iD + m] = g_val[m] * ynorm[m]
+                rhs[row] = (pp_l * Yg[m] * wg).sum()
+                row += 1
+            sol = np.linalg.solve(A, rhs)
+            potentials.append((sol[iA:iB], sol[iB:iC], sol[iC:iD], sol[iD:]))
+
+        # phi_j on the wetted surface: right wall, left wall (exterior expansions), bottom (interior)
+        fx = np.vstack([np.ones_like(xb), _cosh_ratio(lam[1:, None], np.abs(xb)[None, :], b)])
+        gx = np.vstack([xb, _sinh_ratio(lam[1:, None], xb[None, :], b)])
+        y_bottom = np.cos(lam * h1)                              # Y_m(-d) = (-1)^m
+        surfaces = []
+        for mode, (a_n, b_n, c_m, d_m) in enumerate(potentials):
+            right = a_n @ Zs
+            left = b_n @ Zs
+            pp_bottom = self._particular_bottom(mode, xb)
+            bottom = pp_bottom + (y_bottom * c_m) @ fx + (y_bottom * d_m) @ gx
+            surfaces.append((right, left, bottom))
+
+        normals = [self._normals(mode, zs, xb) for mode in range(3)]
+        added = np.zeros((3, 3))
+        damping = np.zeros((3, 3))
+        for j in range(3):
+            right, left, bottom = surfaces[j]
+            for kk in range(3):
+                nr, nl, nb = normals[kk]
+                integral = (right * nr * ws).sum() + (left * nl * ws).sum() + (bottom * nb * wb).sum()
+                added[kk, j] = -self.rho * integral.real
+                damping[kk, j] = -self.rho * omega * integral.imag
+
+        # Haskind: X_k = -i omega rho Int (phi_I n_k - phi_k dphi_I/dn) dS, incident eta = e^{i(k x - w t)}
+        amp = -1j * self.g / omega
+        zr = _cosh_ratio(k0, zs + h, h)
+        phi_r = amp * zr * np.exp(1j * k0 * b)
+        phi_l = amp * zr * np.exp(-1j * k0 * b)
+        dn_r = 1j * k0 * phi_r                                    # n = (+1, 0)
+        dn_l = -1j * k0 * phi_l                                   # n = (-1, 0)
+        phi_b = amp * _cosh_ratio(k0, h1, h) * np.exp(1j * k0 * xb)
+        dn_b = -amp * k0 * _sinh_cosh_ratio(k0, h1, h) * np.exp(1j * k0 * xb)     # n = (0, -1)
+        exciting = np.zeros(3, dtype=complex)
+        for kk in range(3):
+            nr, nl, nb = normals[kk]
+            right, left, bottom = surfaces[kk]
+            integral = (((phi_r * nr - right * dn_r) * ws).sum() + ((phi_l * nl - left * dn_l) * ws).sum()
+                        + ((phi_b * nb - bottom * dn_b) * wb).sum())
+            exciting[kk] = -1j * omega * self.rho * integral
+        return BoxCoefficients(omega, k0, added, damping, exciting)
+
+    # ------------------------------------------------------------------ the body's boundary data
+    def _side_velocity(self, mode: int, z: np.ndarray) -> np.ndarray:
+        """phi_x on the side walls (both sides): sway 1, heave 0, roll -(z - z_G)."""
+        if mode == 0:
+            return np.ones_like(z)
+        if mode == 1:
+            return np.zeros_like(z)
+        return -(z - self.z_g)
+
+    def _particular(self, mode: int, x: float, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """phi_p and phi_p,x at ``x`` on the gap: harmonic, phi_z = 0 on the bottom and phi_z = w(x) on the
+        body bottom (heave w = 1, roll w = x - x_G)."""
+        h, h1 = self.h, self.h1
+        s2 = (z + h) ** 2
+        if mode == 0:
+            return np.zeros_like(z), np.zeros_like(z)
+        heave = (s2 - x * x) / (2 * h1), np.full_like(z, -x / h1)
+        if mode == 1:
+            return heave
+        roll = x * s2 / (2 * h1) - x ** 3 / (6 * h1), s2 / (2 * h1) - x * x / (2 * h1)
+        return roll[0] - self.x_g * heave[0], roll[1] - self.x_g * heave[1]
+
+    def _particular_bottom(self, mode: int, x: np.ndarray) -> np.ndarray:
+        h1 = self.h1
+        if mode == 0:
+            return np.zeros_like(x)
+        heave = (h1 * h1 - x * x) / (2 * h1)
+        if mode == 1:
+            return heave
+        return x * h1 / 2 - x ** 3 / (6 * h1) - self.x_g * heave
+
+    def _normals(self, mode: int, zs: np.ndarray, xb: np.ndarray):
+        """Generalised normals (out of the body) on the right wall, the left wall and the bottom."""
+        if mode == 0:
+            return np.ones_like(zs), -np.ones_like(zs), np.zeros_like(xb)
+        if mode == 1:
+            return np.zeros_like(zs), np.zeros_like(zs), -np.ones_like(xb)
+        right = -(zs - self.z_g)                      # n = (1, 0): (x - x_G) n_z - (z - z_G) n_x
+        left = (zs - self.z_g)                        # n = (-1, 0)
+        bottom = -(xb - self.x_g)                     # n = (0, -1)
+        return right, left, bottom
