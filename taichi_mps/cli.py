@@ -119,6 +119,8 @@ def cmd_check(args) -> int:
                       f"C44 {h['C44']:.4g} N m/rad")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
+            for line in _potential_flow_preview(b, scene, h):
+                print(f"                   {line}")
     from .config import scene_warnings
     from .solver import field_bytes_per_particle
     per = field_bytes_per_particle()
@@ -129,6 +131,33 @@ def cmd_check(args) -> int:
     for w in scene_warnings(scene):
         print(f"  warning: {w}")
     return EXIT_OK
+
+
+def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
+    """What linear potential flow expects of the body: its natural roll period (G held) and, in the
+    scene's waves, the amplitudes of its free degrees of freedom."""
+    from .roll_analysis import box_theory, potential_flow_decay, potential_flow_response
+    from .wavemaker import wavenumber
+
+    box = box_theory(body, scene)
+    if box is None or not hydro or hydro["C44"] <= 0:
+        return []
+    lines = []
+    decay = potential_flow_decay(box, hydro["C44"], body.body_inertia)
+    lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
+                 f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+    w = scene.wavemaker
+    if w is not None and body.free and body.motion is None:
+        omega = 2 * math.pi / w.period
+        xi = potential_flow_response(box, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
+                                     0.5 * w.height)
+        parts = [f"{dof} {abs(v) * 1000:.3g} mm" if dof != "roll" else f"roll {math.degrees(abs(v)):.3g} deg"
+                 for dof, v in xi.items()]
+        k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
+        if "roll" in xi:
+            parts.append(f"roll RAO {abs(xi['roll']) / (k * 0.5 * w.height):.3g}")
+        lines.append("potential flow in these waves: " + ", ".join(parts))
+    return lines
 
 
 def estimated_step_seconds(particles: int, preconditioner: str) -> float:

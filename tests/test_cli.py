@@ -3,6 +3,7 @@ import csv
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import yaml
 
@@ -60,3 +61,15 @@ def test_diverging_run_exits_3_and_keeps_outputs(tmp_path):
     assert "step" in summary["diagnosis"]
     rows = list(csv.DictReader(open(out / "gauges.csv")))
     assert len(rows) >= 1
+
+
+def test_check_previews_the_potential_flow_response_of_a_body():
+    """The paper's box in its waves: natural roll period about 1.03 s and roll about 3.7 deg
+    (REFERENCE.md 4), printed before anything runs."""
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml"],
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    line = next(x for x in r.stdout.splitlines() if "natural roll period" in x)
+    assert abs(float(line.split("period")[1].split()[0]) - 1.03) < 0.01
+    line = next(x for x in r.stdout.splitlines() if "in these waves" in x)
+    assert abs(float(line.split("roll")[1].split()[0]) - 3.7) < 0.1
