@@ -107,3 +107,18 @@ def test_free_sway_changes_the_roll_response_and_held_dofs_stay_out():
     both = potential_flow_response(box, w, ["surge", "roll"], 15.0, 0.36, 18.394, 0.0145)
     assert set(roll) == {"roll"} and set(both) == {"surge", "roll"}
     assert abs(abs(both["roll"]) / abs(roll["roll"]) - 1) > 0.02
+
+
+def test_roll_about_another_centre_is_the_rigid_transform_of_the_modes():
+    """n_3 about G = n_3 about the origin + z_G n_1 - x_G n_2, so the roll coefficients about G follow
+    from those about the waterline centre: a33' = a33 + 2 z_G a13 - 2 x_G a23 + z_G^2 a11 + x_G^2 a22
+    (a12 = 0), the same for the damping and X3' = X3 + z_G X1 - x_G X2."""
+    w, xg, zg = 7.0, 0.04, -0.03
+    o = FloatingBox(0.3, 0.05, H, gravity=G).coefficients(w)
+    s = FloatingBox(0.3, 0.05, H, x_g=xg, z_g=zg, gravity=G).coefficients(w)
+    for m, m_g in ((o.added_mass, s.added_mass), (o.damping, s.damping)):
+        expect = m[2, 2] + 2 * zg * m[0, 2] - 2 * xg * m[1, 2] + zg ** 2 * m[0, 0] + xg ** 2 * m[1, 1]
+        assert m_g[2, 2] == pytest.approx(expect, rel=2e-3)
+        assert m_g[0, 2] == pytest.approx(m[0, 2] + zg * m[0, 0], rel=2e-3)
+        assert m_g[1, 2] == pytest.approx(m[1, 2] - xg * m[1, 1], rel=2e-3)
+    assert s.exciting[2] == pytest.approx(o.exciting[2] + zg * o.exciting[0] - xg * o.exciting[1], rel=2e-3)
