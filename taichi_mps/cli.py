@@ -268,6 +268,14 @@ def cmd_analyze(args) -> int:
                 line += (f" (potential flow {f['potential_flow']['added_inertia']:.4g}, "
                          f"{f['potential_flow']['damping']:.4g})")
             print(line)
+        for dof, r in b.get("waves_translation", {}).items():
+            pf = b.get("potential_flow", {})
+            line = (f"{name}: steady {dof} amplitude {r['amplitude'] * 1000:.3g} mm (RAO {r['rao']:.3g}), "
+                    f"phase {r['phase_periods']:+.3f} T")
+            if f"{dof}_amplitude" in pf:
+                line += (f" (potential flow {pf[f'{dof}_amplitude'] * 1000:.3g} mm, "
+                         f"phase {pf[f'{dof}_phase_periods']:+.3f} T)")
+            print(line)
         if "waves" in b:
             w = b["waves"]
             line = f"{name}: steady roll amplitude {w['amplitude_deg']:.3g} deg, RAO {w['rao']:.3g}, M_B amplitude {w['M_B_amplitude']:.3g} N m"

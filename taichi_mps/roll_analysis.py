@@ -274,7 +274,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 theory = potential_flow_decay(box, hydro["C44"], inertia)
                 entry["potential_flow"] = theory
                 entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
-        elif "roll" in spec.free and scene.wavemaker is not None:
+        elif spec.free and scene.wavemaker is not None:
             from .wavemaker import PistonMotion, group_velocity
 
             w = scene.wavemaker
@@ -283,32 +283,42 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
             t0 = start if start is not None else arrival + w.period
             if t0 < t1 - w.period:
+                a = 0.5 * w.height
                 incident = np.array([piston.linear_elevation(x, s) for s in t])
-                resp = response_in_waves(t, rec["theta_deg"], piston.omega, piston.k, 0.5 * w.height, t0, t1, incident)
-                p, q, _ = harmonic_coefficients(t[(t >= t0) & (t <= t1)], rec["M_B"][(t >= t0) & (t <= t1)], piston.omega)
-                resp["M_B_amplitude"] = math.hypot(p, q)
-                entry["waves"] = resp
+                win = (t >= t0) & (t <= t1)
+                if "roll" in spec.free:
+                    resp = response_in_waves(t, rec["theta_deg"], piston.omega, piston.k, a, t0, t1, incident)
+                    p, q, _ = harmonic_coefficients(t[win], rec["M_B"][win], piston.omega)
+                    resp["M_B_amplitude"] = math.hypot(p, q)
+                    entry["waves"] = resp
+                    # M_B over the last whole period of the window, from an up-crossing of the roll
+                    ts, th = t[win], rec["theta_deg"][win]
+                    ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]
+                    ups = ups[ups <= t1 - w.period]
+                    if ups.size:
+                        entry["one_period_start"] = float(ups[-1])
+                for dof, column in (("surge", "x"), ("heave", "y")):
+                    if dof in spec.free:
+                        r = response_in_waves(t, rec[column], piston.omega, piston.k, a, t0, t1, incident)
+                        entry.setdefault("waves_translation", {})[dof] = {
+                            "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
+                            "phase_periods": r["phase_periods"], "window": r["window"]}
                 box = box_theory(spec, scene)
                 if hydro and box is not None:
                     xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia,
-                                                 hydro["C44"], 0.5 * w.height)
-                    amp = abs(xi["roll"])
-                    lag = (np.angle(xi["roll"]) - piston.k * box.x_g) / (2 * math.pi)   # behind the wave at G
-                    theory = {"amplitude_deg": math.degrees(amp), "rao": amp / (piston.k * 0.5 * w.height),
-                              "phase_periods": float(-lag + math.floor(lag + 0.5)),
-                              "M_B_amplitude": inertia * piston.omega ** 2 * amp,
-                              "free": list(spec.free)}
-                    for dof in ("surge", "heave"):
-                        if dof in xi:
-                            theory[f"{dof}_amplitude"] = abs(xi[dof])
+                                                 hydro["C44"], a)
+                    theory = {"free": list(spec.free)}
+                    for dof, v in xi.items():
+                        lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)     # behind the wave at G
+                        phase = float(-lag + math.floor(lag + 0.5))
+                        if dof == "roll":
+                            amp = abs(v)
+                            theory.update(amplitude_deg=math.degrees(amp), rao=amp / (piston.k * a), phase_periods=phase,
+                                          M_B_amplitude=inertia * piston.omega ** 2 * amp)
+                        else:
+                            theory.update({f"{dof}_amplitude": abs(v), f"{dof}_rao": abs(v) / a,
+                                           f"{dof}_phase_periods": phase})
                     entry["potential_flow"] = theory
-                # M_B over the last whole period of the window, from an up-crossing of the roll
-                ts = t[(t >= t0) & (t <= t1)]
-                th = rec["theta_deg"][(t >= t0) & (t <= t1)]
-                ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]
-                ups = ups[ups <= t1 - w.period]
-                if ups.size:
-                    entry["one_period_start"] = float(ups[-1])
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results

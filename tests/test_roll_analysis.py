@@ -59,3 +59,36 @@ def test_reference_potential_flow_numbers():
     amp = potential_flow_roll_amplitude(box, 2 * math.pi / 0.8, 0.36, 18.394, 0.0145)
     assert math.degrees(amp) == pytest.approx(3.7, abs=0.05)
     assert 0.36 * (2 * math.pi / 0.8) ** 2 * amp == pytest.approx(1.45, abs=0.02)
+
+
+def test_analyze_bodies_reports_each_free_dof_in_waves_against_its_theory(tmp_path):
+    """A synthetic record of a box free in heave and roll in the paper's waves: the fitted amplitudes come
+    back, and the theory names the same degrees of freedom."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.wavemaker import PistonMotion
+
+    scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": ["heave", "roll"],
+                                                    "bodies[0].center": [1.05, 0.9]})
+    w = scene.wavemaker
+    piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+    t = np.arange(0, 10, 0.01)
+    eta = np.array([piston.linear_elevation(1.05, s) for s in t])
+    heave = 0.9 + 1.2 * np.interp(t - 0.1, t, eta)                  # 1.2 a, a tenth of a second late
+    roll = 3.0 * np.sin(piston.omega * t)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 1.05, heave[k], roll[k], 0, 0, 0, 0, 0, 0.5 * roll[k]])
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    h = entry["waves_translation"]["heave"]
+    assert h["rao"] == pytest.approx(1.2, rel=0.01)
+    assert h["phase_periods"] == pytest.approx(-0.1 / w.period, abs=0.01)
+    assert entry["waves"]["amplitude_deg"] == pytest.approx(3.0, rel=0.01)
+    pf = entry["potential_flow"]
+    assert pf["free"] == ["heave", "roll"] and pf["heave_amplitude"] > 0 and pf["amplitude_deg"] > 0
+    assert "surge_amplitude" not in pf
