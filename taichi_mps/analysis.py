@@ -127,7 +127,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
     from pathlib import Path
 
     from .probes import write_json_atomic
-    from .wavemaker import PistonMotion, group_velocity
+    from .wavemaker import group_velocity, paddle_motion
 
     run_dir = Path(run_dir)
     with open(run_dir / "gauges.csv", newline="") as f:
@@ -143,7 +143,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         write_json_atomic(run_dir / "analysis.json", result)
         return json.loads(json.dumps(result))
     w = scene.wavemaker
-    piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+    piston = paddle_motion(scene)
     cg = group_velocity(w.period, scene.water.depth, scene.physics.gravity)
     t_end = end if end is not None else float(t[-1])
     series = {}

@@ -96,14 +96,19 @@ def cmd_check(args) -> int:
         print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")
     print(f"  viscous number   {scene.physics.viscosity * dt / dp**2:.3g}")
     if scene.wavemaker is not None:
-        from .wavemaker import PistonMotion
+        from .wavemaker import paddle_motion
 
         w = scene.wavemaker
-        p = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+        p = paddle_motion(scene)
         wl = 2 * math.pi / p.k
         print(f"  wave             T = {w.period} s, H = {w.height} m, L = {wl:.4g} m, kh = {p.kh:.3g}, "
               f"H/L = {w.height / wl:.3g}, H/dp = {w.height / dp:.3g}, L/dp = {wl / dp:.0f}")
-        print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
+        if w.type == "flap":
+            print(f"  flap stroke      S = {p.stroke * 1000:.3f} mm at the still water level (Biesel H/S = "
+                  f"{w.height / p.stroke:.4f}; hinge {w.hinge_height} m above the bottom, "
+                  f"{math.degrees(math.atan(0.5 * p.stroke / (scene.water.depth - w.hinge_height))):.3g} deg each way)")
+        else:
+            print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
     if scene.bodies:
         from .bodies import box_hydrostatics, default_added_mass
 

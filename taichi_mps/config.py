@@ -106,10 +106,11 @@ class Water(_Section):
 
 
 class Wavemaker(_Section):
-    type: Literal["piston"] = "piston"
+    type: Literal["piston", "flap"] = "piston"
     period: float = Field(gt=0, description="target wave period, s")
     height: float = Field(gt=0, description="target wave height, m")
     ramp_periods: float = Field(2.0, ge=0, description="periods over which the stroke ramps up")
+    hinge_height: float = Field(0.0, ge=0, description="flap: its hinge above the bottom, m (0: bottom-hinged)")
 
 
 class Beach(_Section):
@@ -315,7 +316,13 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
 
         w = scene.wavemaker
         if scene.water.depth is None:
-            problems.append(("wavemaker", "piston", "a wave-maker needs water.depth (a still water level)"))
+            problems.append(("wavemaker", w.type, "a wave-maker needs water.depth (a still water level)"))
+        elif w.type == "flap" and w.hinge_height > scene.water.depth - 2 * dp:
+            problems.append(("wavemaker.hinge_height", w.hinge_height,
+                             f"the flap's hinge must lie at least two spacings below the still water level "
+                             f"(water.depth = {scene.water.depth}, spacing = {dp})"))
+        elif w.type == "piston" and w.hinge_height != 0.0:
+            problems.append(("wavemaker.hinge_height", w.hinge_height, "only a flap has a hinge (wavemaker.type: flap)"))
         else:
             k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
             limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k     # Miche's breaking limit

@@ -275,10 +275,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 entry["potential_flow"] = theory
                 entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
         elif spec.free and scene.wavemaker is not None:
-            from .wavemaker import PistonMotion, group_velocity
+            from .wavemaker import group_velocity, paddle_motion
 
             w = scene.wavemaker
-            piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+            piston = paddle_motion(scene)
             x = spec.gravity_centre[0]
             arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
             t0 = start if start is not None else arrival + w.period

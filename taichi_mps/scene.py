@@ -171,10 +171,9 @@ def piston_reach(scene: Scene) -> int:
     """Extra bottom columns under the piston's retreat (half its stroke), in spacings."""
     if scene.wavemaker is None or scene.water.depth is None:
         return 0
-    from .wavemaker import PistonMotion
+    from .wavemaker import paddle_motion
 
-    w = scene.wavemaker
-    stroke = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity).stroke
+    stroke = paddle_motion(scene).stroke
     return int(math.ceil(0.5 * stroke / scene.spacing)) + 1
 
 
@@ -208,8 +207,15 @@ def tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     layer = np.maximum(layer_x, layer_y)
     pos = np.column_stack([(I + 0.5) * dp, (J + 0.5) * dp])
     kind = np.where(layer == 0, WALL, DUMMY).astype(np.int32)
-    boundary = np.where(piston & (I < 0) & (J >= 0), PISTON, TANK).astype(np.int32)
+    boundary = np.where(piston & (I < 0) & (pos[:, 1] > paddle_bottom(scene)), PISTON, TANK).astype(np.int32)
     return pos, kind, boundary
+
+
+def paddle_bottom(scene: Scene) -> float:
+    """Height of the wave-maker's lowest moving point: 0 for a piston and a bottom-hinged flap, the hinge
+    for a flap hinged higher (the wall below it stays put)."""
+    w = scene.wavemaker
+    return w.hinge_height if (w is not None and w.type == "flap") else 0.0
 
 
 def _hexagonal_tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -233,7 +239,7 @@ def _hexagonal_tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndar
     near = hexagonal_neighbours(pos, a, h)
     nx_, ny_ = near[..., 0], near[..., 1]
     fluid_side = (nx_ > 0) & (nx_ < L) & (ny_ > 0)
-    in_piston = piston & (x < 0) & (y > 0)
+    in_piston = piston & (x < 0) & (y > paddle_bottom(scene))
     if piston:      # the bottom under the piston's retreat faces the piston's columns
         fluid_side_floor = fluid_side | ((nx_ < 0) & (ny_ > 0))
         fluid_side = np.where(in_piston[:, None], fluid_side, fluid_side_floor)

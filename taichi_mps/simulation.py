@@ -254,10 +254,9 @@ class Simulation:
         self.stop_time = scene.time.end
         self._make_schedules(anchor=True)
         if generic.startswith("wavemaker.") and scene.wavemaker is not None:
-            from .wavemaker import PistonMotion
+            from .wavemaker import paddle_motion
 
-            w = scene.wavemaker
-            self.model.piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+            self.model.piston = paddle_motion(scene)
         if generic.startswith("sponges["):
             self.model.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
             self.model.has_sponges = any(st > 0 for _, _, st in self.model.sponges)

@@ -184,10 +184,9 @@ class MPSModel:
         self._material = material(particles.kind, particles.boundary)
         self.piston = None
         if scene.wavemaker is not None:
-            from .wavemaker import PistonMotion
+            from .wavemaker import paddle_motion
 
-            w = scene.wavemaker
-            self.piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+            self.piston = paddle_motion(scene)
         self.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
         self.has_sponges = any(strength > 0 for _, _, strength in self.sponges)
         self.escape_left = -0.5 * dp - (0.5 * self.piston.stroke if self.piston else 0.0)
@@ -429,6 +428,19 @@ class MPSModel:
             if self.boundary[i] == PISTON:
                 self.position[i] = self.rest_position[i] + ti.Vector([displacement, 0.0])
                 self.velocity[i] = ti.Vector([speed, 0.0])
+
+    @ti.kernel
+    def move_flap(self, angle: ti.f64, rate: ti.f64, hinge: ti.f64):
+        """Flap particles turned about the hinge (0, ``hinge``) by ``angle`` (clockwise: the top towards +x),
+        velocity ``rate x (r - hinge)`` = ``rate (y - hinge, -x)``."""
+        c, s = ti.cos(angle), ti.sin(angle)
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.boundary[i] == PISTON:
+                r0 = self.rest_position[i] - ti.Vector([0.0, hinge])
+                r = ti.Vector([c * r0[0] + s * r0[1], -s * r0[0] + c * r0[1]])
+                self.position[i] = r + ti.Vector([0.0, hinge])
+                self.velocity[i] = rate * ti.Vector([r[1], -r[0]])
 
     @ti.kernel
     def sponge_rates(self, side: ti.i32, length: ti.f64, strength: ti.f64, tank_length: ti.f64):
@@ -1102,7 +1114,10 @@ class MPSModel:
         """Advance by ``dt`` in the order of DESIGN 3.4; raises :class:`DivergenceError`."""
         if self.piston is not None:
             t1 = self.time + dt
-            self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
+            if self.piston.kind == "flap":
+                self.move_flap(self.piston.angle(t1), self.piston.angular_velocity(t1), self.piston.hinge_height)
+            else:
+                self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
         if self.has_sponges:
             self.update_sponges()
         entries = self.predict(dt)

@@ -1,9 +1,14 @@
 """Linear wave-maker theory (DESIGN 3.6; REFERENCE.md section 2).
 
 * dispersion relation ``omega^2 = g k tanh(k h)``, solved for ``k`` at any depth and period;
-* Biesel transfer function of a piston, ``H/S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh)``;
-* paddle motion ``X(t) = r(t) S/2 sin(omega t)`` with a smooth ramp ``r`` over ``ramp_periods`` periods
-  (``r = (1 - cos(pi t / t_ramp)) / 2``, so displacement, velocity and acceleration start from zero).
+* Biesel transfer function of a piston, ``H/S = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh)``, and of a flap
+  hinged ``l`` above the bottom, ``H/S = 4 sinh(kh) [k(h - l) sinh kh - cosh kh + cosh kl] /
+  [k (h - l) (sinh 2kh + 2kh)]`` with ``S`` the stroke at the still water level (both from the general
+  ``H/S = 4 k sinh(kh) int_0^h s(z) cosh(kz) dz / (sinh 2kh + 2kh)`` for a stroke profile ``S s(z)``;
+  Dean & Dalrymple 1991, section 6.2);
+* paddle motion ``X(t) = r(t) S/2 sin(omega t)`` at the still water level with a smooth ramp ``r`` over
+  ``ramp_periods`` periods (``r = (1 - cos(pi t / t_ramp)) / 2``, so displacement, velocity and
+  acceleration start from zero); a flap turns about its hinge by ``atan(X / (h - l))``.
 """
 from __future__ import annotations
 
@@ -36,6 +41,20 @@ def biesel_ratio(kh: float) -> float:
     return 2.0 * (math.cosh(2 * kh) - 1.0) / (math.sinh(2 * kh) + 2 * kh)
 
 
+def flap_ratio(k: float, depth: float, hinge_height: float = 0.0) -> float:
+    """Wave height over the stroke at the still water level, H/S, of a flap hinged ``hinge_height`` above
+    the bottom (0: a bottom-hinged flap; it tends to the piston's 2 in deep water and to kh/2 in shallow)."""
+    h, l = depth, hinge_height
+    if not 0.0 <= l < h:
+        raise ValueError(f"hinge_height = {l:g} m must lie in [0, depth = {h:g} m)")
+    kh = k * h
+    arm = k * (h - l)
+    if kh > 300:                                     # e^{kh} overflow: the ratio's deep-water form
+        return 2.0 * (arm - 1.0) / arm
+    return 4.0 * math.sinh(kh) * (arm * math.sinh(kh) - math.cosh(kh) + math.cosh(k * l)) / (
+        arm * (math.sinh(2 * kh) + 2 * kh))
+
+
 def group_velocity(period: float, depth: float, gravity: float = 9.81) -> float:
     k = wavenumber(period, depth, gravity)
     omega = 2 * math.pi / period
@@ -47,15 +66,22 @@ def group_velocity(period: float, depth: float, gravity: float = 9.81) -> float:
 class PistonMotion:
     """Prescribed paddle displacement and velocity for a target regular wave."""
 
+    kind = "piston"
+
     def __init__(self, period: float, height: float, depth: float, ramp_periods: float = 2.0,
                  gravity: float = 9.81):
         self.period = period
         self.height = height
+        self.depth = depth
         self.omega = 2.0 * math.pi / period
         self.k = wavenumber(period, depth, gravity)
         self.kh = self.k * depth
-        self.stroke = height / biesel_ratio(self.kh)
+        self.stroke = height / self.transfer()
         self.ramp_time = ramp_periods * period
+
+    def transfer(self) -> float:
+        """H/S."""
+        return biesel_ratio(self.kh)
 
     def _ramp(self, t: float) -> tuple[float, float]:
         if self.ramp_time <= 0 or t >= self.ramp_time:
@@ -79,3 +105,36 @@ class PistonMotion:
         (REFERENCE.md 2): the crest leaves the paddle when its forward velocity ``(S/2) omega cos(omega t)``
         peaks (in shallow water ``u = (c/h) eta``, in phase).  No ramp, no evanescent modes."""
         return 0.5 * self.height * math.cos(self.k * x - self.omega * t)
+
+
+class FlapMotion(PistonMotion):
+    """A flap hinged ``hinge_height`` above the bottom at x = 0: ``displacement``/``velocity`` are those of
+    its face at the still water level, and the paddle turns by ``angle(t) = atan(X(t) / (h - l))``
+    (positive: the top moves towards +x)."""
+
+    kind = "flap"
+
+    def __init__(self, period: float, height: float, depth: float, ramp_periods: float = 2.0,
+                 gravity: float = 9.81, hinge_height: float = 0.0):
+        self.hinge_height = hinge_height
+        super().__init__(period, height, depth, ramp_periods, gravity)
+
+    def transfer(self) -> float:
+        return flap_ratio(self.k, self.depth, self.hinge_height)
+
+    def angle(self, t: float) -> float:
+        return math.atan(self.displacement(t) / (self.depth - self.hinge_height))
+
+    def angular_velocity(self, t: float) -> float:
+        arm = self.depth - self.hinge_height
+        x = self.displacement(t) / arm
+        return self.velocity(t) / arm / (1.0 + x * x)
+
+
+def paddle_motion(scene) -> PistonMotion:
+    """The wave-maker motion of a scene (``wavemaker.type``: piston or flap)."""
+    w = scene.wavemaker
+    if w.type == "flap":
+        return FlapMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity,
+                          w.hinge_height)
+    return PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)

@@ -92,7 +92,10 @@ WAVES = dict(BASE, tank={"length": 3.0, "height": 0.6}, water={"depth": 0.4},
     ({"wavemaker.height": "0.02"}, "wavemaker.height"),       # less than two spacings (dp = 0.02)
     ({"sponges[0].strength": "2000"}, "sponges[0].strength"),  # strength x dt >= 1
     ({"sponges[0].length": "4.0"}, "sponges[0].length"),      # longer than the tank
-    ({"wavemaker.type": "flap"}, "wavemaker.type"),
+    ({"wavemaker.type": "paddle"}, "wavemaker.type"),
+    ({"wavemaker.type": "flap", "wavemaker.hinge_height": "0.39"}, "wavemaker.hinge_height"),   # above SWL - 2 dp
+    ({"wavemaker.hinge_height": "0.1"}, "wavemaker.hinge_height"),                              # a piston's hinge
+    ({"wavemaker.type": "flap", "wavemaker.hinge_height": "-0.1"}, "wavemaker.hinge_height"),
 ])
 def test_wave_tank_validation(override, key):
     with pytest.raises(ConfigError) as exc:

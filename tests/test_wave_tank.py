@@ -141,3 +141,39 @@ def test_still_water_in_sponges_stays_in_hydrostatic_balance(tmp_path):
     late = g["t"] > 0.5
     assert abs(g["in_sponge"][late].mean() - g["middle"][late].mean()) < 1e-3
     assert d["kinetic_energy"][-1] < 2e-3
+
+
+def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
+    """The same tank with a flap hinged 0.1 m above the bottom (stroke 74.7 mm at the still water level,
+    Biesel's flap ratio): period within 2 %, height within 15 % at both gauges (measured when written:
+    H = 0.0373 / 0.0418 m, T = 0.982 / 0.993 s, phase +0.002 / -0.007 T; bottom-hinged: 0.0377 /
+    0.0389 m, 0.997 / 0.996 s).  The paddle turns rigidly about its hinge and the wall below stays put."""
+    import copy
+
+    from taichi_mps.analysis import analyze_run
+    from taichi_mps.scene import TANK
+
+    scene_data = copy.deepcopy(SCENE)
+    scene_data["wavemaker"].update(type="flap", hinge_height=0.1)
+    scene = load_scene(scene_data)
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    rest = sim.state()["position"]
+    boundary = sim.particles.boundary
+    assert sim.run() == "completed"
+    sim.close()
+    moved = sim.state()["position"]
+    paddle = boundary == PISTON
+    assert paddle.any() and rest[paddle, 1].min() > 0.1
+    below = (boundary == TANK) & (rest[:, 0] < 0) & (rest[:, 1] > 0)
+    assert below.any() and np.array_equal(moved[below], rest[below])
+    r0, r1 = rest[paddle] - [0.0, 0.1], moved[paddle] - [0.0, 0.1]
+    assert np.allclose(np.linalg.norm(r1, axis=1), np.linalg.norm(r0, axis=1), atol=1e-12)
+    angle = sim.model.piston.angle(sim.model.time)
+    turned = np.column_stack([np.cos(angle) * r0[:, 0] + np.sin(angle) * r0[:, 1],
+                              -np.sin(angle) * r0[:, 0] + np.cos(angle) * r0[:, 1]])
+    assert np.allclose(turned, r1, atol=1e-12)
+    result = analyze_run(tmp_path / "run", scene, start=1.5)
+    for name in ("g05", "g08"):
+        g = result["gauges"][name]
+        assert abs(g["period_error"]) < 0.02 and abs(g["height_error"]) < 0.15
+        assert abs(g["phase_lag_periods"]) < 0.1

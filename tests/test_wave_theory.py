@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from taichi_mps.analysis import phase_lag, reflection_two_gauges, wave_statistics
-from taichi_mps.wavemaker import PistonMotion, biesel_ratio, group_velocity, wavenumber
+from taichi_mps.wavemaker import FlapMotion, PistonMotion, biesel_ratio, flap_ratio, group_velocity, wavenumber
 
 # REFERENCE.md section 2: depth 0.9 m, g = 9.81
 TABLE = [  # T, k, L, kh, H/S, S (mm) for H = 0.029, group speed
@@ -45,6 +45,40 @@ def test_paddle_ramp_starts_at_rest_and_reaches_the_stroke():
     for s in (0.13, 0.77, 1.31, 2.5):
         h = 1e-6
         assert p.velocity(s) == pytest.approx((p.displacement(s + h) - p.displacement(s - h)) / (2 * h), rel=1e-6)
+
+
+def _profile_ratio(k, h, profile, start=0.0, points=100):
+    """General linear wave-maker H/S for a stroke profile S s(z), zero below ``start``:
+    4 k sinh(kh) int s cosh(kz) dz / (sinh 2kh + 2kh) (Gauss-Legendre on [start, h])."""
+    z, w = np.polynomial.legendre.leggauss(points)
+    z = start + 0.5 * (h - start) * (z + 1)
+    integral = 0.5 * (h - start) * np.sum(w * profile(z) * np.cosh(k * z))
+    return 4 * k * math.sinh(k * h) * integral / (math.sinh(2 * k * h) + 2 * k * h)
+
+
+@pytest.mark.parametrize("kh", [0.2, 0.8, 1.37, 3.0, 6.0])
+@pytest.mark.parametrize("lift", [0.0, 0.3])
+def test_flap_transfer_function_is_the_integral_of_its_stroke_profile(kh, lift):
+    h = 0.5
+    k, hinge = kh / h, lift * h
+    profile = lambda z: (z - hinge) / (h - hinge)                           # noqa: E731
+    assert flap_ratio(k, h, hinge) == pytest.approx(_profile_ratio(k, h, profile, hinge), rel=1e-6)
+    assert biesel_ratio(kh) == pytest.approx(_profile_ratio(k, h, lambda z: np.ones_like(z)), rel=1e-6)
+
+
+def test_flap_transfer_limits_and_motion():
+    """Shallow water: H/S -> kh / 2 (half the piston's kh); deep water: -> 2 like the piston's."""
+    assert flap_ratio(0.01 / 0.5, 0.5) == pytest.approx(0.005, rel=0.01)
+    assert flap_ratio(40.0 / 0.5, 0.5) == pytest.approx(2.0, rel=0.03)
+    assert flap_ratio(1e4, 0.5) == pytest.approx(2.0, rel=1e-3)             # the overflow branch
+    with pytest.raises(ValueError):
+        flap_ratio(3.0, 0.5, 0.5)
+    f = FlapMotion(1.0, 0.04, 0.3, ramp_periods=1.0, hinge_height=0.05)
+    assert f.stroke == pytest.approx(0.04 / flap_ratio(f.k, 0.3, 0.05))
+    for s in (0.3, 1.7):
+        assert math.tan(f.angle(s)) * 0.25 == pytest.approx(f.displacement(s), rel=1e-12)
+        d = 1e-6
+        assert f.angular_velocity(s) == pytest.approx((f.angle(s + d) - f.angle(s - d)) / (2 * d), rel=1e-6)
 
 
 def test_analysis_recovers_height_period_and_phase_from_synthetic_signals():
