@@ -145,9 +145,10 @@ def test_still_water_in_sponges_stays_in_hydrostatic_balance(tmp_path):
 
 def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
     """The same tank with a flap hinged 0.1 m above the bottom (stroke 74.7 mm at the still water level,
-    Biesel's flap ratio): period within 2 %, height within 15 % at both gauges (measured when written:
-    H = 0.0373 / 0.0418 m, T = 0.982 / 0.993 s, phase +0.002 / -0.007 T; bottom-hinged: 0.0377 /
-    0.0389 m, 0.997 / 0.996 s).  The paddle turns rigidly about its hinge and the wall below stays put."""
+    Biesel's flap ratio), at dp = 0.0125 to save time: period within 2 %, height within 15 % at both
+    gauges (measured when written: H = 0.0373 / 0.0397 m, T = 0.992 / 0.995 s, phase +0.005 / -0.014 T;
+    at dp = 0.01 0.0373 / 0.0418 m, 0.982 / 0.993 s; bottom-hinged at 0.01: 0.0377 / 0.0389 m,
+    0.997 / 0.996 s).  The paddle turns rigidly about its hinge and the wall below stays put."""
     import copy
 
     from taichi_mps.analysis import analyze_run
@@ -155,6 +156,8 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
 
     scene_data = copy.deepcopy(SCENE)
     scene_data["wavemaker"].update(type="flap", hinge_height=0.1)
+    scene_data["discretisation"]["spacing"] = 0.0125
+    scene_data["time"]["dt"] = 0.00125
     scene = load_scene(scene_data)
     sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
     rest = sim.state()["position"]
