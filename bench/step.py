@@ -1,6 +1,10 @@
-"""Time of each phase of a step for the paper-size still-water tank.
+"""Time of each phase of a step for the paper-size still-water tank, or for any scene.
 
 Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N] [--preconditioner jacobi|multigrid]
+                            [--scene SCENE.yaml [--set key=value ...] [--skip N]]
+
+With ``--scene`` the scene's own spacing, preconditioner, wave-maker, sponges and bodies are used (``--set``
+overrides as on the CLI; ``--skip`` steps are run untimed first, e.g. to get the waves to a body).
 """
 import argparse
 import collections
@@ -14,6 +18,9 @@ ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--spacing", type=float, default=0.004)
 ap.add_argument("--steps", type=int, default=20)
 ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="jacobi")
+ap.add_argument("--scene", help="a scene file instead of the still-water tank")
+ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scene overrides (with --scene)")
+ap.add_argument("--skip", type=int, default=0, help="untimed steps before the timed ones (with --scene)")
 args = ap.parse_args()
 
 import taichi as ti  # noqa: E402
@@ -22,7 +29,11 @@ from taichi_mps.scene import build_particles  # noqa: E402
 from taichi_mps.simulation import init_taichi  # noqa: E402
 from taichi_mps.solver import MPSModel  # noqa: E402
 
-scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
+if args.scene:
+    from taichi_mps.config import load_scene, parse_set_arguments
+    scene = load_scene(args.scene, parse_set_arguments(args.set))
+else:
+    scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
 init_taichi("cpu", args.threads)
 t = time.perf_counter()
 particles = build_particles(scene)
@@ -33,6 +44,8 @@ dt = scene.time.dt
 model.step(dt)
 ti.sync()
 t_first = time.perf_counter() - t
+for _ in range(args.skip):
+    model.step(dt)
 print(f"particles: {particles.count}; scene build {t_build:.2f} s; model + first step (compile) {t_first:.2f} s")
 
 phases = collections.OrderedDict((k, 0.0) for k in
@@ -100,6 +113,12 @@ def timing(name, fn):
 names = {"predict": "predict (explicit, neighbours, density, surface, row sizes)",
          "fill_pressure_equation": "PPE fill", "handle_floating_groups": "singular groups",
          "cg_start": "CG start", "finish_step": "finish (gradient, correction, collisions, checks)"}
+if model.piston is not None:
+    names.update({"move_piston": "wave-maker", "move_flap": "wave-maker"})
+if model.has_sponges:
+    names["update_sponges"] = "sponges"
+if model.has_bodies:
+    names["advance_bodies"] = "bodies (loads, integration, moving the particles)"
 if model.mg is not None:
     model.mg.build = timing("multigrid setup", model.mg.build)
     names.update({"mg_step_precondition": "CG: V-cycle half", "mg_step_matrix": "CG: matrix half"})
