@@ -162,6 +162,21 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         if "roll" in xi:
             parts.append(f"roll RAO {abs(xi['roll']) / (k * 0.5 * w.height):.3g}")
         lines.append("potential flow in these waves: " + ", ".join(parts))
+        tank = box_theory(body, scene, tank=True)
+        if tank is not None:
+            xi = potential_flow_response(tank, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
+                                         0.5 * w.height)
+            parts = [f"{dof} {abs(v) * 1000:.3g} mm" if dof != "roll" else f"roll {math.degrees(abs(v)):.3g} deg"
+                     for dof, v in xi.items()]
+            lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
+                         + ", ".join(parts))
+    elif w is None and body.free and body.motion is None and "roll" in body.free:
+        tank = box_theory(body, scene, tank=True)
+        if tank is not None:
+            d = potential_flow_decay(tank, hydro["C44"], body.body_inertia)
+            lines.append(f"  beside the tank's left wall ({tank.paddle_distance:.3g} m away): natural roll period "
+                         f"{d['period']:.4g} s, radiation-only amplitude ratio "
+                         f"{d['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
     return lines
 
 
@@ -266,6 +281,10 @@ def cmd_analyze(args) -> int:
                 pf = b["potential_flow"]
                 line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
             print(line)
+            if "potential_flow_tank" in b:
+                pt = b["potential_flow_tank"]
+                print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
+                      f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
         if "forced" in b:
             f = b["forced"]
             line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"
@@ -291,6 +310,20 @@ def cmd_analyze(args) -> int:
                 line += (f" (potential flow {pf['amplitude_deg']:.3g} deg, {pf['M_B_amplitude']:.3g} N m, "
                          f"phase {pf['phase_periods']:+.3f} T; {' + '.join(pf['free'])} free)")
             print(line)
+            if "potential_flow_tank" in b and "amplitude_deg" in b["potential_flow_tank"]:
+                pt = b["potential_flow_tank"]
+                print(f"{name}: potential flow in this tank (the paddle {pt['paddle_distance']:.3g} m away reflecting "
+                      f"the body's waves, the far end absorbing): {pt['amplitude_deg']:.3g} deg, "
+                      f"{pt['M_B_amplitude']:.3g} N m, phase {pt['phase_periods']:+.3f} T; the body held would pass "
+                      f"{pt['transmission_body_held']:.2f} of the wave")
+            if "free_transient" in w:
+                f = w["free_transient"]
+                print(f"{name}: with the free roll fitted beside it: steady amplitude {f['amplitude_deg']:.3g} deg"
+                      + (f", phase {f['phase_periods']:+.3f} T" if "phase_periods" in f else "")
+                      + f"; free roll {f['transient_amplitude_deg']:.3g} deg at {f['window'][0]:.3g} s, period "
+                      f"{f['transient_period']:.3g} s, damping ratio {f['transient_damping_ratio']:.3g}; "
+                      f"{f['beats_in_window']:.2f} beats in the window, RMS residual {f['rms_residual']:.3g} deg "
+                      f"(plain fit {f['rms_residual_plain']:.3g})")
             if "incident_height_measured" in w:
                 pf = b.get("potential_flow", {})
                 print(f"{name}: measured incident wave H = {w['incident_height_measured']:.4g} m at {w['incident_gauge']}: "

@@ -23,6 +23,18 @@ Loads: ``p = i omega rho phi``; the generalised normals are ``n_1 = n_x``, ``n_2
 omega t)}`` travelling towards +x come from the radiation potentials by the Haskind relation, so no
 diffraction problem is solved.  Checked against REFERENCE.md section 4 (Capytaine, a boundary-element
 solver) for the paper's box in ``tests/test_potential_flow.py``.
+
+**In a wave tank** (``paddle_distance``): a vertical paddle at ``x = -L`` reflects what the body radiates
+and scatters towards it, and the far end absorbs (a beach, a sponge).  Between paddle and box
+``phi = sum Z_n [B_n exp(kappa_n (x + b)) + E_n exp(-kappa_n (x + L))]``; the paddle's condition
+``phi_x = U(z)`` gives ``E_n = q_n B_n - u_n`` (``q_n = exp(-kappa_n (L - b))``, ``u_n`` the paddle's
+velocity profile projected on ``Z_n``), so the system keeps its size.  The radiation problems have the
+paddle at rest; one more problem, the body held and the paddle moving (a piston, or a flap hinged
+``paddle_hinge`` above the bottom), gives the exciting loads directly (Haskind's relation does not hold
+with a reflecting wall), normalised by the open-water wave that the same paddle motion makes.  Checked
+by Green's theorem between the two kinds of problem (the load on the body from the paddle equals the
+load on the paddle from the body's radiation potential), by the paddle's power against the flux that
+leaves past the box, and by the open-water wave against Biesel's closed forms.
 """
 from __future__ import annotations
 
@@ -96,10 +108,22 @@ class FloatingBox:
     """A surface-piercing box of ``beam`` and ``draft`` in water ``depth`` deep, G at ``(x_g, z_g)``
     from the box's centre line and the still water level (z up).  ``modes``: evanescent and gap modes
     kept in each expansion (60 gives the paper's box to 0.3 % of the converged added inertia; the test
-    checks the convergence)."""
+    checks the convergence).  ``paddle_distance``: the box in a tank, a paddle that far from its centre on
+    the -x side (the module docstring); ``paddle_hinge``: that paddle a flap hinged so high above the
+    bottom (None: a piston).  The tank's coefficients carry ``paddle_loads`` (per unit paddle velocity),
+    ``wave_per_paddle_velocity`` (the open-water wave at the box centre), ``transmission`` (the wave that
+    leaves past the held box over that one) and the checks ``reciprocal_paddle_loads``, ``paddle_power``
+    and ``transmitted_flux``."""
 
     def __init__(self, beam: float, draft: float, depth: float, x_g: float = 0.0, z_g: float = 0.0,
-                 density: float = 1000.0, gravity: float = 9.81, modes: int = 60):
+                 density: float = 1000.0, gravity: float = 9.81, modes: int = 60,
+                 paddle_distance: float | None = None, paddle_hinge: float | None = None):
+        if paddle_distance is not None and not paddle_distance > 0.5 * beam:
+            raise ValueError(f"paddle_distance = {paddle_distance:g} m: the paddle must lie beyond the box's "
+                             f"face, more than half the beam ({0.5 * beam:g} m) from its centre")
+        if paddle_hinge is not None and not 0.0 <= paddle_hinge < depth:
+            raise ValueError(f"paddle_hinge = {paddle_hinge:g} m: a flap's hinge must lie in the water "
+                             f"(0 <= hinge < depth = {depth:g} m)")
         if not 0.0 < draft < depth:
             raise ValueError(f"draft = {draft:g} m: the box must pierce the surface and clear the bottom "
                              f"(0 < draft < depth = {depth:g} m)")
@@ -115,6 +139,10 @@ class FloatingBox:
         self.g = gravity
         self.N = modes
         self.M = modes
+        #: the tank's wave-maker: a vertical paddle ``paddle_distance`` on the box's -x side (from its
+        #: centre), a piston, or a flap hinged ``paddle_hinge`` above the bottom; None: open water
+        self.paddle_distance = paddle_distance
+        self.paddle_hinge = paddle_hinge
 
     # ------------------------------------------------------------------ the eigenfunction solution
     def coefficients(self, omega: float) -> BoxCoefficients:
@@ -157,16 +185,29 @@ class FloatingBox:
         f_der[1:] = lam[1:] * np.tanh(lb)
         g_der[1:] = lam[1:] / np.tanh(lb)
 
+        # the paddle on the left (see the class docstring): between it and the box,
+        # phi = sum Z_n [B_n exp(kappa_n (x + b)) + E_n exp(-kappa_n (x + L))], E_n = q_n B_n - u_n, with
+        # q_n = exp(-kappa_n (L - b)) and u_n the paddle's velocity profile projected on Z_n
+        tank = self.paddle_distance is not None
+        q = np.exp(-kappa * (self.paddle_distance - b)) if tank else np.zeros(N + 1, complex)
+        problems = [0, 1, 2] + (["paddle"] if tank else [])
+
         size = 2 * (N + 1) + 2 * (M + 1)
         iA, iB = 0, N + 1
         iC, iD = 2 * (N + 1), 2 * (N + 1) + M + 1
         potentials = []
-        for mode in range(3):
+        for mode in problems:
             A = np.zeros((size, size), dtype=complex)
             rhs = np.zeros(size, dtype=complex)
-            u_side = self._side_velocity(mode, zs)                    # phi_x on both side walls
-            pp_r, ppx_r = self._particular(mode, b, zg)               # phi_p and phi_p,x at x = +b
-            pp_l, ppx_l = self._particular(mode, -b, zg)
+            if mode == "paddle":          # the body held, the paddle moving at unit velocity
+                u_side = np.zeros_like(zs)
+                pp_r = ppx_r = pp_l = ppx_l = np.zeros_like(zg)
+                u_n = (self._paddle_profile(zfull) * Zn * wfull).sum(axis=1) / (kappa * norm)
+            else:
+                u_side = self._side_velocity(mode, zs)                    # phi_x on both side walls
+                pp_r, ppx_r = self._particular(mode, b, zg)               # phi_p and phi_p,x at x = +b
+                pp_l, ppx_l = self._particular(mode, -b, zg)
+                u_n = np.zeros(N + 1, complex)
             row = 0
             # velocity at x = +b over the whole depth, projected on Z_l
             for l in range(N + 1):
@@ -177,10 +218,10 @@ class FloatingBox:
                 row += 1
             # velocity at x = -b: phi_x = sum B_n kappa_n Z_n
             for l in range(N + 1):
-                A[row, iB + l] = kappa[l] * norm[l]
+                A[row, iB + l] = kappa[l] * norm[l] * (1 - q[l] ** 2)
                 A[row, iC:iC + M + 1] = coupling[:, l] * f_der          # f_m'(-b) = -f_m'(b), moved over
                 A[row, iD:iD + M + 1] = -coupling[:, l] * g_der
-                rhs[row] = (u_side * Zs[l] * ws).sum() + (ppx_l * Zg[l] * wg).sum()
+                rhs[row] = (u_side * Zs[l] * ws).sum() + (ppx_l * Zg[l] * wg).sum() - kappa[l] * norm[l] * u_n[l] * q[l]
                 row += 1
             # potential continuity under the walls, projected on Y_m
             for m in range(M + 1):
@@ -190,23 +231,25 @@ class FloatingBox:
                 rhs[row] = (pp_r * Yg[m] * wg).sum()
                 row += 1
             for m in range(M + 1):
-                A[row, iB:iB + N + 1] = coupling[m, :]
+                A[row, iB:iB + N + 1] = coupling[m, :] * (1 + q ** 2)
                 A[row, iC + m] = -f_val[m] * ynorm[m]
                 A[row, iD + m] = g_val[m] * ynorm[m]
-                rhs[row] = (pp_l * Yg[m] * wg).sum()
+                rhs[row] = (pp_l * Yg[m] * wg).sum() + coupling[m, :] @ (u_n * q)
                 row += 1
             sol = np.linalg.solve(A, rhs)
-            potentials.append((sol[iA:iB], sol[iB:iC], sol[iC:iD], sol[iD:]))
+            b_n = sol[iB:iC]
+            # the left face's potential amplitudes: B_n (1 + q_n^2) - u_n q_n (B_n in open water)
+            potentials.append((sol[iA:iB], b_n * (1 + q ** 2) - u_n * q, sol[iC:iD], sol[iD:], b_n * q, u_n))
 
         # phi_j on the wetted surface: right wall, left wall (exterior expansions), bottom (interior)
         fx = np.vstack([np.ones_like(xb), _cosh_ratio(lam[1:, None], np.abs(xb)[None, :], b)])
         gx = np.vstack([xb, _sinh_ratio(lam[1:, None], xb[None, :], b)])
         y_bottom = np.cos(lam * h1)                              # Y_m(-d) = (-1)^m
         surfaces = []
-        for mode, (a_n, b_n, c_m, d_m) in enumerate(potentials):
+        for mode, (a_n, b_n, c_m, d_m, _, _) in zip(problems, potentials):
             right = a_n @ Zs
             left = b_n @ Zs
-            pp_bottom = self._particular_bottom(mode, xb)
+            pp_bottom = self._particular_bottom(mode, xb) if mode != "paddle" else np.zeros_like(xb)
             bottom = pp_bottom + (y_bottom * c_m) @ fx + (y_bottom * d_m) @ gx
             surfaces.append((right, left, bottom))
 
@@ -221,6 +264,9 @@ class FloatingBox:
                 added[kk, j] = -self.rho * integral.real
                 damping[kk, j] = -self.rho * omega * integral.imag
 
+        if tank:
+            return self._tank_coefficients(omega, k0, added, damping, surfaces, normals, ws, wb, potentials,
+                                           Zn, wfull, norm, kappa)
         # Haskind: X_k = -i omega rho Int (phi_I n_k - phi_k dphi_I/dn) dS, incident eta = e^{i(k x - w t)}
         amp = -1j * self.g / omega
         zr = _cosh_ratio(k0, zs + h, h)
@@ -238,6 +284,55 @@ class FloatingBox:
                         + ((phi_b * nb - bottom * dn_b) * wb).sum())
             exciting[kk] = -1j * omega * self.rho * integral
         return BoxCoefficients(omega, k0, added, damping, exciting)
+
+    def _tank_coefficients(self, omega, k0, added, damping, surfaces, normals, ws, wb, potentials, Zn, wfull,
+                           norm, kappa) -> BoxCoefficients:
+        """The loads of the paddle-driven problem (the body held), per unit amplitude of the open-water wave
+        the same paddle motion makes, with its crest at the box centre: the exciting loads in this tank."""
+        right, left, bottom = surfaces[3]
+        loads = np.zeros(3, dtype=complex)
+        for kk in range(3):
+            nr, nl, nb = normals[kk]
+            integral = (right * nr * ws).sum() + (left * nl * ws).sum() + (bottom * nb * wb).sum()
+            loads[kk] = -1j * omega * self.rho * integral
+        # the open-water wave of a unit paddle velocity: phi = A_0 Z_0 exp(i k0 x') (x' from the paddle),
+        # i k0 A_0 norm_0 = Int U Z_0, eta = (i omega / g) phi(z = 0), here at the box centre
+        a0 = (self._paddle_profile_integral(Zn[0], wfull)) / (1j * k0 * norm[0])
+        eta = 1j * omega / self.g * a0 * np.exp(1j * k0 * self.paddle_distance)
+        coeff = BoxCoefficients(omega, k0, added, damping, loads / eta)
+        coeff.paddle_loads = loads
+        coeff.wave_per_paddle_velocity = complex(eta)
+        # reciprocity (Green's theorem between a radiation and the paddle problem): the load on the body
+        # from the paddle equals -i omega rho Int phi_k U dz on the paddle; kept for the tests
+        paddle_side = []
+        for kk in range(3):
+            _, _, _, _, bq, _ = potentials[kk]
+            # phi_k at x = -L: sum Z_n (B_n q_n + E_n) = 2 sum B_n q_n Z_n (E_n = q_n B_n, u_n = 0)
+            paddle_side.append(-1j * omega * self.rho * self._paddle_profile_integral(2 * bq @ Zn, wfull))
+        coeff.reciprocal_paddle_loads = np.array(paddle_side)
+        # energy: the paddle's mean power, 1/2 Re{Int p U dz} with p = i omega rho phi at x = -L, against the
+        # flux of the wave that leaves on the right, 1/2 rho g c_g |a_T|^2 (per unit paddle velocity)
+        a_n, _, _, _, bq, u_n = potentials[3]
+        phi_paddle = (2 * bq - u_n) @ Zn
+        coeff.paddle_power = 0.5 * (1j * omega * self.rho * self._paddle_profile_integral(phi_paddle, wfull)).real
+        a_t = 1j * omega / self.g * a_n[0]
+        k0h = k0 * self.h
+        c_g = 0.5 * omega / k0 * (1 + 2 * k0h / math.sinh(2 * k0h)) if k0h < 350 else 0.5 * omega / k0
+        coeff.transmitted_flux = 0.5 * self.rho * self.g * c_g * abs(a_t) ** 2
+        coeff.transmission = abs(a_t / eta)
+        return coeff
+
+    def _paddle_profile(self, z: np.ndarray) -> np.ndarray:
+        """The paddle's horizontal velocity over the depth for a unit velocity at the still water level."""
+        if self.paddle_hinge is None:
+            return np.ones_like(z)
+        s = z + self.h - self.paddle_hinge
+        return np.where(s > 0, s / (self.h - self.paddle_hinge), 0.0)
+
+    def _paddle_profile_integral(self, f: np.ndarray, w: np.ndarray) -> complex:
+        """Int_{-h}^0 U(z) f(z) dz on the full-depth quadrature."""
+        zfull, _ = _gauss(-self.h, 0.0, w.size)
+        return complex((self._paddle_profile(zfull) * f * w).sum())
 
     # ------------------------------------------------------------------ the body's boundary data
     def _side_velocity(self, mode: int, z: np.ndarray) -> np.ndarray:

@@ -8,7 +8,8 @@
   ``M = -(a44 theta'' + b44 theta' + C44 theta)``, ``a44 = (p + C44 A) / (omega^2 A)`` and
   ``b44 = -q / (omega A)`` (the same for heave and surge with C = rho g B and 0).
 * **Waves**: steady roll amplitude and phase by a harmonic fit at the wave frequency, RAO = amplitude /
-  (k a).
+  (k a); and the same with the body's free roll (a damped sinusoid near its natural period) fitted
+  beside it (:func:`response_with_free_transient`), which a record shorter than a few beat periods needs.
 * **Theory** for any surface-piercing box (``potential_flow``: eigenfunction matching, checked against the
   BEM values of REFERENCE.md section 4): the damped period and radiation-only decay, the forced-motion
   coefficients and the response of the free degrees of freedom in waves.
@@ -20,14 +21,26 @@ import math
 import numpy as np
 
 
-def box_theory(spec, scene, modes: int = 40):
+def tank_applies(scene) -> bool:
+    """The tank form of the theory (:func:`box_theory` with ``tank=True``) assumes a reflecting paddle or
+    wall at x = 0 (no left sponge) and a far end that absorbs (a beach or a right sponge)."""
+    sides = {s.side for s in scene.sponges}
+    return "left" not in sides and ("right" in sides or scene.beach is not None)
+
+
+def box_theory(spec, scene, modes: int = 40, tank: bool = False):
     """The linear potential-flow model (``potential_flow.FloatingBox``) of a body upright at its draft
     (``bodies.box_hydrostatics``: placed, or floating where heave is free), G where the scene puts it;
-    None where there is none: water given as blocks, or a box that does not pierce the surface."""
+    None where there is none: water given as blocks, or a box that does not pierce the surface.
+
+    ``tank``: in the scene's tank instead of open water, the wave-maker (piston or flap, or the plain
+    wall at x = 0 where there is none) at its rest position reflecting the body's waves and the far end
+    absorbing them; the exciting loads are then those the paddle's motion makes, per unit amplitude of
+    the open-water wave it would make.  None where :func:`tank_applies` says the tank is not of that kind."""
     from .bodies import box_hydrostatics
     from .potential_flow import FloatingBox
 
-    if scene.water.depth is None:
+    if scene.water.depth is None or (tank and not tank_applies(scene)):
         return None
     hydro = box_hydrostatics(spec, scene)
     d = hydro["draft"]
@@ -36,8 +49,15 @@ def box_theory(spec, scene, modes: int = 40):
     gx, gy = spec.gravity_centre
     bottom = spec.center[1] - 0.5 * spec.size[1]
     z_g = -d + (gy - bottom)                          # G above the still water, the keel at -d
+    extra = {}
+    if tank:
+        w = scene.wavemaker
+        extra = {"paddle_distance": spec.center[0],
+                 "paddle_hinge": w.hinge_height if w is not None and w.type == "flap" else None}
+        if not extra["paddle_distance"] > 0.5 * spec.size[0]:
+            return None
     return FloatingBox(spec.size[0], d, scene.water.depth, x_g=gx - spec.center[0], z_g=z_g,
-                       density=scene.physics.density, gravity=scene.physics.gravity, modes=modes)
+                       density=scene.physics.density, gravity=scene.physics.gravity, modes=modes, **extra)
 
 
 def roll_coefficients(box, omega: float) -> dict:
@@ -199,6 +219,102 @@ def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, 
     return out
 
 
+def _window(t, t0, t1):
+    sel = np.ones(t.size, bool)
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
+    return sel
+
+
+def _transient_fit(s, y, base, omega_d, zeta):
+    """Least squares of ``y`` on ``base`` plus a free oscillation ``exp(-zeta omega_n s) (r sin + u cos)
+    (omega_d s)``: (coefficients, residual sum of squares)."""
+    omega_n = omega_d / math.sqrt(1.0 - zeta * zeta)
+    env = np.exp(-zeta * omega_n * s)
+    M = np.column_stack([base, env * np.sin(omega_d * s), env * np.cos(omega_d * s)])
+    coef, *_ = np.linalg.lstsq(M, y, rcond=None)
+    r = y - M @ coef
+    return coef, float(r @ r)
+
+
+def response_with_free_transient(t, theta_deg, omega, natural_period, t0=None, t1=None, reference=None,
+                                 max_damping_ratio: float = 0.4) -> dict:
+    """The steady response at the wave frequency with the body's own free oscillation fitted beside it.
+
+    Once the incident waves at the body are periodic, a linear body's motion is the steady response plus a
+    free oscillation left from the start-up, decaying at the body's damped natural frequency:
+    ``theta = p sin(omega t) + q cos(omega t) + c + exp(-zeta omega_n s) (r sin(omega_d s) + u cos(omega_d s))``,
+    ``s = t - t0``.  A plain harmonic fit (:func:`response_in_waves`) over a window shorter than the beat
+    period ``1 / |1/T - 1/T_d|`` mixes the two (the paper's box: T = 0.8 s, T_d = 1.03 s, a beat of 3.6 s
+    in a 10-s record).  The fit is a variable projection: for each (T_d, zeta) of a grid (T_d within
+    0.6-1.6 ``natural_period``, outside half a beat of the wave frequency over the window; zeta from 0 to
+    ``max_damping_ratio``) the linear coefficients by least squares, then a finer grid around the best pair.
+
+    Returns amplitude_deg (steady), mean_deg, phase_periods (against ``reference``, if given),
+    transient_amplitude_deg (at t0), transient_period, transient_damping_ratio, beats_in_window (the
+    window's length over the beat period: under 1 the split is uncertain), the RMS residuals of the
+    plain and the two-part fits, and the coefficients (p, q, c, r, u) with omega (for
+    :func:`free_transient_model`)."""
+    t = np.asarray(t, float)
+    sel = _window(t, t0, t1)
+    ts, y = t[sel], np.asarray(theta_deg, float)[sel]
+    s = ts - ts[0]
+    length = float(s[-1])
+    base = np.column_stack([np.sin(omega * ts), np.cos(omega * ts), np.ones_like(ts)])
+    plain, *_ = np.linalg.lstsq(base, y, rcond=None)
+    plain_rss = float(np.sum((y - base @ plain) ** 2))
+    f_wave = omega / (2 * math.pi)
+    gap = 0.5 / length                               # half a beat over the window, in Hz
+
+    def allowed(period):
+        return abs(1.0 / period - f_wave) >= gap
+
+    def search(periods, zetas):
+        best = None
+        for T_d in periods:
+            if not allowed(T_d):
+                continue
+            for z in zetas:
+                coef, rss = _transient_fit(s, y, base, 2 * math.pi / T_d, z)
+                if best is None or rss < best[0]:
+                    best = (rss, T_d, z, coef)
+        return best
+
+    best = search(natural_period * np.linspace(0.6, 1.6, 101), np.linspace(0.0, max_damping_ratio, 41))
+    if best is None:
+        raise ValueError(f"no natural period near {natural_period:.3g} s is separable from the wave period "
+                         f"{2 * math.pi / omega:.3g} s over a {length:.3g}-s window")
+    _, T_d, z, _ = best
+    dT, dz = natural_period * 0.01, max_damping_ratio / 40
+    best = search(np.linspace(T_d - dT, T_d + dT, 21), np.clip(np.linspace(z - dz, z + dz, 21), 0.0, 0.99))
+    rss, T_d, z, coef = best
+    p, q, c, r, u = (float(v) for v in coef)
+    out = {"amplitude_deg": math.hypot(p, q), "mean_deg": c, "transient_amplitude_deg": math.hypot(r, u),
+           "transient_period": float(T_d), "transient_damping_ratio": float(z),
+           "beats_in_window": length * abs(1.0 / T_d - f_wave),
+           "rms_residual_plain": math.sqrt(plain_rss / y.size), "rms_residual": math.sqrt(rss / y.size),
+           "window": [float(ts[0]), float(ts[-1])], "omega": float(omega),
+           "coefficients": [p, q, c, r, u]}
+    if reference is not None:
+        rp, rq, _ = harmonic_coefficients(ts, np.asarray(reference, float)[sel], omega)
+        d = (math.atan2(q, p) - math.atan2(rq, rp)) / (2 * math.pi)
+        out["phase_periods"] = float(d - math.floor(d + 0.5))
+    return out
+
+
+def free_transient_model(fit: dict, t) -> tuple[np.ndarray, np.ndarray]:
+    """(steady part, steady part + free oscillation) of a :func:`response_with_free_transient` fit at ``t``."""
+    t = np.asarray(t, float)
+    p, q, c, r, u = fit["coefficients"]
+    omega, omega_d, zeta = fit["omega"], 2 * math.pi / fit["transient_period"], fit["transient_damping_ratio"]
+    s = t - fit["window"][0]
+    steady = p * np.sin(omega * t) + q * np.cos(omega * t) + c
+    env = np.exp(-zeta * omega_d / math.sqrt(1.0 - zeta * zeta) * s)
+    return steady, steady + env * (r * np.sin(omega_d * s) + u * np.cos(omega_d * s))
+
+
 def one_period(t, y, period, t0) -> tuple[np.ndarray, np.ndarray]:
     """The samples of ``y`` in ``[t0, t0 + period]``, with time measured from ``t0`` in periods."""
     t = np.asarray(t, float)
@@ -274,6 +390,9 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 theory = potential_flow_decay(box, hydro["C44"], inertia)
                 entry["potential_flow"] = theory
                 entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
+                tank_box = box_theory(spec, scene, tank=True)
+                if tank_box is not None:
+                    entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
         elif spec.free and scene.wavemaker is not None:
             from .wavemaker import group_velocity, paddle_motion
 
@@ -291,6 +410,15 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     p, q, _ = harmonic_coefficients(t[win], rec["M_B"][win], piston.omega)
                     resp["M_B_amplitude"] = math.hypot(p, q)
                     entry["waves"] = resp
+                    box = box_theory(spec, scene)
+                    if hydro and hydro.get("C44", 0.0) > 0:
+                        natural = (potential_flow_decay(box, hydro["C44"], inertia)["period"] if box is not None
+                                   else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
+                        try:
+                            resp["free_transient"] = response_with_free_transient(
+                                t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
+                        except ValueError:
+                            pass
                     # M_B over the last whole period of the window, from an up-crossing of the roll
                     ts, th = t[win], rec["theta_deg"][win]
                     ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]
@@ -303,25 +431,33 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                         entry.setdefault("waves_translation", {})[dof] = {
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
                             "phase_periods": r["phase_periods"], "window": r["window"]}
-                box = box_theory(spec, scene)
-                if hydro and box is not None:
-                    xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia,
-                                                 hydro["C44"], a)
-                    theory = {"free": list(spec.free)}
-                    for dof, v in xi.items():
-                        lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)     # behind the wave at G
-                        phase = float(-lag + math.floor(lag + 0.5))
-                        if dof == "roll":
-                            amp = abs(v)
-                            theory.update(amplitude_deg=math.degrees(amp), rao=amp / (piston.k * a), phase_periods=phase,
-                                          M_B_amplitude=inertia * piston.omega ** 2 * amp)
-                        else:
-                            theory.update({f"{dof}_amplitude": abs(v), f"{dof}_rao": abs(v) / a,
-                                           f"{dof}_phase_periods": phase})
-                    entry["potential_flow"] = theory
+                for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
+                    box = box_theory(spec, scene, tank=tank)
+                    if hydro and box is not None:
+                        entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a)
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
+
+
+def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float) -> dict:
+    """Amplitudes, RAOs and phases (against the incident wave at G) of the free DOFs by potential flow."""
+    xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia, c44, a)
+    theory = {"free": list(spec.free)}
+    for dof, v in xi.items():
+        lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)     # behind the wave at G
+        phase = float(-lag + math.floor(lag + 0.5))
+        if dof == "roll":
+            amp = abs(v)
+            theory.update(amplitude_deg=math.degrees(amp), rao=amp / (piston.k * a), phase_periods=phase,
+                          M_B_amplitude=inertia * piston.omega ** 2 * amp)
+        else:
+            theory.update({f"{dof}_amplitude": abs(v), f"{dof}_rao": abs(v) / a, f"{dof}_phase_periods": phase})
+    if box.paddle_distance is not None:
+        c = box.coefficients(piston.omega)
+        theory["paddle_distance"] = box.paddle_distance
+        theory["transmission_body_held"] = float(c.transmission)
+    return theory
 
 
 def _plot_body(run_dir, spec, rec, entry, scene):
@@ -344,6 +480,13 @@ def _plot_body(run_dir, spec, rec, entry, scene):
         a1.axhline(pf["amplitude_deg"], color="k", ls="--", lw=0.8, label=f"potential flow +-{pf['amplitude_deg']:.2f} deg")
         a1.axhline(-pf["amplitude_deg"], color="k", ls="--", lw=0.8)
         a1.axvline(w0, color="0.6", lw=0.8)
+        fit = entry["waves"].get("free_transient")
+        if fit is not None:
+            tw = t[(t >= fit["window"][0]) & (t <= fit["window"][1])]
+            steady, model = free_transient_model(fit, tw)
+            a1.plot(tw, model, color="k", lw=0.6, alpha=0.7,
+                    label=f"fit: steady + free roll (T_d {fit['transient_period']:.3g} s)")
+            a1.plot(tw, steady, color="C2", lw=0.9, ls=":", label=f"steady part, +-{fit['amplitude_deg']:.2f} deg")
     a1.set_ylabel("roll (deg)")
     a1.grid(alpha=0.3)
     a1.legend(fontsize=8, loc="upper right")

@@ -133,6 +133,10 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                 if "waves" in b:
                     row[f"{name}.amplitude_deg"] = b["waves"]["amplitude_deg"]
                     row[f"{name}.rao"] = b["waves"]["rao"]
+                    f = b["waves"].get("free_transient")
+                    if f is not None:      # the steady part with the free roll fitted beside it
+                        row[f"{name}.steady_amplitude_deg"] = f["amplitude_deg"]
+                        row[f"{name}.beats_in_window"] = f["beats_in_window"]
                     if "potential_flow" in b:
                         row[f"{name}.rao_potential_flow"] = b["potential_flow"]["rao"]
                 if "decay" in b:

@@ -122,3 +122,71 @@ def test_roll_about_another_centre_is_the_rigid_transform_of_the_modes():
         assert m_g[0, 2] == pytest.approx(m[0, 2] + zg * m[0, 0], rel=2e-3)
         assert m_g[1, 2] == pytest.approx(m[1, 2] - xg * m[1, 1], rel=2e-3)
     assert s.exciting[2] == pytest.approx(o.exciting[2] + zg * o.exciting[0] - xg * o.exciting[1], rel=2e-3)
+
+
+# ------------------------------------------------------------------ the box in a tank with a paddle
+@pytest.mark.parametrize("hinge", [None, 0.0, 0.3])
+@pytest.mark.parametrize("distance", [0.6, 1.05, 1.25])
+def test_paddle_problem_obeys_reciprocity_and_energy(distance, hinge):
+    """The box held, the paddle (piston, or a flap hinged at 0 or 0.3 m) moving: the load on the body equals
+    the load its radiation potential puts on the paddle (Green's theorem between the two problems), and the
+    paddle's mean power equals the flux of the wave that leaves past the box; both independent of how the
+    loads themselves are integrated."""
+    om = 2 * math.pi / 0.8
+    c = FloatingBox(0.3, 0.05, H, gravity=G, modes=40, paddle_distance=distance, paddle_hinge=hinge).coefficients(om)
+    rel = np.abs(c.paddle_loads - c.reciprocal_paddle_loads) / np.abs(c.paddle_loads)
+    assert rel[:2].max() < 1e-9 and rel[2] < 1e-3         # roll: the corner singularity at 40 modes
+    assert c.paddle_power == pytest.approx(c.transmitted_flux, rel=1e-6)
+
+
+@pytest.mark.parametrize("hinge", [None, 0.0, 0.45])
+def test_paddle_wave_of_the_tank_theory_is_biesels(hinge):
+    """The open-water wave the theory normalises by (a unit paddle velocity's progressive mode) has the
+    height-to-stroke ratio of wavemaker.biesel_ratio / flap_ratio (closed forms)."""
+    from taichi_mps.wavemaker import biesel_ratio, flap_ratio
+
+    T = 1.1
+    om = 2 * math.pi / T
+    k = wavenumber(T, H, G)
+    c = FloatingBox(0.3, 0.05, H, gravity=G, modes=20, paddle_distance=1.0, paddle_hinge=hinge).coefficients(om)
+    # stroke S at the still water level moving as (S/2) sin(omega t): velocity amplitude omega S / 2, H = 2 |eta|
+    ratio = 2 * abs(c.wave_per_paddle_velocity) * om / 2
+    expected = biesel_ratio(k * H) if hinge is None else flap_ratio(k, H, hinge)
+    assert ratio == pytest.approx(expected, rel=1e-5)          # the raised hinge's kink in the quadrature: 1e-6
+
+
+def test_the_paper_tank_reflects_the_box_waves_back():
+    """The paper's box 1.05 m from the piston: the roll in the tank's waves is 2.36 deg, not open water's
+    3.73 (the box reflects 95 % of the wave's energy at T = 0.8 s and the paddle sends it back), and the
+    free roll radiates almost nothing at its natural frequency (the paddle's echo cancels it).  Far from
+    such a cavity resonance, a body that hardly reflects (0.02 m x 5 mm) feels the open-water loads within
+    the few per cent its weak reflection, bounced between paddle and body, makes."""
+    from taichi_mps.roll_analysis import potential_flow_decay
+
+    scene = load_scene("scenes/box_in_waves.yaml")
+    spec = scene.bodies[0]
+    tank = box_theory(spec, scene, tank=True)
+    assert tank.paddle_distance == pytest.approx(1.05) and tank.paddle_hinge is None
+    om = 2 * math.pi / scene.wavemaker.period
+    xi = potential_flow_response(tank, om, ["roll"], spec.body_mass, spec.body_inertia, 18.375, 0.0145)["roll"]
+    assert math.degrees(abs(xi)) == pytest.approx(2.36, abs=0.01)
+    assert tank.coefficients(om).transmission == pytest.approx(0.307, abs=0.002)
+    d = potential_flow_decay(tank, 18.375, spec.body_inertia)
+    assert d["period"] == pytest.approx(1.055, abs=0.002)
+    assert d["radiation_amplitude_ratio_per_cycle"] > 0.999
+    small_open = FloatingBox(0.02, 0.005, H, gravity=9.8, modes=40).coefficients(om)
+    small_tank = FloatingBox(0.02, 0.005, H, gravity=9.8, modes=40, paddle_distance=1.25).coefficients(om)
+    assert abs(small_tank.exciting[1] / small_open.exciting[1] - 1) < 0.15
+    assert small_tank.transmission == pytest.approx(1.0, abs=0.01)
+
+
+def test_tank_theory_needs_a_reflecting_paddle_and_an_absorbing_far_end():
+    base = "scenes/box_in_waves.yaml"
+    assert box_theory(load_scene(base).bodies[0], load_scene(base), tank=True) is not None
+    both = load_scene(base, {"sponges": [{"side": "right", "length": 1.0, "strength": 10.0},
+                                         {"side": "left", "length": 0.5, "strength": 10.0}]})
+    assert box_theory(both.bodies[0], both, tank=True) is None
+    closed = load_scene(base, {"sponges": [], "beach": None})
+    assert box_theory(closed.bodies[0], closed, tank=True) is None
+    with pytest.raises(ValueError, match="paddle_distance"):
+        FloatingBox(0.3, 0.05, H, paddle_distance=0.1)

@@ -47,6 +47,47 @@ def test_response_in_waves_amplitude_phase_and_rao():
     assert r["rao"] == pytest.approx(math.radians(3.7) / (k * a), rel=1e-3)
 
 
+@pytest.mark.parametrize("t0, t1", [(4.1, 10.0), (3.3, 6.5)])
+@pytest.mark.parametrize("zeta", [0.0, 0.08])
+def test_free_transient_is_separated_from_the_steady_roll(t0, t1, zeta):
+    """A steady 3.7 deg at T = 0.8 s plus a free roll of 2.5 deg at T_d = 1.03 s (decaying at zeta) and
+    noise: the plain harmonic fit is off by up to 14 % over these windows (under two beats of 3.6 s); the
+    two-part fit gets the steady amplitude within 1 %, the free period within 1 % and zeta within 0.01,
+    from a natural-period guess 3 % off."""
+    from taichi_mps.roll_analysis import free_transient_model, response_with_free_transient
+
+    omega = 2 * math.pi / 0.8
+    t = np.arange(0, 10, 0.01)
+    T_d = 1.03
+    omega_n = 2 * math.pi / T_d / math.sqrt(1 - zeta ** 2)
+    steady = 3.7 * np.cos(omega * t - 1.6)
+    theta = (steady + 2.5 * np.exp(-zeta * omega_n * (t - 3.0)) * np.sin(2 * math.pi / T_d * (t - 3.0) + 0.4)
+             + 0.05 * np.random.default_rng(3).standard_normal(t.size))
+    eta = 0.0145 * np.cos(omega * t)
+    r = response_with_free_transient(t, theta, omega, 1.0, t0, t1, reference=eta)
+    assert r["amplitude_deg"] == pytest.approx(3.7, rel=0.01)
+    assert r["phase_periods"] == pytest.approx(-1.6 / (2 * math.pi), abs=0.005)
+    assert r["transient_period"] == pytest.approx(T_d, rel=0.01)
+    assert r["transient_damping_ratio"] == pytest.approx(zeta, abs=0.01)
+    assert r["rms_residual"] < 0.06 < r["rms_residual_plain"]
+    assert r["beats_in_window"] == pytest.approx((t1 - t0) * (1 / T_d - 1 / 0.8) * -1, rel=0.02)
+    sel = (t >= t0) & (t <= t1)
+    part, model = free_transient_model(r, t[sel])
+    assert np.sqrt(np.mean((part - steady[sel]) ** 2)) < 0.05
+    assert np.sqrt(np.mean((model - theta[sel]) ** 2)) < 0.06
+    plain = response_in_waves(t, theta, omega, 1.0, 1.0, t0, t1)
+    assert abs(plain["amplitude_deg"] / 3.7 - 1) > 0.01          # the case the two-part fit is for
+
+
+def test_free_transient_refuses_a_window_too_short_to_tell_the_two_apart():
+    """Under 0.4 s no period of 0.6-1.6 times the guess is half a beat away from the wave's."""
+    from taichi_mps.roll_analysis import response_with_free_transient
+
+    t = np.arange(0, 0.3, 0.01)
+    with pytest.raises(ValueError, match="separable"):
+        response_with_free_transient(t, np.sin(7.85 * t), 7.85, 0.8, max_damping_ratio=0.1)
+
+
 def test_reference_potential_flow_numbers():
     """REFERENCE.md 4: natural period 1.03 s, radiation-only ratio 0.857 per cycle, 3.7 deg and M_B about
     1.45 N m at T = 0.8 s, from our own potential-flow solution of the paper's box (depth 0.9 m)."""
@@ -89,6 +130,8 @@ def test_analyze_bodies_reports_each_free_dof_in_waves_against_its_theory(tmp_pa
     assert h["rao"] == pytest.approx(1.2, rel=0.01)
     assert h["phase_periods"] == pytest.approx(-0.1 / w.period, abs=0.01)
     assert entry["waves"]["amplitude_deg"] == pytest.approx(3.0, rel=0.01)
+    assert entry["waves"]["free_transient"]["amplitude_deg"] == pytest.approx(3.0, rel=0.01)
+    assert entry["waves"]["free_transient"]["transient_amplitude_deg"] < 0.05
     pf = entry["potential_flow"]
     assert pf["free"] == ["heave", "roll"] and pf["heave_amplitude"] > 0 and pf["amplitude_deg"] > 0
     assert "surge_amplitude" not in pf
