@@ -314,8 +314,8 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow in this tank (the paddle {pt['paddle_distance']:.3g} m away reflecting "
                       f"the body's waves, the far end absorbing): {pt['amplitude_deg']:.3g} deg, "
-                      f"{pt['M_B_amplitude']:.3g} N m, phase {pt['phase_periods']:+.3f} T; the body held would pass "
-                      f"{pt['transmission_body_held']:.2f} of the wave")
+                      f"{pt['M_B_amplitude']:.3g} N m, phase {pt['phase_periods']:+.3f} T; it passes {pt['transmission']:.2f} "
+                      f"of the wave ({pt['transmission_body_held']:.2f} held)")
             if "free_transient" in w:
                 f = w["free_transient"]
                 print(f"{name}: with the free roll fitted beside it: steady amplitude {f['amplitude_deg']:.3g} deg"

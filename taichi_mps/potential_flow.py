@@ -320,6 +320,9 @@ class FloatingBox:
         c_g = 0.5 * omega / k0 * (1 + 2 * k0h / math.sinh(2 * k0h)) if k0h < 350 else 0.5 * omega / k0
         coeff.transmitted_flux = 0.5 * self.rho * self.g * c_g * abs(a_t) ** 2
         coeff.transmission = abs(a_t / eta)
+        #: the potential amplitude of the progressive wave leaving on the right, per unit velocity of sway,
+        #: heave and roll (paddle at rest) and per unit amplitude of the paddle's open-water wave (body held)
+        coeff.outgoing_right = np.array([p[0][0] for p in potentials[:3]] + [a_n[0] / eta])
         return coeff
 
     def _paddle_profile(self, z: np.ndarray) -> np.ndarray:

@@ -454,9 +454,15 @@ def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float) ->
         else:
             theory.update({f"{dof}_amplitude": abs(v), f"{dof}_rao": abs(v) / a, f"{dof}_phase_periods": phase})
     if box.paddle_distance is not None:
+        from .potential_flow import MODES
+
         c = box.coefficients(piston.omega)
         theory["paddle_distance"] = box.paddle_distance
         theory["transmission_body_held"] = float(c.transmission)
+        # the wave past the free body: the held body's plus what its motion radiates that way
+        w = piston.omega
+        right = c.outgoing_right[3] * a + sum(c.outgoing_right[MODES.index(d)] * (-1j * w) * v for d, v in xi.items())
+        theory["transmission"] = float(abs(1j * w / box.g * right) / a)
     return theory
 
 

@@ -157,7 +157,7 @@ def test_paddle_wave_of_the_tank_theory_is_biesels(hinge):
 
 def test_the_paper_tank_reflects_the_box_waves_back():
     """The paper's box 1.05 m from the piston: the roll in the tank's waves is 2.36 deg, not open water's
-    3.73 (the box reflects 95 % of the wave's energy at T = 0.8 s and the paddle sends it back), and the
+    3.73 (the held box reflects 91 % of the wave energy at T = 0.8 s and the paddle sends it back), and the
     free roll radiates almost nothing at its natural frequency (the paddle's echo cancels it).  Far from
     such a cavity resonance, a body that hardly reflects (0.02 m x 5 mm) feels the open-water loads within
     the few per cent its weak reflection, bounced between paddle and body, makes."""
@@ -171,6 +171,12 @@ def test_the_paper_tank_reflects_the_box_waves_back():
     xi = potential_flow_response(tank, om, ["roll"], spec.body_mass, spec.body_inertia, 18.375, 0.0145)["roll"]
     assert math.degrees(abs(xi)) == pytest.approx(2.36, abs=0.01)
     assert tank.coefficients(om).transmission == pytest.approx(0.307, abs=0.002)
+    from taichi_mps.roll_analysis import _theory_in_waves
+    from taichi_mps.wavemaker import paddle_motion
+
+    theory = _theory_in_waves(tank, paddle_motion(scene), spec, spec.body_inertia, 18.375, 0.0145)
+    assert theory["amplitude_deg"] == pytest.approx(2.36, abs=0.01)
+    assert theory["transmission"] == pytest.approx(0.38, abs=0.01)      # rolling, it passes more
     d = potential_flow_decay(tank, 18.375, spec.body_inertia)
     assert d["period"] == pytest.approx(1.055, abs=0.002)
     assert d["radiation_amplitude_ratio_per_cycle"] > 0.999
