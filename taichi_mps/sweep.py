@@ -183,19 +183,31 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
         else:
             ax.set_xlabel(key)
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
+        top = math.inf
         spec = next(b for b in scene.bodies if b.name == name)
-        box = box_theory(spec, scene) if key == "wavemaker.period" else None
-        if box is not None and pts:
+        steady = [(r["value"], r[f"{name}.steady_amplitude_deg"] / r[f"{name}.amplitude_deg"] * r[f"{name}.rao"])
+                  for r in rows if r.get(f"{name}.amplitude_deg") and f"{name}.steady_amplitude_deg" in r]
+        if steady:
+            ax.plot([p[0] for p in steady], [p[1] for p in steady], "s:", ms=4, label="MPS, free roll fitted beside")
+        for tank, style, label in ((False, "k--", "linear potential flow, open water"),
+                                   (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
+            box = box_theory(spec, scene, tank=tank) if key == "wavemaker.period" else None
+            if box is None or not pts:
+                continue
             h = box_hydrostatics(spec, scene)
             periods = [p[0] for p in pts]
-            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 60)
+            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
             rao = []
             for T in grid:
                 k = wavenumber(T, scene.water.depth, scene.physics.gravity)
                 amp = potential_flow_roll_amplitude(box, 2 * math.pi / T, spec.body_inertia, h["C44"], 1.0,
                                                     free=spec.free, mass=spec.body_mass)
                 rao.append(amp / k)
-            ax.plot(grid, rao, "k--", lw=0.9, label="linear potential flow (taichi_mps.potential_flow)")
+            ax.plot(grid, rao, style, lw=0.9, label=label)
+            if not tank:
+                top = 2.0 * max([max(rao)] + [p[1] for p in pts + steady])
+        if key == "wavemaker.period" and pts and ax.get_ylim()[1] > top:
+            ax.set_ylim(0, top)          # a cavity resonance of the tank theory would flatten the rest
         ax.set_ylabel("roll RAO  theta / (k a)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

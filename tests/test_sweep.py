@@ -60,3 +60,15 @@ def test_resume_with_a_body_is_bit_identical(tmp_path):
     r = subprocess.run(base + ["--resume", str(part)], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert (full / "bodies.csv").read_text() == (part / "bodies.csv").read_text()
+
+
+def test_rao_plot_draws_both_theories_and_the_two_part_fit(tmp_path):
+    """The RAO plot of a period sweep of the box in waves: the MPS points (plain and with the free roll
+    fitted beside), open-water and tank theory; the tank's sharp resonance does not flatten the rest."""
+    from taichi_mps.sweep import _plot_rao
+
+    rows = [{"value": T, "box.rao": 0.5, "box.amplitude_deg": 2.0, "box.steady_amplitude_deg": 2.2}
+            for T in (0.7, 0.9, 1.1, 1.3)]
+    rows.append({"value": 1.2, "status": "failed"})
+    _plot_rao(tmp_path, "wavemaker.period", rows, "scenes/box_in_waves.yaml", {})
+    assert (tmp_path / "rao_box.png").stat().st_size > 10_000
