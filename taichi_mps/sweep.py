@@ -191,7 +191,8 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
             ax.plot([p[0] for p in steady], [p[1] for p in steady], "s:", ms=4, label="MPS, free roll fitted beside")
         for tank, style, label in ((False, "k--", "linear potential flow, open water"),
                                    (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
-            box = box_theory(spec, scene, tank=tank) if key == "wavemaker.period" else None
+            # 20 modes: within ~1 % of the converged curve, enough for a plot, 4x cheaper
+            box = box_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
             if box is None or not pts:
                 continue
             h = box_hydrostatics(spec, scene)
