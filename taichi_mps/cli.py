@@ -316,6 +316,13 @@ def cmd_analyze(args) -> int:
                       f"the body's waves, the far end absorbing): {pt['amplitude_deg']:.3g} deg, "
                       f"{pt['M_B_amplitude']:.3g} N m, phase {pt['phase_periods']:+.3f} T; it passes {pt['transmission']:.2f} "
                       f"of the wave ({pt['transmission_body_held']:.2f} held)")
+                if pt.get("gauge_heights"):
+                    parts = []
+                    for g, h in pt["gauge_heights"].items():
+                        m = (result.get("gauges", {}).get(g) or {}).get("height")
+                        parts.append(f"{g} {h * 1000:.3g} mm" + (f" (measured {m * 1000:.3g})" if m is not None
+                                                                  and math.isfinite(m) else ""))
+                    print(f"{name}: wave heights in this tank by potential flow: " + ", ".join(parts))
             if "free_transient" in w:
                 f = w["free_transient"]
                 print(f"{name}: with the free roll fitted beside it: steady amplitude {f['amplitude_deg']:.3g} deg"

@@ -239,14 +239,14 @@ class FloatingBox:
             sol = np.linalg.solve(A, rhs)
             b_n = sol[iB:iC]
             # the left face's potential amplitudes: B_n (1 + q_n^2) - u_n q_n (B_n in open water)
-            potentials.append((sol[iA:iB], b_n * (1 + q ** 2) - u_n * q, sol[iC:iD], sol[iD:], b_n * q, u_n))
+            potentials.append((sol[iA:iB], b_n * (1 + q ** 2) - u_n * q, sol[iC:iD], sol[iD:], b_n * q, u_n, b_n))
 
         # phi_j on the wetted surface: right wall, left wall (exterior expansions), bottom (interior)
         fx = np.vstack([np.ones_like(xb), _cosh_ratio(lam[1:, None], np.abs(xb)[None, :], b)])
         gx = np.vstack([xb, _sinh_ratio(lam[1:, None], xb[None, :], b)])
         y_bottom = np.cos(lam * h1)                              # Y_m(-d) = (-1)^m
         surfaces = []
-        for mode, (a_n, b_n, c_m, d_m, _, _) in zip(problems, potentials):
+        for mode, (a_n, b_n, c_m, d_m, _, _, _) in zip(problems, potentials):
             right = a_n @ Zs
             left = b_n @ Zs
             pp_bottom = self._particular_bottom(mode, xb) if mode != "paddle" else np.zeros_like(xb)
@@ -306,13 +306,13 @@ class FloatingBox:
         # from the paddle equals -i omega rho Int phi_k U dz on the paddle; kept for the tests
         paddle_side = []
         for kk in range(3):
-            _, _, _, _, bq, _ = potentials[kk]
+            _, _, _, _, bq, _, _ = potentials[kk]
             # phi_k at x = -L: sum Z_n (B_n q_n + E_n) = 2 sum B_n q_n Z_n (E_n = q_n B_n, u_n = 0)
             paddle_side.append(-1j * omega * self.rho * self._paddle_profile_integral(2 * bq @ Zn, wfull))
         coeff.reciprocal_paddle_loads = np.array(paddle_side)
         # energy: the paddle's mean power, 1/2 Re{Int p U dz} with p = i omega rho phi at x = -L, against the
         # flux of the wave that leaves on the right, 1/2 rho g c_g |a_T|^2 (per unit paddle velocity)
-        a_n, _, _, _, bq, u_n = potentials[3]
+        a_n, _, _, _, bq, u_n, _ = potentials[3]
         phi_paddle = (2 * bq - u_n) @ Zn
         coeff.paddle_power = 0.5 * (1j * omega * self.rho * self._paddle_profile_integral(phi_paddle, wfull)).real
         a_t = 1j * omega / self.g * a_n[0]
@@ -323,7 +323,31 @@ class FloatingBox:
         #: the potential amplitude of the progressive wave leaving on the right, per unit velocity of sway,
         #: heave and roll (paddle at rest) and per unit amplitude of the paddle's open-water wave (body held)
         coeff.outgoing_right = np.array([p[0][0] for p in potentials[:3]] + [a_n[0] / eta])
+        # the free surface between the paddle and the box, per problem (sway, heave, roll per unit velocity;
+        # the paddle's per unit amplitude of its open-water wave): eta = (i omega / g) phi(x, 0)
+        scale = [1.0, 1.0, 1.0, 1.0 / eta]
+        coeff._modes = [(p[0] * sc, p[6] * sc, (p[4] - p[5]) * sc) for p, sc in zip(potentials, scale)]
+        coeff._kappa = kappa
         return coeff
+
+    def tank_elevation(self, coeff: BoxCoefficients, x: float, velocities, wave_amplitude: float) -> complex:
+        """Complex free-surface elevation at ``x`` (from the box centre; outside the box, on the paddle's
+        side or beyond) in the tank: the paddle's wave of open-water amplitude ``wave_amplitude`` with the
+        body held, plus what the body's ``velocities`` (complex, sway, heave, roll; ``-i omega xi``)
+        radiate.  ``coeff`` from :meth:`coefficients` of a box with ``paddle_distance``."""
+        b, L, h = self.b, self.paddle_distance, self.h
+        if not (-L <= x <= -b or x >= b):
+            raise ValueError(f"x = {x:g} m: on the water outside the box, in [-{L:g}, -{b:g}] or beyond {b:g}")
+        kappa = coeff._kappa
+        z0 = np.concatenate([[1.0], np.cos(kappa[1:].real * h)])            # Z_n at the still water level
+        weights = list(velocities) + [wave_amplitude]
+        phi = 0.0
+        for (a_n, b_n, e_n), w in zip(coeff._modes, weights):
+            if x >= b:
+                phi += w * (a_n * z0 * np.exp(-kappa * (x - b))).sum()
+            else:
+                phi += w * ((b_n * np.exp(kappa * (x + b)) + e_n * np.exp(-kappa * (x + L))) * z0).sum()
+        return complex(1j * coeff.omega / self.g * phi)
 
     def _paddle_profile(self, z: np.ndarray) -> np.ndarray:
         """The paddle's horizontal velocity over the depth for a unit velocity at the still water level."""

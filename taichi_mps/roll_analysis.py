@@ -434,14 +434,16 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
                     box = box_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
-                        entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a)
+                        gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
+                        entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
 
 
-def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float) -> dict:
-    """Amplitudes, RAOs and phases (against the incident wave at G) of the free DOFs by potential flow."""
+def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float, gauges=()) -> dict:
+    """Amplitudes, RAOs and phases (against the incident wave at G) of the free DOFs by potential flow;
+    in a tank also the wave heights at the elevation ``gauges`` ((name, x) pairs) outside the body."""
     xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia, c44, a)
     theory = {"free": list(spec.free)}
     for dof, v in xi.items():
@@ -463,6 +465,14 @@ def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float) ->
         w = piston.omega
         right = c.outgoing_right[3] * a + sum(c.outgoing_right[MODES.index(d)] * (-1j * w) * v for d, v in xi.items())
         theory["transmission"] = float(abs(1j * w / box.g * right) / a)
+        velocities = [-1j * w * xi.get(d, 0.0) for d in MODES]
+        heights = {}
+        for name, x in gauges:
+            s = x - spec.center[0]
+            if -box.paddle_distance <= s <= -box.b or s >= box.b:
+                heights[name] = 2 * abs(box.tank_elevation(c, s, velocities, a))
+        if heights:
+            theory["gauge_heights"] = heights
     return theory
 
 

@@ -196,3 +196,23 @@ def test_tank_theory_needs_a_reflecting_paddle_and_an_absorbing_far_end():
     assert box_theory(closed.bodies[0], closed, tank=True) is None
     with pytest.raises(ValueError, match="paddle_distance"):
         FloatingBox(0.3, 0.05, H, paddle_distance=0.1)
+
+
+def test_tank_elevation_far_field_and_paddle_side():
+    """tank_elevation: far past the box it is the transmitted wave (the flux's amplitude); between paddle
+    and box a partial standing wave, right-going A+ and left-going A-, whose envelope's extremes
+    |A+| +- |A-| multiply to |A+|^2 - |A-|^2, the net flux through the cavity, which is the transmitted
+    flux (no losses); points on the box are refused."""
+    om = 2 * math.pi / 0.8
+    box = FloatingBox(0.3, 0.05, H, gravity=G, modes=40, paddle_distance=5.0)
+    c = box.coefficients(om)
+    far = box.tank_elevation(c, 10.0, [0, 0, 0], 1.0)         # past the evanescent modes
+    assert abs(far) == pytest.approx(c.transmission, rel=1e-9)
+    # the first evanescent mode decays over ~0.5 m here, so the cavity is 5 m long and sampled over the
+    # 1.5 m that are 1.5 m or more from the paddle and 1.85 m from the box (measured: 0.2 % off)
+    xs = np.linspace(-3.5, -2.0, 600)
+    env = np.array([abs(box.tank_elevation(c, x, [0, 0, 0], 1.0)) for x in xs])
+    assert env.max() * env.min() == pytest.approx(c.transmission ** 2, rel=0.01)
+    assert env.max() / env.min() > 10            # the held box reflects most of the wave
+    with pytest.raises(ValueError, match="outside the box"):
+        box.tank_elevation(c, 0.0, [0, 0, 0], 1.0)
