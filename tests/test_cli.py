@@ -73,3 +73,5 @@ def test_check_previews_the_potential_flow_response_of_a_body():
     assert abs(float(line.split("period")[1].split()[0]) - 1.03) < 0.01
     line = next(x for x in r.stdout.splitlines() if "in these waves" in x)
     assert abs(float(line.split("roll")[1].split()[0]) - 3.7) < 0.1
+    line = next(x for x in r.stdout.splitlines() if "in this tank" in x)      # the paddle reflecting
+    assert abs(float(line.split("roll")[1].split()[0]) - 2.36) < 0.01
