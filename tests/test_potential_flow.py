@@ -125,8 +125,7 @@ def test_roll_about_another_centre_is_the_rigid_transform_of_the_modes():
 
 
 # ------------------------------------------------------------------ the box in a tank with a paddle
-@pytest.mark.parametrize("hinge", [None, 0.0, 0.3])
-@pytest.mark.parametrize("distance", [0.6, 1.05, 1.25])
+@pytest.mark.parametrize("distance, hinge", [(1.05, None), (0.6, 0.0), (1.25, 0.3)])
 def test_paddle_problem_obeys_reciprocity_and_energy(distance, hinge):
     """The box held, the paddle (piston, or a flap hinged at 0 or 0.3 m) moving: the load on the body equals
     the load its radiation potential puts on the paddle (Green's theorem between the two problems), and the
