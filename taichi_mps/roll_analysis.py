@@ -252,7 +252,7 @@ def _transient_fit(s, y, base, omega_d, zeta):
 
 
 def response_with_free_transient(t, theta_deg, omega, natural_period, t0=None, t1=None, reference=None,
-                                 max_damping_ratio: float = 0.4) -> dict:
+                                 max_damping_ratio: float = 0.4, period_range=(0.8, 1.25)) -> dict:
     """The steady response at the wave frequency with the body's own free oscillation fitted beside it.
 
     Once the incident waves at the body are periodic, a linear body's motion is the steady response plus a
@@ -261,8 +261,10 @@ def response_with_free_transient(t, theta_deg, omega, natural_period, t0=None, t
     ``s = t - t0``.  A plain harmonic fit (:func:`response_in_waves`) over a window shorter than the beat
     period ``1 / |1/T - 1/T_d|`` mixes the two (the paper's box: T = 0.8 s, T_d = 1.03 s, a beat of 3.6 s
     in a 10-s record).  The fit is a variable projection: for each (T_d, zeta) of a grid (T_d within
-    0.6-1.6 ``natural_period``, outside half a beat of the wave frequency over the window; zeta from 0 to
-    ``max_damping_ratio``) the linear coefficients by least squares, then a finer grid around the best pair.
+    ``period_range`` of ``natural_period``, outside half a beat of the wave frequency over the window; zeta
+    from 0 to ``max_damping_ratio``) the linear coefficients by least squares, then a finer grid around the
+    best pair.  The range is kept near the theory's period (MPS decays came within 4 % of it) because on
+    a window under one beat a free period far off can fit the start-up as well as the right one.
 
     Returns amplitude_deg (steady), mean_deg, phase_periods (against ``reference``, if given),
     transient_amplitude_deg (at t0), transient_period, transient_damping_ratio, beats_in_window (the
@@ -294,7 +296,9 @@ def response_with_free_transient(t, theta_deg, omega, natural_period, t0=None, t
                     best = (rss, T_d, z, coef)
         return best
 
-    best = search(natural_period * np.linspace(0.6, 1.6, 101), np.linspace(0.0, max_damping_ratio, 41))
+    lo, hi = period_range
+    best = search(natural_period * np.linspace(lo, hi, int(round((hi - lo) / 0.01)) + 1),
+                  np.linspace(0.0, max_damping_ratio, 41))
     if best is None:
         raise ValueError(f"no natural period near {natural_period:.3g} s is separable from the wave period "
                          f"{2 * math.pi / omega:.3g} s over a {length:.3g}-s window")
@@ -424,7 +428,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     entry["waves"] = resp
                     box = box_theory(spec, scene)
                     if hydro and hydro.get("C44", 0.0) > 0:
-                        natural = (potential_flow_decay(box, hydro["C44"], inertia)["period"] if box is not None
+                        # the natural period in this tank where the tank theory applies, else open water's
+                        tank_box = box_theory(spec, scene, tank=True)
+                        guess = tank_box if tank_box is not None else box
+                        natural = (potential_flow_decay(guess, hydro["C44"], inertia)["period"] if guess is not None
                                    else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
                         try:
                             resp["free_transient"] = response_with_free_transient(

@@ -80,7 +80,7 @@ def test_free_transient_is_separated_from_the_steady_roll(t0, t1, zeta):
 
 
 def test_free_transient_refuses_a_window_too_short_to_tell_the_two_apart():
-    """Under 0.4 s no period of 0.6-1.6 times the guess is half a beat away from the wave's."""
+    """Under 0.3 s no period of 0.8-1.25 times the guess is half a beat away from the wave's."""
     from taichi_mps.roll_analysis import response_with_free_transient
 
     t = np.arange(0, 0.3, 0.01)
