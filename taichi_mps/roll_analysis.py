@@ -183,6 +183,15 @@ def decay_analysis(t, theta_deg, min_amplitude_deg: float = 0.5) -> dict:
     return out
 
 
+def _window(t, t0, t1):
+    sel = np.ones(t.size, bool)
+    if t0 is not None:
+        sel &= t >= t0
+    if t1 is not None:
+        sel &= t <= t1
+    return sel
+
+
 def harmonic_coefficients(t, y, omega) -> tuple[float, float, float]:
     """Least-squares ``y ~ p sin(omega t) + q cos(omega t) + c``: (p, q, c)."""
     t = np.asarray(t, float)
@@ -195,11 +204,7 @@ def forced_motion_coefficients(t, displacement, load, omega, restoring: float, t
     """Added inertia and damping from a forced record: ``displacement = A sin(omega t)`` (rad or m) and
     the fluid load about the same axis; ``restoring`` the hydrostatic stiffness (C44 or rho g B)."""
     t = np.asarray(t, float)
-    sel = np.ones(t.size, bool)
-    if t0 is not None:
-        sel &= t >= t0
-    if t1 is not None:
-        sel &= t <= t1
+    sel = _window(t, t0, t1)
     ap, aq, _ = harmonic_coefficients(t[sel], np.asarray(displacement)[sel], omega)
     amp = math.hypot(ap, aq)
     shift = math.atan2(aq, ap)          # displacement = A sin(omega t + shift)
@@ -215,11 +220,7 @@ def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, 
     """Steady roll amplitude (deg), its phase against ``reference`` (an incident-wave record on the same
     times, if given, in periods) and the RAO ``amplitude / (k a)`` (dimensionless, rad per rad)."""
     t = np.asarray(t, float)
-    sel = np.ones(t.size, bool)
-    if t0 is not None:
-        sel &= t >= t0
-    if t1 is not None:
-        sel &= t <= t1
+    sel = _window(t, t0, t1)
     p, q, c = harmonic_coefficients(t[sel], np.asarray(theta_deg)[sel], omega)
     amp = math.hypot(p, q)
     out = {"amplitude_deg": amp, "mean_deg": c, "rao": math.radians(amp) / (k * wave_amplitude),
@@ -229,15 +230,6 @@ def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, 
         d = (math.atan2(q, p) - math.atan2(rq, rp)) / (2 * math.pi)
         out["phase_periods"] = float(d - math.floor(d + 0.5))
     return out
-
-
-def _window(t, t0, t1):
-    sel = np.ones(t.size, bool)
-    if t0 is not None:
-        sel &= t >= t0
-    if t1 is not None:
-        sel &= t <= t1
-    return sel
 
 
 def _transient_fit(s, y, base, omega_d, zeta):
