@@ -285,6 +285,26 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+        if "heave_decay" in b:
+            h = b["heave_decay"]
+            if h["sinks"]:
+                print(f"{name}: sinks (its equilibrium draft {h['equilibrium_draft']:.3g} m exceeds its height); "
+                      f"keel {h['final_keel_height'] * 1000:.3g} mm above the floor at the end")
+            elif math.isfinite(h["period"]):
+                ratio = h["amplitude_ratio_per_cycle"]
+                line = (f"{name}: damped heave period {h['period']:.4g} s, amplitude ratio per cycle "
+                        + (f"{ratio:.3f}" if math.isfinite(ratio) else "(too few turning points)")
+                        + f", from {h['initial_offset'] * 1000:+.3g} mm off "
+                        f"equilibrium; settles at a draft of {h['equilibrium_draft_measured']:.4g} m "
+                        f"(hydrostatics {h['equilibrium_draft']:.4g})")
+                if "potential_flow" in h:
+                    pf = h["potential_flow"]
+                    line += (f" (potential flow {pf['period']:.4g} s, radiation only "
+                             f"{pf['radiation_amplitude_ratio_per_cycle']:.3f})")
+                print(line)
+            else:
+                print(f"{name}: free heave: too few turning points for a period (released "
+                      f"{h['initial_offset'] * 1000:+.3g} mm off its equilibrium)")
         if "forced" in b:
             f = b["forced"]
             line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"

@@ -104,13 +104,19 @@ def potential_flow_roll_amplitude(box, omega: float, inertia: float, c44: float,
     return abs(xi.get("roll", 0.0))
 
 
-def potential_flow_decay(box, c44: float, inertia: float) -> dict:
-    """Damped period and radiation-only decay of free roll (G held): ``omega = sqrt(C44 / (I + a44(omega)))``
-    by the secant method on ``omega - sqrt(C44 / (I + a44(omega)))`` from two fixed-point iterates (a44
-    varies fast with omega in a tank, where the plain fixed point took 34 solves; the secant 5-7),
-    damping ratio ``b44 / (2 sqrt(C44 (I + a44)))``."""
+def potential_flow_decay(box, c44: float, inertia: float, dof: str = "roll") -> dict:
+    """Damped period and radiation-only decay of the free oscillation of one mode (roll with G held by
+    default; ``dof="heave"`` with ``c44`` the heave stiffness ``rho g B`` and ``inertia`` the mass):
+    ``omega = sqrt(C / (I + a(omega)))`` by the secant method on ``omega - sqrt(C / (I + a(omega)))``
+    from two fixed-point iterates (a44 varies fast with omega in a tank, where the plain fixed point
+    took 34 solves; the secant 5-7), damping ratio ``b / (2 sqrt(C (I + a)))``.  A box's heave does not
+    couple with sway or roll (symmetry), so the one-mode form is exact for it too."""
+    from .potential_flow import MODES
+
+    i = MODES.index(dof)
+
     def step(w):
-        return math.sqrt(c44 / (inertia + box.coefficients(w).added_mass[2, 2]))
+        return math.sqrt(c44 / (inertia + box.coefficients(w).added_mass[i, i]))
 
     x0 = math.sqrt(c44 / inertia)
     x1 = step(x0)
@@ -126,11 +132,76 @@ def potential_flow_decay(box, c44: float, inertia: float) -> dict:
             x2 = x1 + f1
         x0, f0, x1 = x1, f1, x2
         omega = x1
-    c = roll_coefficients(box, omega)
-    zeta = c["b44"] / (2 * math.sqrt(c44 * (inertia + c["a44"])))
-    return {"omega": omega, "period": 2 * math.pi / (omega * math.sqrt(1 - zeta ** 2)), "a44": c["a44"],
-            "b44": c["b44"], "radiation_damping_ratio": zeta,
-            "radiation_amplitude_ratio_per_cycle": math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta ** 2))}
+    c = box.coefficients(omega)
+    added, damping = float(c.added_mass[i, i]), float(c.damping[i, i])
+    zeta = damping / (2 * math.sqrt(c44 * (inertia + added)))
+    out = {"dof": dof, "omega": omega, "period": 2 * math.pi / (omega * math.sqrt(1 - zeta ** 2)),
+           "added_inertia": added, "damping": damping, "radiation_damping_ratio": zeta,
+           "radiation_amplitude_ratio_per_cycle": math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta ** 2))}
+    if dof == "roll":
+        out.update(a44=added, b44=damping)
+    return out
+
+
+def turning_points(t, y, min_swing: float, start: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Alternating maxima and minima of ``y``, each at least ``min_swing`` from the one before, with
+    no reference level (a heave record oscillates about an equilibrium that the discretisation shifts
+    a little).  ``start``: -1 if the record starts near a minimum (a body released below its
+    equilibrium), +1 near a maximum, 0 unknown (then the start itself is the first turning point).  The
+    last candidate, which the record may not have turned from, is dropped."""
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    idx = [0]
+    direction = start                              # the way the current candidate moves: -1 a minimum
+    for k in range(1, y.size):
+        rise = y[k] - y[idx[-1]]
+        if direction == 0:
+            if abs(rise) >= min_swing:
+                direction = 1 if rise > 0 else -1
+                idx.append(k)
+        elif direction * rise > 0:                 # further the same way: move the candidate
+            idx[-1] = k
+        elif -direction * rise >= min_swing:       # turned by a swing: the candidate is an extremum
+            direction = -direction
+            idx.append(k)
+    if len(idx) > 1:
+        idx.pop()
+    te, ve = [], []
+    for i in idx:                                  # parabolic refinement, as in ``extrema``
+        if 0 < i < y.size - 1:
+            y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+            denom = y0 - 2 * y1 + y2
+            s = max(-1.0, min(1.0, 0.5 * (y0 - y2) / denom)) if denom != 0 else 0.0
+            te.append(t[i] + s * (t[i + 1] - t[i]))
+            ve.append(y1 - 0.25 * (y0 - y2) * s)
+        else:
+            te.append(t[i]), ve.append(y[i])
+    return np.array(te), np.array(ve)
+
+
+def translation_decay_analysis(t, y, min_swing: float, start: int = 0) -> dict:
+    """Damped period and decay of a free oscillation without a known equilibrium (heave): the
+    turning points' swings ``s_k = |y_{k+1} - y_k|`` shrink by the amplitude ratio per half cycle, so
+    ``ln(s_k / s_{k+2})`` is the logarithmic decrement per cycle whatever the level it oscillates about;
+    periods from turning points two apart (``start`` as in ``turning_points``); the equilibrium, the
+    mean over the record's last period."""
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    te, ve = turning_points(t, y, min_swing, start)
+    out = {"extrema_t": te.tolist(), "extrema": ve.tolist()}
+    swings = np.abs(np.diff(ve))
+    if te.size < 3:
+        out.update(period=math.nan, periods=[], decrements=[], damping_ratios=[],
+                   amplitude_ratio_per_cycle=math.nan, equilibrium=math.nan)
+        return out
+    periods = te[2:] - te[:-2]
+    decrements = np.log(swings[:-2] / swings[2:])          # three turning points give no swing ratio yet
+    zeta = decrements / np.sqrt(4 * math.pi ** 2 + decrements ** 2)
+    ratio = float(np.mean(swings[2:] / swings[:-2])) if swings.size > 2 else math.nan
+    out.update(period=float(np.mean(periods)), periods=periods.tolist(), decrements=decrements.tolist(),
+               damping_ratios=zeta.tolist(), amplitude_ratio_per_cycle=ratio,
+               equilibrium=float(np.mean(y[t >= t[-1] - np.mean(periods)])))
+    return out
 
 
 def extrema(t, theta) -> tuple[np.ndarray, np.ndarray]:
@@ -447,9 +518,41 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
+        if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
+            entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
+
+
+def heave_decay(spec, scene, rec, hydro) -> dict:
+    """Free heave of a body released off its equilibrium draft in still water: the damped period and
+    decay (``translation_decay_analysis``: no reference level needed, since the discretisation moves
+    the equilibrium by a fraction of a spacing), against potential flow at the equilibrium draft
+    (``potential_flow_decay(dof="heave")``, stiffness ``rho g B``); a body denser than the water sinks,
+    and then its final keel height is reported instead."""
+    from .bodies import equilibrium_draft
+
+    B, Hb = spec.size
+    rho, g = scene.physics.density, scene.physics.gravity
+    draft = equilibrium_draft(spec, scene)
+    keel_below_g = spec.gravity_centre[1] - (spec.center[1] - 0.5 * Hb)
+    if draft >= Hb:
+        return {"sinks": True, "equilibrium_draft": draft, "final_keel_height": float(rec["y"][-1] - keel_below_g)}
+    y_eq = spec.gravity_centre[1] + (hydro["placed_draft"] - draft)
+    offset = float(rec["y"][0] - y_eq)
+    d = translation_decay_analysis(rec["t"], rec["y"], max(0.1 * abs(offset), 0.02 * scene.spacing),
+                                   start=-1 if offset < 0 else 1)
+    d.update(sinks=False, initial_offset=offset, equilibrium_theory=y_eq, equilibrium_draft=draft)
+    if math.isfinite(d["equilibrium"]):
+        d["equilibrium_draft_measured"] = draft - (d["equilibrium"] - y_eq)
+    box = box_theory(spec, scene)
+    if box is not None:
+        theory = potential_flow_decay(box, rho * g * B, spec.body_mass, dof="heave")
+        d["potential_flow"] = theory
+        if math.isfinite(d["period"]):
+            d["period_error"] = d["period"] / theory["period"] - 1
+    return d
 
 
 def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float, gauges=()) -> dict:
@@ -531,6 +634,8 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     fig.tight_layout()
     fig.savefig(run_dir / f"roll_{spec.name}.png", dpi=110)
     plt.close(fig)
+    if "heave_decay" in entry:
+        _plot_heave(run_dir, spec, rec, entry["heave_decay"], scene)
     if "one_period_start" in entry and scene.wavemaker is not None:
         T = scene.wavemaker.period
         ph, mb = one_period(t, rec["M_B"], T, entry["one_period_start"])
@@ -552,3 +657,45 @@ def _plot_body(run_dir, spec, rec, entry, scene):
         fig.tight_layout()
         fig.savefig(run_dir / f"moment_{spec.name}.png", dpi=110)
         plt.close(fig)
+
+
+def _plot_heave(run_dir, spec, rec, d, scene):
+    """``heave_<body>.png``: the heave about the equilibrium of hydrostatics, the turning points the
+    decay analysis used and the radiation-only envelope; the vertical fluid force against the weight."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = rec["t"]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True)
+    if d.get("sinks"):
+        keel = rec["y"] - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.size[1]))
+        a1.plot(t, keel * 1000, lw=1.3, label=f"{spec.name}: keel height above the floor")
+        a1.set_ylabel("keel (mm)")
+        title = f"{spec.name}: sinks (equilibrium draft {d['equilibrium_draft']:.3g} m exceeds its height)"
+    else:
+        y_eq = d["equilibrium_theory"]
+        a1.plot(t, (rec["y"] - y_eq) * 1000, lw=1.3, label=f"{spec.name}: heave about the hydrostatic equilibrium")
+        if d["extrema_t"]:
+            a1.plot(d["extrema_t"], (np.asarray(d["extrema"]) - y_eq) * 1000, "o", ms=3, color="C1",
+                    label="turning points (decay analysis)")
+        pf = d.get("potential_flow")
+        if pf is not None and abs(d["initial_offset"]) > 0:
+            env = abs(d["initial_offset"]) * pf["radiation_amplitude_ratio_per_cycle"] ** (t / pf["period"]) * 1000
+            a1.plot(t, env, "k--", lw=0.8, label=f"radiation damping only (potential flow, {pf['period']:.3g} s)")
+            a1.plot(t, -env, "k--", lw=0.8)
+        a1.set_ylabel("heave (mm)")
+        title = f"{spec.name}: free heave"
+    a1.grid(alpha=0.3)
+    a1.legend(fontsize=8, loc="upper right")
+    a2.plot(t, rec["Fy"], lw=1.0, color="C3", label="Fy, fluid force")
+    a2.axhline(spec.body_mass * scene.physics.gravity, color="k", ls=":", lw=0.8, label="weight")
+    a2.set_ylabel("force (N / m)")
+    a2.set_xlabel("t (s)")
+    a2.grid(alpha=0.3)
+    a2.legend(fontsize=8, loc="upper right")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(run_dir / f"heave_{spec.name}.png", dpi=110)
+    plt.close(fig)

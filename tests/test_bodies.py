@@ -254,3 +254,49 @@ def test_two_bodies_in_one_scene_each_get_their_own_particles_loads_and_rows(tmp
     assert np.all(h["a"]["y"] == 0.2) and np.ptp(h["b"]["y"]) > 0
     rows = (tmp_path / "bodies.csv").read_text().splitlines()
     assert rows[0] == "t,body,x,y,theta_deg,u,v,omega,Fx,Fy,M_B" and len(rows) == 1 + 2 * len(h["a"]["t"])
+
+
+def _roll_decay_tank(body, spacing=0.02, end=2.0):
+    return load_scene("scenes/roll_decay.yaml", {"discretisation.spacing": spacing, "time.dt": 0.002,
+                                                 "time.end": end, "bodies": [body]})
+
+
+def test_free_heave_decay_against_potential_flow(tmp_path):
+    """The reference box, heave free only, released 20 mm (one spacing) below its floating draft in the
+    roll-decay tank (sponges at both ends), dp = 0.02, 2 s.  Potential flow at the floating draft: damped
+    period 0.797 s, the wide box radiating so much that the amplitude falls to 0.26 a cycle (0.51 a half
+    cycle).  The MPS period (measured 0.815 s, +2.2 %) within 10 %: forced heave's added mass is 12 %
+    high at this spacing (README), worth +4 % of period, and the draft is 2.5 spacings; the first
+    overshoot (measured 0.41 of the release offset) no larger than radiation alone allows, +10 %; the box
+    settles within a quarter spacing of the hydrostatic draft (measured +1.3 mm)."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = _roll_decay_tank({"name": "b", "size": [0.3, 0.1], "center": [1.05, 0.38], "density": 500.0,
+                              "free": ["heave"]})
+    sim = Simulation(scene, out_dir=tmp_path, frames=False)
+    assert sim.run() == "completed", sim.diagnosis
+    sim.close()
+    d = analyze_bodies(tmp_path, scene)["b"]["heave_decay"]
+    pf = d["potential_flow"]
+    assert d["sinks"] is False and d["initial_offset"] == pytest.approx(-0.02)
+    assert pf["period"] == pytest.approx(0.797, abs=0.002)
+    assert abs(d["period_error"]) < 0.10
+    overshoot = (d["extrema"][1] - d["equilibrium_theory"]) / abs(d["initial_offset"])
+    assert 0 < overshoot < 1.1 * math.sqrt(pf["radiation_amplitude_ratio_per_cycle"])
+    assert abs(d["equilibrium_draft_measured"] - 0.05) < scene.spacing / 4
+    assert (tmp_path / "heave_b.png").is_file()
+
+
+def test_a_body_denser_than_water_sinks_to_the_floor_and_stays_in_the_tank(tmp_path):
+    """Density 1500, heave free, dropped from the still level: it reaches the floor within the second and
+    rests there on the fluid film under it, no particle through the floor; the analysis says it sank."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = _roll_decay_tank({"name": "brick", "size": [0.2, 0.1], "center": [1.05, 0.4], "density": 1500.0,
+                              "free": ["heave"]}, end=1.2)
+    sim = Simulation(scene, out_dir=tmp_path, frames=False)
+    assert sim.run() == "completed", sim.diagnosis
+    sim.close()
+    d = analyze_bodies(tmp_path, scene)["brick"]["heave_decay"]
+    assert d["sinks"] is True and d["equilibrium_draft"] == pytest.approx(0.15)
+    assert 0.0 < d["final_keel_height"] < scene.spacing

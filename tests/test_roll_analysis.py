@@ -6,7 +6,8 @@ import pytest
 
 from taichi_mps.potential_flow import FloatingBox
 from taichi_mps.roll_analysis import (decay_analysis, forced_motion_coefficients, potential_flow_decay,
-                                      potential_flow_roll_amplitude, response_in_waves)
+                                      potential_flow_roll_amplitude, response_in_waves,
+                                      translation_decay_analysis)
 
 
 def test_decay_analysis_recovers_period_and_damping_of_a_damped_cosine():
@@ -20,6 +21,43 @@ def test_decay_analysis_recovers_period_and_damping_of_a_damped_cosine():
     assert np.allclose(r["damping_ratios"], zeta, rtol=0.05)
     assert r["amplitude_ratio_per_cycle"] == pytest.approx(math.exp(-zeta * wn * period), rel=0.01)
     assert r["extrema_deg"][0] == 15
+
+
+@pytest.mark.parametrize("start", [1, -1])
+def test_heave_decay_needs_no_reference_level(start):
+    """A heave record about a level 3 mm off the one expected, heavily damped as a box's heave is, with a
+    little noise: the period, the amplitude ratio and the level come back from the turning points'
+    swings, released above (+1) or below (-1) the level.  The body first falls a little (in MPS the
+    pressure starts at zero), so released below the level its first turning point is that dip."""
+    zeta, period = 0.15, 0.8
+    wd = 2 * math.pi / period
+    wn = wd / math.sqrt(1 - zeta ** 2)
+    t = np.arange(0, 4, 0.005)
+    t_dip = 0.035 if start < 0 else 0.0            # released below: it falls for 35 ms, then oscillates
+    s = np.maximum(t - t_dip, 0.0)
+    y = 0.903 + start * 0.02 * np.exp(-zeta * wn * s) * np.cos(wd * s) + 2e-4 * np.sin(37 * t)
+    y[t < t_dip] += 1e-3 * ((t_dip - t[t < t_dip]) / t_dip) ** 2
+    r = translation_decay_analysis(t, y, 0.002, start=start)
+    assert r["period"] == pytest.approx(period, rel=0.015)
+    assert r["amplitude_ratio_per_cycle"] == pytest.approx(math.exp(-zeta * wn * period), abs=0.03)
+    assert r["equilibrium"] == pytest.approx(0.903, abs=5e-4)
+    if start < 0:
+        assert r["extrema_t"][0] > 0 and r["extrema"][0] < y[0]
+    else:
+        assert r["extrema_t"][0] == 0
+
+
+def test_heave_natural_period_of_the_paper_box_satisfies_its_own_equation():
+    """omega^2 (m + a22(omega)) = rho g B at the returned frequency, and the damping ratio from b22."""
+    box = FloatingBox(0.3, 0.05, 0.9, gravity=9.81)
+    m, c33 = 15.0, 1000 * 9.81 * 0.3
+    d = potential_flow_decay(box, c33, m, dof="heave")
+    c = box.coefficients(d["omega"])
+    assert d["omega"] ** 2 * (m + c.added_mass[1, 1]) == pytest.approx(c33, rel=1e-6)
+    assert d["radiation_damping_ratio"] == pytest.approx(
+        c.damping[1, 1] / (2 * math.sqrt(c33 * (m + c.added_mass[1, 1]))), rel=1e-12)
+    assert 0.75 < d["period"] < 0.85 and d["radiation_amplitude_ratio_per_cycle"] < 0.35   # a wide box: heavily damped
+    assert "a44" not in d
 
 
 def test_forced_motion_coefficients_recover_added_inertia_and_damping():
