@@ -95,8 +95,14 @@ def phase_lag(t, eta, reference, omega, t0=None, t1=None) -> float:
     return float(d - math.floor(d + 0.5)) if d - math.floor(d + 0.5) != -0.5 else 0.5
 
 
+#: gauge spacing, in wavelengths modulo a half, where the two-gauge separation is well conditioned
+#: (Goda & Suzuki 1976: 0.05 < dx / L < 0.45; at a multiple of half a wavelength the system is singular)
+GODA_SUZUKI_RANGE = (0.05, 0.45)
+
+
 def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> dict:
-    """Goda-Suzuki separation at one frequency.  ``eta = Re[a_I e^{i(omega t - k x)} + a_R e^{i(omega t + k x)}]``."""
+    """Goda-Suzuki separation at one frequency.  ``eta = Re[a_I e^{i(omega t - k x)} + a_R e^{i(omega t + k x)}]``;
+    ValueError where the gauges' spacing is outside ``GODA_SUZUKI_RANGE`` (modulo half a wavelength)."""
     t = np.asarray(t, float)
     sel = np.isfinite(eta1) & np.isfinite(eta2)
     if t0 is not None:
@@ -111,8 +117,11 @@ def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> 
     c1, c2 = complex_amplitude(eta1), complex_amplitude(eta2)
     # c_j = a_I e^{-i k x_j} + a_R e^{+i k x_j}
     M = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
-    if abs(np.linalg.det(M)) < 1e-3:
-        raise ValueError("gauge spacing is too close to a multiple of half a wavelength for Goda-Suzuki")
+    spacing = abs(x2 - x1) * k / (2 * math.pi)      # in wavelengths; |det M| = 2 |sin(k dx)|
+    if not GODA_SUZUKI_RANGE[0] <= spacing % 0.5 <= GODA_SUZUKI_RANGE[1]:
+        raise ValueError(f"the gauges are {spacing:.3f} wavelengths apart: the two-gauge separation needs "
+                         f"{GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} of a wavelength (modulo a half), "
+                         "outside which it is near-singular")
     a_i, a_r = np.linalg.solve(M, np.array([c1, c2]))
     return {"incident_amplitude": float(abs(a_i)), "reflected_amplitude": float(abs(a_r)),
             "reflection_coefficient": float(abs(a_r) / abs(a_i))}

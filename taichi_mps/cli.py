@@ -357,8 +357,11 @@ def cmd_analyze(args) -> int:
                       f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
                       "height" if "amplitude_deg_at_measured_wave" in pf else ""))
     if "reflection" in result:
-        print(f"reflection coefficient {result['reflection']['reflection_coefficient']:.3f} "
-              f"(gauges {', '.join(result['reflection']['gauges'])})")
+        r = result["reflection"]
+        if "reflection_coefficient" in r:
+            print(f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])})")
+        else:
+            print(f"no reflection coefficient from gauges {', '.join(r['gauges'])}: {r['error']}")
     return EXIT_OK
 
 

@@ -441,6 +441,15 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
         if 2 * math.pi / k < 20 * dp:
             out.append(f"wavemaker.period = {w.period}: the wavelength is only {2 * math.pi / k / dp:.3g} spacings")
+        xs = [g.x for g in scene.gauges if g.type == "elevation" and g.x is not None]
+        if len(xs) >= 2:
+            from .analysis import GODA_SUZUKI_RANGE
+
+            apart = [abs(b - a) * k / (2 * math.pi) for i, a in enumerate(xs) for b in xs[i + 1:]]
+            if not any(GODA_SUZUKI_RANGE[0] <= d % 0.5 <= GODA_SUZUKI_RANGE[1] for d in apart):
+                out.append(f"gauges: no two elevation gauges are {GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} "
+                           f"wavelengths apart (modulo a half; the wavelength is {2 * math.pi / k:.4g} m), so "
+                           "analyze gives no reflection coefficient")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
             from .wavemaker import group_velocity
 

@@ -109,6 +109,19 @@ def test_goda_suzuki_recovers_the_reflection_coefficient(kr):
     assert r["incident_amplitude"] == pytest.approx(a, rel=0.01)
 
 
+@pytest.mark.parametrize("spacing", [0.02, 0.5, 0.52, 1.0])
+def test_goda_suzuki_refuses_gauges_near_a_multiple_of_half_a_wavelength(spacing):
+    """There the two gauges see the same wave twice (|det| = 2 |sin(k dx)|); a 0.4-m pair in a 0.7-s
+    deep-water wave (0.52 L apart) returned a coefficient of 1.79 before this check."""
+    T, h, a = 0.7, 0.6, 0.015
+    omega, k = 2 * math.pi / T, wavenumber(T, h)
+    t = np.arange(0, 20, 0.01)
+    x1, x2 = 1.0, 1.0 + spacing * 2 * math.pi / k
+    eta = [a * np.cos(omega * t - k * x) + 0.1 * a * np.cos(omega * t + k * x) for x in (x1, x2)]
+    with pytest.raises(ValueError, match="wavelengths apart"):
+        reflection_two_gauges(t, eta[0], eta[1], x1, x2, k, omega, t0=2.0)
+
+
 def test_wave_period_is_not_shortened_by_a_rising_mean_level():
     """The paper case's 1.05 m gauge: a 14.3 mm wave of T = 0.8 s on a mean level rising 0.9 mm/s (the
     water's expansion).  Zero up-crossings about the plain mean read the period 0.9 % short there
@@ -123,3 +136,12 @@ def test_wave_period_is_not_shortened_by_a_rising_mean_level():
     s = wave_statistics(t, eta)
     assert s["period"] == pytest.approx(T, rel=0.001)
     assert s["height"] == pytest.approx(2 * a, rel=0.01)
+
+
+def test_check_warns_when_no_gauge_pair_can_separate_the_reflection():
+    from taichi_mps.config import load_scene, scene_warnings
+
+    over = {"wavemaker.period": 0.7, "water.depth": 0.6,
+            "gauges": [{"name": "g1", "type": "elevation", "x": 0.8}, {"name": "g2", "type": "elevation", "x": 1.2}]}
+    assert any("reflection coefficient" in w for w in scene_warnings(load_scene("scenes/wave_making.yaml", over)))
+    assert not any("reflection coefficient" in w for w in scene_warnings(load_scene("scenes/wave_making.yaml")))
