@@ -437,6 +437,12 @@ def scene_warnings(scene: Scene) -> list[str]:
         limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k
         if w.height > 0.8 * limit:
             out.append(f"wavemaker.height = {w.height}: {w.height / limit:.0%} of the breaking limit {limit:.4g} m")
+        wavelength = 2 * math.pi / k
+        ursell = w.height * wavelength ** 2 / scene.water.depth ** 3
+        if ursell > 26:
+            out.append(f"wavemaker.height = {w.height}: Ursell number H L^2 / h^3 = {ursell:.3g} (L = {wavelength:.4g} m), "
+                       "above 26, where shallow-water waves are cnoidal rather than linear: the paddle's linear "
+                       "stroke and analyze's linear theory will not describe them")
         if w.height < 5 * dp:
             out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
         if 2 * math.pi / k < 20 * dp:

@@ -145,3 +145,13 @@ def test_check_warns_when_no_gauge_pair_can_separate_the_reflection():
             "gauges": [{"name": "g1", "type": "elevation", "x": 0.8}, {"name": "g2", "type": "elevation", "x": 1.2}]}
     assert any("reflection coefficient" in w for w in scene_warnings(load_scene("scenes/wave_making.yaml", over)))
     assert not any("reflection coefficient" in w for w in scene_warnings(load_scene("scenes/wave_making.yaml")))
+
+
+def test_check_warns_of_a_shallow_water_wave_beyond_linear_theory():
+    """Ursell number H L^2 / h^3 above 26: a 3-s, 8-cm wave in 0.2 m of water (U = 171)."""
+    from taichi_mps.config import load_scene, scene_warnings
+
+    steep = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 3.0, "water.depth": 0.2,
+                                                   "wavemaker.height": 0.08, "discretisation.spacing": 0.01})
+    assert any("Ursell number" in w and "171" in w for w in scene_warnings(steep))
+    assert not any("Ursell" in w for w in scene_warnings(load_scene("scenes/wave_making.yaml")))
