@@ -114,6 +114,8 @@ def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> 
         amp, phi = harmonic_fit(t[sel], np.asarray(e)[sel], omega)
         return amp * np.exp(-1j * phi)               # A cos(wt - phi) = Re[A e^{-i phi} e^{iwt}]
 
+    if not sel.any() or t[sel][-1] - t[sel][0] < 2 * math.pi / omega:
+        raise ValueError("less than one wave period of record in the window")
     c1, c2 = complex_amplitude(eta1), complex_amplitude(eta2)
     # c_j = a_I e^{-i k x_j} + a_R e^{+i k x_j}
     M = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
@@ -161,6 +163,9 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         series[g.name] = eta
         t0 = start if start is not None else piston.ramp_time + g.x / cg + w.period
         stats = wave_statistics(t, eta, t0, t_end)
+        if not stats["waves"]:
+            stats["note"] = (f"no whole wave between {t0:.3g} s (the wave's arrival at {g.x:g} m plus a period) "
+                             f"and {t_end:.3g} s" + (": the record is too short" if t0 >= t_end - w.period else ""))
         entry = {"x": g.x, "window": [t0, t_end], **stats,
                  "height_error": (stats["height"] - w.height) / w.height if stats["waves"] else None,
                  "period_error": (stats["period"] - w.period) / w.period if stats["waves"] else None}

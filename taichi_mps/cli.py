@@ -271,6 +271,9 @@ def cmd_analyze(args) -> int:
     scene = validate(json.loads(summary.read_text())["parameters"])
     result = analyze_run(run_dir, scene, args.start, args.end)
     for name, g in result["gauges"].items():
+        if "note" in g:
+            print(f"{name}: {g['note']}")
+            continue
         print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
               + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
     for name, b in result.get("bodies", {}).items():
@@ -285,6 +288,8 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+        if "waves_note" in b:
+            print(f"{name}: {b['waves_note']}")
         if "heave_decay" in b:
             h = b["heave_decay"]
             if h["sinks"]:

@@ -480,7 +480,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             x = spec.gravity_centre[0]
             arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
             t0 = start if start is not None else arrival + w.period
-            if t0 < t1 - w.period:
+            if t0 >= t1 - w.period:
+                entry["waves_note"] = (f"no steady response: the window would start at {t0:.3g} s (the wave's "
+                                       f"arrival at x = {x:.3g} m plus a period) and the record ends at {t1:.3g} s")
+            else:
                 a = 0.5 * w.height
                 incident = np.array([piston.linear_elevation(x, s) for s in t])
                 win = (t >= t0) & (t <= t1)

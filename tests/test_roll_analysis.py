@@ -173,3 +173,34 @@ def test_analyze_bodies_reports_each_free_dof_in_waves_against_its_theory(tmp_pa
     pf = entry["potential_flow"]
     assert pf["free"] == ["heave", "roll"] and pf["heave_amplitude"] > 0 and pf["amplitude_deg"] > 0
     assert "surge_amplitude" not in pf
+
+
+def test_analyze_says_when_a_record_ends_before_the_wave_has_reached_the_gauges_and_the_body(tmp_path, capsys):
+    """A 2-s record of the box in waves (the wave reaches the box at about 3.4 s): every gauge, the
+    reflection and the body say why there is nothing to report, and analyze still exits 0."""
+    import csv
+    import json
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.cli import main
+    from taichi_mps.config import load_scene
+
+    scene = load_scene("scenes/box_in_waves.yaml")
+    (tmp_path / "summary.json").write_text(json.dumps({"parameters": scene.model_dump(mode="json")}))
+    t = np.arange(0, 2.0, 0.01)
+    names = [g.name for g in scene.gauges]
+    with open(tmp_path / "gauges.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["t", *names])
+        for s in t:
+            out.writerow([s, *[0.9 + 1e-3 * math.sin(7 * s)] * len(names)])
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for s in t:
+            out.writerow([s, "box", 1.05, 0.9, 0.1 * math.sin(7 * s), 0, 0, 0, 0, 0, 0])
+    assert main(["analyze", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert all(f"{g}: no whole wave" in text for g in names)
+    assert "box: no steady response" in text and "no reflection coefficient" in text
+    assert "nan" not in text
