@@ -235,9 +235,12 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
 
 
 def default_view(scene, layers: int) -> tuple:
+    """The tank and its walls, and on the left as far as a piston retreats (half its stroke)."""
+    from .scene import piston_reach
+
     dp = scene.spacing
     m = (layers + 0.5) * dp
-    return (-m, -m, scene.tank.length + m, scene.tank.height + 0.5 * dp)
+    return (-m - piston_reach(scene) * dp, -m, scene.tank.length + m, scene.tank.height + 0.5 * dp)
 
 
 def sponge_spans(scene) -> list[tuple[float, float]]:

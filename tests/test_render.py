@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 import yaml
 from PIL import Image
 
@@ -112,3 +113,19 @@ def test_phases_image_and_vtk_files_from_a_body_run(tmp_path):
     assert mesh.points.shape == (sim.model.n, 3)
     assert set(mesh.point_data) >= {"pressure", "velocity", "kind", "material", "number_density"}
     assert np.allclose(mesh.point_data["pressure"], sim.state()["pressure"], rtol=1e-6, atol=1e-3)
+
+
+def test_default_view_includes_the_pistons_full_retreat():
+    """A 3-s wave in 0.2 m of water needs a 264-mm stroke: the frame reaches past the piston's rearmost
+    position (132 mm behind x = 0), where it used to end at the tank's wall layers and lose the piston."""
+    from taichi_mps.config import load_scene
+    from taichi_mps.render import default_view
+    from taichi_mps.wavemaker import paddle_motion
+
+    scene = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 3.0, "water.depth": 0.2,
+                                                   "wavemaker.height": 0.08, "discretisation.spacing": 0.02})
+    stroke = paddle_motion(scene).stroke
+    assert stroke == pytest.approx(0.2636, abs=1e-3)
+    assert default_view(scene, 3)[0] < -0.5 * stroke - 3 * scene.spacing
+    still = load_scene("scenes/still_water.yaml")
+    assert default_view(still, 3)[0] == pytest.approx(-3.5 * still.spacing)
