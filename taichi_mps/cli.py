@@ -295,6 +295,10 @@ def cmd_analyze(args) -> int:
             if h["sinks"]:
                 print(f"{name}: sinks (its equilibrium draft {h['equilibrium_draft']:.3g} m exceeds its height); "
                       f"keel {h['final_keel_height'] * 1000:.3g} mm above the floor at the end")
+            elif h.get("released_at_equilibrium"):
+                print(f"{name}: released within a quarter spacing of its floating draft, so no heave decay; it "
+                      f"floats at a draft of {h['equilibrium_draft_measured']:.4g} m "
+                      f"(hydrostatics {h['equilibrium_draft']:.4g})")
             elif math.isfinite(h["period"]):
                 ratio = h["amplitude_ratio_per_cycle"]
                 line = (f"{name}: damped heave period {h['period']:.4g} s, amplitude ratio per cycle "

@@ -532,8 +532,10 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
     """Free heave of a body released off its equilibrium draft in still water: the damped period and
     decay (``translation_decay_analysis``: no reference level needed, since the discretisation moves
     the equilibrium by a fraction of a spacing), against potential flow at the equilibrium draft
-    (``potential_flow_decay(dof="heave")``, stiffness ``rho g B``); a body denser than the water sinks,
-    and then its final keel height is reported instead."""
+    (``potential_flow_decay(dof="heave")``, stiffness ``rho g B``).  Released within a quarter spacing
+    of its floating draft, only the draft it settles at (the mean over the record's last quarter, at
+    most 1 s) is reported.  A body denser than the water sinks, and then its final keel height is
+    reported instead."""
     from .bodies import equilibrium_draft
 
     B, Hb = spec.size
@@ -544,8 +546,16 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
         return {"sinks": True, "equilibrium_draft": draft, "final_keel_height": float(rec["y"][-1] - keel_below_g)}
     y_eq = spec.gravity_centre[1] + (hydro["placed_draft"] - draft)
     offset = float(rec["y"][0] - y_eq)
-    d = translation_decay_analysis(rec["t"], rec["y"], max(0.1 * abs(offset), 0.02 * scene.spacing),
-                                   start=-1 if offset < 0 else 1)
+    if abs(offset) < 0.25 * scene.spacing:
+        # released at its floating draft: what heave there is comes from the roll (twice its frequency)
+        # or the start-up, not a free heave decay
+        t = rec["t"]
+        last = t >= t[-1] - min(1.0, 0.25 * (t[-1] - t[0]))
+        settled = float(np.mean(rec["y"][last]))
+        return {"sinks": False, "released_at_equilibrium": True, "initial_offset": offset, "period": math.nan,
+                "equilibrium_theory": y_eq, "equilibrium_draft": draft, "extrema_t": [], "extrema": [],
+                "equilibrium_draft_measured": draft - (settled - y_eq)}
+    d = translation_decay_analysis(rec["t"], rec["y"], 0.1 * abs(offset), start=-1 if offset < 0 else 1)
     d.update(sinks=False, initial_offset=offset, equilibrium_theory=y_eq, equilibrium_draft=draft)
     if math.isfinite(d["equilibrium"]):
         d["equilibrium_draft_measured"] = draft - (d["equilibrium"] - y_eq)

@@ -204,3 +204,28 @@ def test_analyze_says_when_a_record_ends_before_the_wave_has_reached_the_gauges_
     assert all(f"{g}: no whole wave" in text for g in names)
     assert "box: no steady response" in text and "no reflection coefficient" in text
     assert "nan" not in text
+
+
+def test_a_body_released_at_its_floating_draft_reports_no_heave_decay(tmp_path):
+    """Heave and roll free, released heeled at its floating draft: its heave (at twice the roll's
+    frequency, from the heel) is not a free heave decay, so only the draft it floats at is reported."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene("scenes/roll_decay.yaml", {"bodies[0].free": ["heave", "roll"]})
+    t = np.arange(0, 3, 0.01)
+    roll = 15 * np.exp(-0.3 * t) * np.cos(2 * math.pi * t / 1.03)
+    heave = 0.4 + 1e-3 * np.exp(-0.6 * t) * np.cos(4 * math.pi * t / 1.03) - 2e-4
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 1.05, heave[k], roll[k], 0, 0, 0, 0, 0, 0])
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    h = entry["heave_decay"]
+    assert h["released_at_equilibrium"] and not math.isfinite(h["period"])
+    assert h["equilibrium_draft_measured"] == pytest.approx(0.05 + 2e-4, abs=1e-4)
+    assert entry["decay"]["period"] == pytest.approx(1.03, rel=0.01)
