@@ -454,7 +454,7 @@ def scene_warnings(scene: Scene) -> list[str]:
             apart = [abs(b - a) * k / (2 * math.pi) for i, a in enumerate(xs) for b in xs[i + 1:]]
             if not any(GODA_SUZUKI_RANGE[0] <= d % 0.5 <= GODA_SUZUKI_RANGE[1] for d in apart):
                 out.append(f"gauges: no two elevation gauges are {GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} "
-                           f"wavelengths apart (modulo a half; the wavelength is {2 * math.pi / k:.4g} m), so "
+                           f"wavelengths apart (modulo a half; the wavelength is {wavelength:.4g} m), so "
                            "analyze gives no reflection coefficient")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
             from .wavemaker import group_velocity

@@ -166,17 +166,8 @@ def turning_points(t, y, min_swing: float, start: int = 0) -> tuple[np.ndarray, 
             idx.append(k)
     if len(idx) > 1:
         idx.pop()
-    te, ve = [], []
-    for i in idx:                                  # parabolic refinement, as in ``extrema``
-        if 0 < i < y.size - 1:
-            y0, y1, y2 = y[i - 1], y[i], y[i + 1]
-            denom = y0 - 2 * y1 + y2
-            s = max(-1.0, min(1.0, 0.5 * (y0 - y2) / denom)) if denom != 0 else 0.0
-            te.append(t[i] + s * (t[i + 1] - t[i]))
-            ve.append(y1 - 0.25 * (y0 - y2) * s)
-        else:
-            te.append(t[i]), ve.append(y[i])
-    return np.array(te), np.array(ve)
+    refined = [_refined_extremum(t, y, i) if 0 < i < y.size - 1 else (t[i], y[i]) for i in idx]
+    return np.array([r[0] for r in refined]), np.array([r[1] for r in refined])
 
 
 def translation_decay_analysis(t, y, min_swing: float, start: int = 0) -> dict:
@@ -204,6 +195,15 @@ def translation_decay_analysis(t, y, min_swing: float, start: int = 0) -> dict:
     return out
 
 
+def _refined_extremum(t, y, i) -> tuple[float, float]:
+    """Time and value of the parabola through samples ``i - 1, i, i + 1`` at its vertex (kept within
+    one sample of ``i``)."""
+    y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+    denom = y0 - 2 * y1 + y2
+    s = max(-1.0, min(1.0, 0.5 * (y0 - y2) / denom)) if denom != 0 else 0.0
+    return t[i] + s * (t[i + 1] - t[i]), y1 - 0.25 * (y0 - y2) * s
+
+
 def extrema(t, theta) -> tuple[np.ndarray, np.ndarray]:
     """Times and values of the local extrema of a sampled signal (parabolic refinement)."""
     t = np.asarray(t, float)
@@ -214,13 +214,9 @@ def extrema(t, theta) -> tuple[np.ndarray, np.ndarray]:
     for i in idx:
         if i < 1 or i + 1 >= y.size:
             continue
-        y0, y1, y2 = y[i - 1], y[i], y[i + 1]
-        denom = y0 - 2 * y1 + y2
-        s = 0.5 * (y0 - y2) / denom if denom != 0 else 0.0
-        s = max(-1.0, min(1.0, s))
-        h = t[i + 1] - t[i]
-        times.append(t[i] + s * h)
-        values.append(y1 - 0.25 * (y0 - y2) * s)
+        ti, yi = _refined_extremum(t, y, i)
+        times.append(ti)
+        values.append(yi)
     # a record that starts at rest from a heel (a decay) starts at an extremum
     if y.size > 2 and abs(y[1]) < abs(y[0]) and abs(y[0]) > 0 and (not values or np.sign(values[0]) != np.sign(y[0])):
         times.insert(0, t[0])
