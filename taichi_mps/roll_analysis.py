@@ -524,6 +524,11 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     return results
 
 
+def _keel_height(spec, y_g):
+    """Height of the upright box's keel for its centre of gravity at ``y_g`` (G keeps its height above it)."""
+    return y_g - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.size[1]))
+
+
 def heave_decay(spec, scene, rec, hydro) -> dict:
     """Free heave of a body released off its equilibrium draft in still water: the damped period and
     decay (``translation_decay_analysis``: no reference level needed, since the discretisation moves
@@ -537,9 +542,8 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
     B, Hb = spec.size
     rho, g = scene.physics.density, scene.physics.gravity
     draft = equilibrium_draft(spec, scene)
-    keel_below_g = spec.gravity_centre[1] - (spec.center[1] - 0.5 * Hb)
     if draft >= Hb:
-        return {"sinks": True, "equilibrium_draft": draft, "final_keel_height": float(rec["y"][-1] - keel_below_g)}
+        return {"sinks": True, "equilibrium_draft": draft, "final_keel_height": float(_keel_height(spec, rec["y"][-1]))}
     y_eq = spec.gravity_centre[1] + (hydro["placed_draft"] - draft)
     offset = float(rec["y"][0] - y_eq)
     if abs(offset) < 0.25 * scene.spacing:
@@ -679,8 +683,7 @@ def _plot_heave(run_dir, spec, rec, d, scene):
     t = rec["t"]
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True)
     if d.get("sinks"):
-        keel = rec["y"] - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.size[1]))
-        a1.plot(t, keel * 1000, lw=1.3, label=f"{spec.name}: keel height above the floor")
+        a1.plot(t, _keel_height(spec, rec["y"]) * 1000, lw=1.3, label=f"{spec.name}: keel height above the floor")
         a1.set_ylabel("keel (mm)")
         title = f"{spec.name}: sinks (equilibrium draft {d['equilibrium_draft']:.3g} m exceeds its height)"
     else:
