@@ -19,7 +19,9 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
   each particle's moment matrix so that it is exact for linear fields next to the surface.  Negative pressures are
   clipped to zero in the gradient (water does not pull).
 * **Collision model** (Lee et al. 2011) on pairs closer than ``collision_distance`` dp, after the
-  correction: the only thing that keeps fluid out of a dry (zero-pressure) wall.
+  correction: the only thing that keeps fluid out of a dry (zero-pressure) wall; then the wall
+  collisions (:meth:`MPSModel._wall_collisions`, ``wall_collision_distance`` dp) against tank
+  boundaries alone, so the pair impulses' sum cannot leave a particle approaching a wall.
 * **Neighbour lists** are built once per step at the temporary positions ``r*``; the viscous term of the
   next step reuses them with current distances (particles move a small fraction of ``dp`` per step).
 """
@@ -103,6 +105,7 @@ class MPSModel:
         self.skip_dry_boundary = not d.gradient_dry_boundary and not self.conservative_gradient
         self.collision_distance = d.collision_distance
         self.collision_restitution = d.collision_restitution
+        self.wall_collision_distance = d.wall_collision_distance
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
         on_cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
@@ -190,6 +193,10 @@ class MPSModel:
         self.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
         self.has_sponges = any(strength > 0 for _, _, strength in self.sponges)
         self.escape_left = -0.5 * dp - (0.5 * self.piston.stroke if self.piston else 0.0)
+        paddle_wall = (particles.boundary == PISTON) & (particles.kind == WALL)
+        self.paddle_rest = ((float(particles.position[paddle_wall, 0].min()),
+                             float(particles.position[particles.boundary == PISTON, 1].max()))
+                            if paddle_wall.any() else None)
         self.time = 0.0
         self.step_count = 0
         self.last_cg_iterations = 0
@@ -1015,6 +1022,36 @@ class MPSModel:
                             du -= share * (1.0 + restitution) * approach * e
             self.acceleration[i] = du
 
+    @ti.func
+    def _wall_collisions(self, restitution, dt):
+        """The collision model once more against boundary particles alone, each fluid particle resolved
+        against its wall, dummy, piston and body neighbours in turn (twice over, for corners) with its
+        velocity after the pair impulses.  The pair impulses are summed at once, so a fluid particle
+        pushed by the water behind it towards a wall still approached the wall after them (0.1 m/s at
+        the piston's bottom corner, which walked particles into the wall layer); here the wall has the
+        last word."""
+        limit = self.wall_collision_distance * self.dp
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] == FLUID:
+                v = self.velocity[i]
+                hit = False
+                for sweep in ti.static(range(2)):
+                    for k in range(self.neighbour_count[i]):
+                        j = self.neighbour[i, k]
+                        if self.kind[j] != FLUID and self.boundary[j] < FIRST_BODY:
+                            dx = self.position[j] - self.position[i]
+                            r = dx.norm()
+                            if r < limit:
+                                e = dx / r
+                                approach = (v - self.velocity[j]).dot(e)
+                                if approach > 0.0:
+                                    v -= (1.0 + restitution) * approach * e
+                                    hit = True
+                if hit:
+                    self.velocity[i] = v
+                    self.position[i] = self.position_n[i] + dt * v
+
     @ti.kernel
     def apply_collisions(self, dt: ti.f64):
         self._apply_collisions(dt)
@@ -1044,14 +1081,16 @@ class MPSModel:
         return speed
 
     @ti.func
-    def _count_escaped(self, left, right, bottom):
-        """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``)."""
+    def _count_escaped(self, left, right, bottom, paddle_left, paddle_top):
+        """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``),
+        or, below ``paddle_top``, left of ``paddle_left``: the piston's wall layer where it is now (a
+        particle there is half a spacing through its face; the fixed ``left`` is the furthest retreat's)."""
         count = 0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
                 p = self.position[i]
-                if p[0] < left or p[0] > right or p[1] < bottom:
+                if p[0] < left or p[0] > right or p[1] < bottom or (p[0] < paddle_left and p[1] < paddle_top):
                     count += 1
         return count
 
@@ -1096,7 +1135,7 @@ class MPSModel:
 
     @ti.kernel
     def finish_step(self, dt: ti.f64, restitution: ti.f64, left: ti.f64, right: ti.f64,
-                    bottom: ti.f64) -> ti.types.vector(4, ti.f64):
+                    bottom: ti.f64, paddle_left: ti.f64, paddle_top: ti.f64) -> ti.types.vector(4, ti.f64):
         """Dummy pressures, the pressure gradient, the correction, collisions (DESIGN 3.4 steps 6-7) and
         the checks; returns (max fluid speed after the correction, neighbour overflows, particles off the
         grid, fluid particles through a wall)."""
@@ -1106,7 +1145,9 @@ class MPSModel:
         if ti.static(self.collision_distance > 0.0):
             self._collision_impulses(restitution)
             self._apply_collisions(dt)
-        escaped = self._count_escaped(left, right, bottom)
+            if ti.static(self.wall_collision_distance > 0.0):
+                self._wall_collisions(restitution, dt)
+        escaped = self._count_escaped(left, right, bottom, paddle_left, paddle_top)
         return ti.Vector([speed, ti.cast(self.flags[0], ti.f64), ti.cast(self.flags[1], ti.f64),
                           ti.cast(escaped, ti.f64)])
 
@@ -1133,13 +1174,23 @@ class MPSModel:
         its, res = self.solve_pressure(bnorm)
         self.last_cg_iterations, self.last_cg_residual = its, res
         speed, overflow, out_of_grid, escaped = self.finish_step(
-            dt, self.collision_restitution, self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp)
+            dt, self.collision_restitution, self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp,
+            *self.paddle_wall_layer(self.time + dt))
         self.max_speed = speed
         if self.has_bodies:
             self.advance_bodies(dt)
         self.time += dt
         self.step_count += 1
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
+
+    def paddle_wall_layer(self, time: Optional[float] = None) -> tuple[float, float]:
+        """(x of the piston's wall layer at ``time``, default now, and the piston's top) for the escape
+        check: the rest x of its most recessed wall-layer particle plus the displacement.  A flap, whose
+        wall layer leans, and a tank without a wave-maker are left to the fixed bounds."""
+        if self.piston is None or self.piston.kind == "flap" or self.paddle_rest is None:
+            return -math.inf, -math.inf
+        t = self.time if time is None else time
+        return self.paddle_rest[0] + self.piston.displacement(t), self.paddle_rest[1]
 
     def check_state(self, dt: float, overflow: int, out_of_grid: int, escaped: int):
         """Stop on NaN, Courant > 1, neighbour-list overflow or fluid through a wall (counts from
@@ -1165,7 +1216,9 @@ class MPSModel:
         speed = np.linalg.norm(vel[fl], axis=1)
         bad = ~np.isfinite(speed) | ~np.all(np.isfinite(pos[fl]), axis=1)
         L = self.scene.tank.length
-        out = (pos[fl, 0] < self.escape_left) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
+        paddle_left, paddle_top = self.paddle_wall_layer()
+        out = ((pos[fl, 0] < self.escape_left) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
+               | ((pos[fl, 0] < paddle_left) & (pos[fl, 1] < paddle_top)))
         if bad.any():
             idx = fl[bad][:5]
         elif out.any():

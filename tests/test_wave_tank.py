@@ -180,3 +180,68 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
         g = result["gauges"][name]
         assert abs(g["period_error"]) < 0.02 and abs(g["height_error"]) < 0.15
         assert abs(g["phase_lag_periods"]) < 0.1
+
+
+# The piston's bottom corner at a spacing and step (dt/dp = 0.2 s/m) where, before the wall collisions,
+# the fluid particle in the corner walked into the wall layers: 0.17 dp from a boundary particle at 0.96 s
+# (the paper's case at dp = 0.004 with dt = 0.0008 s leaked through the piston at 1.59 s, and at
+# dp = 0.006, dt = 0.0006 s at 9.34 s).
+CORNER = {"name": "piston_corner", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.004, "end": 2.0},
+          "tank": {"length": 2.25, "height": 1.26}, "water": {"depth": 0.9},
+          "wavemaker": {"period": 0.8, "height": 0.0435, "ramp_periods": 1},
+          "sponges": [{"side": "right", "length": 1.08, "strength": 10}], "output": {"interval": 0.05}}
+
+
+def _closest_approach_at_the_piston(wall_collision_distance):
+    """The smallest distance, in spacings, from a fluid particle within four spacings of the piston to
+    any boundary particle, sampled every 0.02 s of a 2-s run."""
+    data = {**CORNER, "discretisation": {**CORNER["discretisation"],
+                                         "wall_collision_distance": wall_collision_distance}}
+    sim = Simulation(load_scene(data))
+    kind = sim.particles.kind
+    fluid, boundary = np.flatnonzero(kind == FLUID), np.flatnonzero(kind != FLUID)
+    piston = sim.particles.boundary == PISTON
+    dp = CORNER["discretisation"]["spacing"]
+    closest = []
+
+    def measure(s):
+        p = s.model.position.to_numpy()
+        face = p[piston, 0].max()
+        near = fluid[p[fluid, 0] < face + 4 * dp]
+        walls = boundary[p[boundary, 0] < face + 5 * dp]
+        d = np.linalg.norm(p[near, None, :] - p[None, walls, :], axis=2)
+        closest.append(d.min() / dp)
+
+    sim.add_callback(measure, interval=0.02)
+    assert sim.run() == "completed"
+    return min(closest)
+
+
+def test_fluid_stays_out_of_the_piston_bottom_corner():
+    """The wall collisions (``discretisation.wall_collision_distance`` 0.9) hold every fluid particle
+    at the piston outside 0.85 spacings of the boundary particles (measured 0.896); with them off the
+    corner particle is pushed to within half a spacing (measured 0.170, at 0.96 s), so this test can fail."""
+    assert _closest_approach_at_the_piston(0.9) > 0.85
+    assert _closest_approach_at_the_piston(0.0) < 0.5
+
+
+def test_fluid_inside_the_pistons_wall_layer_stops_the_run_at_once():
+    """A fluid particle at the piston's wall layer is caught where the piston is now, not only once it
+    is past the piston's furthest retreat (as the dp = 0.006 run's leak was, 0.3 s after it entered)."""
+    from helpers import model_for
+    from taichi_mps.solver import DivergenceError
+
+    scene = load_scene(SCENE)
+    model, particles = model_for(scene)
+    dp = scene.spacing
+    wall_x = particles.position[(particles.boundary == PISTON) & (particles.kind == 1), 0].min()
+    assert wall_x - 0.1 * dp > model.escape_left            # the fixed bound alone would not see it
+    fluid = np.flatnonzero(particles.kind == FLUID)
+    p = particles.position[fluid]
+    intruder = fluid[np.argmin(np.abs(p[:, 0] - 0.5 * dp) + np.abs(p[:, 1] - 0.15))]
+    pos = model.position.to_numpy()
+    pos[intruder] = [wall_x - 0.1 * dp, pos[intruder, 1]]
+    model.position.from_numpy(pos)
+    model.position_n.from_numpy(pos)
+    with pytest.raises(DivergenceError, match=f"left the tank; particles #{intruder} "):
+        model.step(scene.time.dt)
