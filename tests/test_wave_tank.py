@@ -219,7 +219,7 @@ def _closest_approach_at_the_piston(wall_collision_distance):
 
 def test_fluid_stays_out_of_the_piston_bottom_corner():
     """The wall collisions (``discretisation.wall_collision_distance`` 0.9) hold every fluid particle
-    at the piston outside 0.85 spacings of the boundary particles (measured 0.896); with them off the
+    at the piston outside 0.85 spacings of the boundary particles (measured 0.879); with them off the
     corner particle is pushed to within half a spacing (measured 0.170, at 0.96 s), so this test can fail."""
     assert _closest_approach_at_the_piston(0.9) > 0.85
     assert _closest_approach_at_the_piston(0.0) < 0.5
