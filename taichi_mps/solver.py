@@ -1084,18 +1084,32 @@ class MPSModel:
         return speed
 
     @ti.func
-    def _count_escaped(self, left, right, bottom, paddle_left, paddle_top):
-        """Fluid particles through a wall layer (left of ``left``, right of ``right``, below ``bottom``),
-        or, below ``paddle_top``, left of ``paddle_left``: the piston's wall layer where it is now (a
-        particle there is half a spacing through its face; the fixed ``left`` is the furthest retreat's)."""
+    def _count_escaped(self, left, right, bottom, paddle):
+        """Fluid particles through a wall layer: left of ``left``, right of ``right``, below ``bottom``,
+        or behind the wave-maker's wall layer where it is now (``paddle``, from :meth:`paddle_frame`; a
+        particle there is half a spacing through its face, where the fixed ``left`` is the furthest
+        retreat's)."""
         count = 0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
                 p = self.position[i]
-                if p[0] < left or p[0] > right or p[1] < bottom or (p[0] < paddle_left and p[1] < paddle_top):
+                if p[0] < left or p[0] > right or p[1] < bottom or self._behind_paddle(p, paddle):
                     count += 1
         return count
+
+    @ti.func
+    def _behind_paddle(self, p, paddle):
+        """``p`` behind the paddle's wall layer: ``paddle`` = (shift, angle, hinge height, rest x of the
+        wall layer, top); in the paddle's rest frame (``p`` shifted back and turned back about the hinge)
+        left of that layer and below the top (and above a raised hinge), or below the hinge left of the
+        fixed wall's layer."""
+        q = p - ti.Vector([paddle[0], paddle[2]])
+        c, s = ti.cos(paddle[1]), ti.sin(paddle[1])
+        x0 = c * q[0] - s * q[1]
+        y0 = s * q[0] + c * q[1]
+        return ((x0 < paddle[3] and y0 + paddle[2] < paddle[4] and (y0 >= 0.0 or paddle[2] <= 0.0))
+                or (q[1] < 0.0 and p[0] < paddle[3]))
 
     # ------------------------------------------------------------------ one step
     def update_sponges(self):
@@ -1138,7 +1152,7 @@ class MPSModel:
 
     @ti.kernel
     def finish_step(self, dt: ti.f64, restitution: ti.f64, left: ti.f64, right: ti.f64,
-                    bottom: ti.f64, paddle_left: ti.f64, paddle_top: ti.f64) -> ti.types.vector(4, ti.f64):
+                    bottom: ti.f64, paddle: ti.types.vector(5, ti.f64)) -> ti.types.vector(4, ti.f64):
         """Dummy pressures, the pressure gradient, the correction, collisions (DESIGN 3.4 steps 6-7) and
         the checks; returns (max fluid speed after the correction, neighbour overflows, particles off the
         grid, fluid particles through a wall)."""
@@ -1150,7 +1164,7 @@ class MPSModel:
             self._apply_collisions(dt)
             if ti.static(self.wall_collision_distance > 0.0):
                 self._wall_collisions(dt)
-        escaped = self._count_escaped(left, right, bottom, paddle_left, paddle_top)
+        escaped = self._count_escaped(left, right, bottom, paddle)
         return ti.Vector([speed, ti.cast(self.flags[0], ti.f64), ti.cast(self.flags[1], ti.f64),
                           ti.cast(escaped, ti.f64)])
 
@@ -1178,7 +1192,7 @@ class MPSModel:
         self.last_cg_iterations, self.last_cg_residual = its, res
         speed, overflow, out_of_grid, escaped = self.finish_step(
             dt, self.collision_restitution, self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp,
-            *self.paddle_wall_layer(self.time + dt))
+            ti.Vector(self.paddle_frame(self.time + dt)))
         self.max_speed = speed
         if self.has_bodies:
             self.advance_bodies(dt)
@@ -1186,14 +1200,18 @@ class MPSModel:
         self.step_count += 1
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
 
-    def paddle_wall_layer(self, time: Optional[float] = None) -> tuple[float, float]:
-        """(x of the piston's wall layer at ``time``, default now, and the piston's top) for the escape
-        check: the rest x of its most recessed wall-layer particle plus the displacement.  A flap, whose
-        wall layer leans, and a tank without a wave-maker are left to the fixed bounds."""
-        if self.piston is None or self.piston.kind == "flap" or self.paddle_rest is None:
-            return -math.inf, -math.inf
+    def paddle_frame(self, time: Optional[float] = None) -> tuple[float, float, float, float, float]:
+        """(shift, angle, hinge height, rest x of the wall layer, top) of the wave-maker at ``time``
+        (default now) for the escape check: a piston shifted by its displacement, a flap turned about its
+        hinge; the wall layer's x is its most recessed wall particle's at rest.  Without a wave-maker the
+        layer sits at -inf and only the fixed bounds count."""
+        if self.piston is None or self.paddle_rest is None:
+            return 0.0, 0.0, 0.0, -math.inf, -math.inf
         t = self.time if time is None else time
-        return self.paddle_rest[0] + self.piston.displacement(t), self.paddle_rest[1]
+        wall_x, top = self.paddle_rest
+        if self.piston.kind == "flap":
+            return 0.0, self.piston.angle(t), self.piston.hinge_height, wall_x, top
+        return self.piston.displacement(t), 0.0, 0.0, wall_x, top
 
     def check_state(self, dt: float, overflow: int, out_of_grid: int, escaped: int):
         """Stop on NaN, Courant > 1, neighbour-list overflow or fluid through a wall (counts from
@@ -1219,9 +1237,14 @@ class MPSModel:
         speed = np.linalg.norm(vel[fl], axis=1)
         bad = ~np.isfinite(speed) | ~np.all(np.isfinite(pos[fl]), axis=1)
         L = self.scene.tank.length
-        paddle_left, paddle_top = self.paddle_wall_layer()
+        shift, angle, hinge, wall_x, top = self.paddle_frame()
+        q = pos[fl] - [shift, hinge]
+        x0 = math.cos(angle) * q[:, 0] - math.sin(angle) * q[:, 1]
+        y0 = math.sin(angle) * q[:, 0] + math.cos(angle) * q[:, 1]
+        behind = (((x0 < wall_x) & (y0 + hinge < top) & ((y0 >= 0) | (hinge <= 0)))
+                  | ((q[:, 1] < 0) & (pos[fl, 0] < wall_x)))
         out = ((pos[fl, 0] < self.escape_left) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
-               | ((pos[fl, 0] < paddle_left) & (pos[fl, 1] < paddle_top)))
+               | behind)
         if bad.any():
             idx = fl[bad][:5]
         elif out.any():

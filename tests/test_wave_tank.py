@@ -225,23 +225,30 @@ def test_fluid_stays_out_of_the_piston_bottom_corner():
     assert _closest_approach_at_the_piston(0.0) < 0.5
 
 
-def test_fluid_inside_the_pistons_wall_layer_stops_the_run_at_once():
-    """A fluid particle at the piston's wall layer is caught where the piston is now, not only once it
-    is past the piston's furthest retreat (as the dp = 0.006 run's leak was, 0.3 s after it entered)."""
-    from helpers import model_for
+@pytest.mark.parametrize("paddle", [{"type": "piston"}, {"type": "flap", "hinge_height": 0.1}])
+def test_fluid_behind_the_paddles_wall_layer_stops_the_run_at_once(paddle):
+    """A fluid particle put a tenth of a spacing behind the paddle's wall layer, at the paddle's furthest
+    advance (t = 1.25 T), is caught at once, where the paddle is then: the fixed bound at the furthest
+    retreat alone caught the dp = 0.006 run's leak 0.3 s after it entered."""
+    from taichi_mps.scene import WALL
     from taichi_mps.solver import DivergenceError
 
-    scene = load_scene(SCENE)
-    model, particles = model_for(scene)
-    dp = scene.spacing
-    wall_x = particles.position[(particles.boundary == PISTON) & (particles.kind == 1), 0].min()
-    assert wall_x - 0.1 * dp > model.escape_left            # the fixed bound alone would not see it
-    fluid = np.flatnonzero(particles.kind == FLUID)
-    p = particles.position[fluid]
-    intruder = fluid[np.argmin(np.abs(p[:, 0] - 0.5 * dp) + np.abs(p[:, 1] - 0.15))]
+    data = {**SCENE, "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 2.0},
+            "wavemaker": {**SCENE["wavemaker"], **paddle}}
+    sim = Simulation(load_scene(data))
+    assert sim.run(until=1.25) == "completed"
+    model = sim.model
+    dp = 0.02
     pos = model.position.to_numpy()
-    pos[intruder] = [wall_x - 0.1 * dp, pos[intruder, 1]]
+    layer = np.flatnonzero((sim.particles.boundary == PISTON) & (sim.particles.kind == WALL))
+    anchor = layer[np.argmin(np.abs(pos[layer, 1] - 0.15))]
+    angle = model.piston.angle(model.time) if paddle["type"] == "flap" else 0.0
+    normal = np.array([np.cos(angle), -np.sin(angle)])
+    fluid = np.flatnonzero(sim.particles.kind == FLUID)
+    intruder = fluid[np.argmin(np.linalg.norm(pos[fluid] - pos[anchor], axis=1))]
+    pos[intruder] = pos[anchor] - 0.1 * dp * normal
+    assert pos[intruder, 0] > model.escape_left + dp          # the fixed bound alone would not see it
     model.position.from_numpy(pos)
     model.position_n.from_numpy(pos)
     with pytest.raises(DivergenceError, match=f"left the tank; particles #{intruder} "):
-        model.step(scene.time.dt)
+        model.step(data["time"]["dt"])
