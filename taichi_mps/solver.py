@@ -54,6 +54,11 @@ PARALLEL_THRESHOLD = 30000
 SERIAL_STREAMING_LOOPS_ON_CPU = True
 
 
+#: sweeps of the wall collisions over a particle's boundary neighbours: in the piston's bottom corner the
+#: floor's and the piston's constraints meet at about 120 deg, so each sweep leaves ~0.3 of the approach
+WALL_COLLISION_SWEEPS = 6
+
+
 def field_bytes_per_particle() -> int:
     """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted)."""
     neighbour_slot = 4                        # neighbour index
@@ -1024,33 +1029,39 @@ class MPSModel:
 
     @ti.func
     def _wall_collisions(self, dt):
-        """The collision model once more against boundary particles alone, each fluid particle resolved
-        against its tank-wall, dummy, piston and beach neighbours in turn (twice over, for corners; body
-        particles are left out, since the body load integrates face pressures) with its
-        velocity after the pair impulses.  The pair impulses are summed at once, so a fluid particle
-        pushed by the water behind it towards a wall still approached the wall after them (0.1 m/s at
-        the piston's bottom corner, which walked particles into the wall layer); here the wall has the
-        last word.  The approach is removed without rebound (the pair impulses had their restitution):
-        still water at dp = 0.02 kept its maximum speed at 2.36 % of sqrt(g h) over 10 s this way,
-        2.94 % with the pairs' restitution 0.2 (2.58 % without the pass)."""
+        """The collision model once more, against boundary particles alone: each fluid particle is
+        resolved against its tank-wall, dummy, piston and beach neighbours in turn, in sweeps until none
+        approaches (at most ``WALL_COLLISION_SWEEPS``), with its velocity after the pair impulses.  Body
+        particles are left out (the body's load integrates face pressures and would not feel it).
+
+        The pair impulses are summed at once, so a fluid particle pushed by the water behind it towards
+        a wall still approached the wall after them (0.1 m/s at the piston's bottom corner, which walked
+        particles into the wall layer); here the wall has the last word.  Distances are taken at the
+        position the corrected velocity leads to (the position before the pass let a particle slide
+        along one wall into the reach of another, up to ``dt |u|`` a step).  The approach is removed
+        without rebound (the pair impulses had their restitution)."""
         limit = self.wall_collision_distance * self.dp
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
                 v = self.velocity[i]
                 hit = False
-                for sweep in ti.static(range(2)):
+                for sweep in range(WALL_COLLISION_SWEEPS):
+                    changed = False
                     for k in range(self.neighbour_count[i]):
                         j = self.neighbour[i, k]
                         if self.kind[j] != FLUID and self.boundary[j] < FIRST_BODY:
-                            dx = self.position[j] - self.position[i]
+                            dx = self.position[j] - (self.position_n[i] + dt * v)
                             r = dx.norm()
                             if r < limit:
                                 e = dx / r
                                 approach = (v - self.velocity[j]).dot(e)
                                 if approach > 0.0:
                                     v -= approach * e
-                                    hit = True
+                                    changed = True
+                    hit = hit or changed
+                    if not changed:
+                        break
                 if hit:
                     self.velocity[i] = v
                     self.position[i] = self.position_n[i] + dt * v
