@@ -1103,11 +1103,22 @@ class MPSModel:
         count = 0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
-            if self.kind[i] == FLUID:
-                p = self.position[i]
-                if p[0] < left or p[0] > right or p[1] < bottom or self._behind_paddle(p, paddle):
-                    count += 1
+            if self.kind[i] == FLUID and self._escaped(self.position[i], left, right, bottom, paddle):
+                count += 1
         return count
+
+    @ti.kernel
+    def _mark_escaped(self, mask: ti.types.ndarray(), left: ti.f64, right: ti.f64, bottom: ti.f64,
+                      paddle: ti.types.vector(5, ti.f64)):
+        """``mask[i]`` = 1 for the fluid particles :meth:`_count_escaped` counts (for the diagnosis)."""
+        for i in range(self.n):
+            mask[i] = 0
+            if self.kind[i] == FLUID and self._escaped(self.position[i], left, right, bottom, paddle):
+                mask[i] = 1
+
+    @ti.func
+    def _escaped(self, p, left, right, bottom, paddle):
+        return p[0] < left or p[0] > right or p[1] < bottom or self._behind_paddle(p, paddle)
 
     @ti.func
     def _behind_paddle(self, p, paddle):
@@ -1202,14 +1213,19 @@ class MPSModel:
         its, res = self.solve_pressure(bnorm)
         self.last_cg_iterations, self.last_cg_residual = its, res
         speed, overflow, out_of_grid, escaped = self.finish_step(
-            dt, self.collision_restitution, self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp,
-            ti.Vector(self.paddle_frame(self.time + dt)))
+            dt, self.collision_restitution, *self.escape_bounds(self.time + dt))
         self.max_speed = speed
         if self.has_bodies:
             self.advance_bodies(dt)
         self.time += dt
         self.step_count += 1
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
+
+    def escape_bounds(self, time: Optional[float] = None):
+        """(left, right, bottom, paddle frame) of the escape check at ``time`` (default now): the
+        tank's wall layers (left at the piston's furthest retreat) and :meth:`paddle_frame`."""
+        return (self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp,
+                ti.Vector(self.paddle_frame(time)))
 
     def paddle_frame(self, time: Optional[float] = None) -> tuple[float, float, float, float, float]:
         """(shift, angle, hinge height, rest x of the wall layer, top) of the wave-maker at ``time``
@@ -1247,15 +1263,9 @@ class MPSModel:
         fl = np.flatnonzero(kind == FLUID)
         speed = np.linalg.norm(vel[fl], axis=1)
         bad = ~np.isfinite(speed) | ~np.all(np.isfinite(pos[fl]), axis=1)
-        L = self.scene.tank.length
-        shift, angle, hinge, wall_x, top = self.paddle_frame()
-        q = pos[fl] - [shift, hinge]
-        x0 = math.cos(angle) * q[:, 0] - math.sin(angle) * q[:, 1]
-        y0 = math.sin(angle) * q[:, 0] + math.cos(angle) * q[:, 1]
-        behind = (((x0 < wall_x) & (y0 + hinge < top) & ((y0 >= 0) | (hinge <= 0)))
-                  | ((q[:, 1] < 0) & (pos[fl, 0] < wall_x)))
-        out = ((pos[fl, 0] < self.escape_left) | (pos[fl, 0] > L + 0.5 * self.dp) | (pos[fl, 1] < -0.5 * self.dp)
-               | behind)
+        mask = np.zeros(self.n, dtype=np.int32)
+        self._mark_escaped(mask, *self.escape_bounds())
+        out = mask[fl] == 1
         if bad.any():
             idx = fl[bad][:5]
         elif out.any():
