@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo docs-images demo-dam-break test bench clean
+.PHONY: demo docs-images demo-dam-break test bench bench-peer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -45,5 +45,16 @@ bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py
 	$(BIN)/python bench/step.py
 
+# issue 7 target 3 in one run: our dam break (fixed and adaptive step), then SPlisHSPlasH's DFSPH on the same
+# geometry and threads (bench/dfsph.py), from a venv of its own: its wheel bundles OpenGL libraries
+PEER := .venv-peer
+$(PEER)/.installed:
+	$(PYTHON) -m venv $(PEER)
+	$(PEER)/bin/python -m pip install --quiet "pysplishsplash>=2.19" "numpy>=1.24,<2"
+	touch $@
+
+bench-peer: $(VENV)/.installed-test $(PEER)/.installed
+	$(BIN)/python bench/dam_break.py --peer $(PEER)/bin/python
+
 clean:
-	rm -rf $(VENV) renders/*/ .pytest_cache
+	rm -rf $(VENV) $(PEER) renders/*/ .pytest_cache

@@ -3,17 +3,24 @@
 The geometry of scenes/dam_break.yaml scaled up (a column a = 0.5 m wide and 2a high in a tank 4a long,
 dp = 0.005: 100 x 200 = 20,000 fluid particles), dt = 2e-4 s (Courant number below 0.2 at the front's
 sqrt(2 g 2a) = 4.4 m/s), 0.5 s of flow, no output beyond the gauges, compile time excluded (one warm-up
-step first). The peer figures (SPlisHSPlasH's DFSPH about 50 s per simulated second on 2 cores) come
-from the issue; `pysplishsplash` 2.19.0 segfaults on import on this machine, so it is not run here.
+step first). The peer figures of the issue (SPlisHSPlasH's DFSPH about 50 s per simulated second on 2 cores)
+are measured in the same run with --peer PYTHON, a Python that has the `pysplishsplash` package
+(`make bench-peer` makes `.venv-peer` and passes it): bench/dfsph.py runs the same geometry with DFSPH on
+the same threads after our runs, and the ratios are printed last.
 
 With --step both (the default) the run is made twice in the same process: with the fixed step, then
 with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
 so the two are compared on the same machine state.
 
 Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
-       [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2]
+       [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2] [--spacing 0.005]
+       [--peer PYTHON]
 """
 import argparse
+import json
+import os
+import subprocess
+import sys
 import time
 
 import common  # noqa: F401  (pins numpy's BLAS threads)
@@ -27,17 +34,20 @@ ap.add_argument("--dt", type=float, default=2e-4, help="the fixed step")
 ap.add_argument("--dt-max", type=float, default=2e-3, help="the adaptive step's largest value")
 ap.add_argument("--step", choices=["fixed", "adaptive", "both"], default="both")
 ap.add_argument("--courant", type=float, default=0.2, help="the adaptive step's Courant number")
+ap.add_argument("--spacing", type=float, default=0.005, help="particle spacing (0.005: 20,000 fluid particles)")
+ap.add_argument("--peer", metavar="PYTHON", help="a Python with pysplishsplash: run bench/dfsph.py with it too")
 args = ap.parse_args()
 
 from taichi_mps.config import load_scene  # noqa: E402
 from taichi_mps.simulation import Simulation  # noqa: E402
 
 a = 0.5
+spacing = args.spacing
 
 
 def run(adaptive: bool):
     dt = args.dt_max if adaptive else args.dt
-    scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": 0.005},
+    scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": spacing},
                         "time": {"dt": dt, "end": args.end, "adaptive": adaptive, "courant": args.courant},
                         "tank": {"length": 4 * a, "height": 3 * a},
                         "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
@@ -71,7 +81,29 @@ def run(adaptive: bool):
     return wall / simulated
 
 
+def run_peer(python: str) -> float:
+    """bench/dfsph.py under ``python``, same geometry, threads and end time; its wall time per simulated second."""
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "dfsph.py")
+    cmd = [python, script, "--threads", str(args.threads), "--end", str(args.end), "--spacing", str(spacing),
+           "--a", str(a), "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    lines = out.stdout.strip().splitlines()
+    if out.returncode != 0 or not lines or not lines[-1].startswith("{"):
+        sys.exit(f"peer run failed (exit {out.returncode}): {' '.join(cmd)}\n{out.stderr[-2000:]}")
+    for line in lines:
+        if line.startswith("DFSPH:"):
+            print(line)
+    return json.loads(lines[-1])["wall_per_simulated_s"]
+
+
 modes = {"fixed": [False], "adaptive": [True], "both": [False, True]}[args.step]
 rates = [run(m) for m in modes]
 if len(rates) == 2:
     print(f"adaptive step: {rates[0] / rates[1]:.2f}x less wall time per simulated second than the fixed step")
+if args.peer:
+    peer = run_peer(args.peer)
+    for m, rate in zip(modes, rates):
+        label = f"adaptive {args.courant}" if m else "fixed"
+        print(f"{label:12s}: {rate:.0f} s per simulated second against DFSPH's {peer:.0f}: "
+              + (f"{peer / rate:.2f}x faster" if rate < peer else f"{rate / peer:.2f}x slower")
+              + " (issue 7 target: 2x faster)")
