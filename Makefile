@@ -45,8 +45,9 @@ bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py
 	$(BIN)/python bench/step.py
 
-# issue 7 target 3 in one run: our dam break (fixed and adaptive step), then SPlisHSPlasH's DFSPH on the same
-# geometry and threads (bench/dfsph.py), from a venv of its own: its wheel bundles OpenGL libraries
+# issue 7 target 3 in one run: our dam break (fixed step, and adaptive at DFSPH's Courant number 0.4), then
+# SPlisHSPlasH's DFSPH on the same geometry and threads (bench/dfsph.py), from a venv of its own: its wheel
+# bundles OpenGL libraries
 PEER := .venv-peer
 $(PEER)/.installed:
 	$(PYTHON) -m venv $(PEER)
@@ -54,7 +55,7 @@ $(PEER)/.installed:
 	touch $@
 
 bench-peer: $(VENV)/.installed-test $(PEER)/.installed
-	$(BIN)/python bench/dam_break.py --peer $(PEER)/bin/python
+	$(BIN)/python bench/dam_break.py --courant 0.4 --peer $(PEER)/bin/python
 
 clean:
 	rm -rf $(VENV) $(PEER) renders/*/ .pytest_cache

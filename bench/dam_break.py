@@ -6,7 +6,9 @@ sqrt(2 g 2a) = 4.4 m/s), 0.5 s of flow, no output beyond the gauges, compile tim
 step first). The peer figures of the issue (SPlisHSPlasH's DFSPH about 50 s per simulated second on 2 cores)
 are measured in the same run with --peer PYTHON, a Python that has the `pysplishsplash` package
 (`make bench-peer` makes `.venv-peer` and passes it): bench/dfsph.py runs the same geometry with DFSPH on
-the same threads after our runs, and the ratios are printed last.
+the same threads after our runs, and the ratios are printed last. DFSPH's step is
+`cflFactor * 0.4 * diameter / |v + a dt|` with cflFactor 1 (its example's), a Courant number of 0.4 in our
+units (its diameter is our dp), so `--courant 0.4` is the like-for-like adaptive run (`make bench-peer`).
 
 With --step both (the default) the run is made twice in the same process: with the fixed step, then
 with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
