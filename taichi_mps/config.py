@@ -56,7 +56,8 @@ class Discretisation(_Section):
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
     wall_collision_distance: float = Field(
         0.9, ge=0, lt=1, description="after the pair collisions, no fluid particle closer than this many spacings "
-        "to a wall, dummy, piston or body particle still approaches it (the wall has the last word); 0 turns it off")
+        "to a tank-wall, dummy, wave-maker or beach particle still approaches it (the wall has the last word; "
+        "body particles are left out); 0 turns it off")
     gradient_density: Literal["local", "n0"] = Field(
         "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")
