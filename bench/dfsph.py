@@ -17,7 +17,7 @@ The wheels bundle their own libGLdispatch, which segfaults on import where the s
 (this machine); the script then re-executes itself with the system's libGLdispatch preloaded.
 
 Usage: python bench/dfsph.py [--threads 2] [--end 0.5] [--spacing 0.005] [--a 0.5] [--json]
-       [--boundary volume-map|particles] [--map-cell 5.33] [--max-iterations 100] [--dt-max 0.005]
+       [--max-iterations 100] [--dt-max 0.005]
 """
 import argparse
 import json
@@ -34,9 +34,6 @@ ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--end", type=float, default=0.5, help="simulated seconds")
 ap.add_argument("--spacing", type=float, default=0.005, help="particle spacing (twice SPlisHSPlasH's radius)")
 ap.add_argument("--a", type=float, default=0.5, help="column width (m)")
-ap.add_argument("--boundary", choices=["volume-map", "particles"], default="volume-map",
-                help="walls as Bender et al. 2019 volume maps (the example's) or Akinci et al. 2012 particles")
-ap.add_argument("--map-cell", type=float, default=16 / 3, help="volume-map cell, in particle radii")
 ap.add_argument("--max-iterations", type=int, default=100, help="DFSPH's density and divergence solves")
 ap.add_argument("--dt-max", type=float, default=0.005, help="the CFL step's largest value (s)")
 ap.add_argument("--json", action="store_true", help="print one JSON line of results last")
@@ -55,13 +52,13 @@ length, height = 4 * a, 3 * a
 unit_box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
 if not os.path.exists(unit_box):
     sys.exit(f"dfsph: no {unit_box} (the pysplishsplash package installs it beside its Python)")
-cell = args.map_cell * r
+cell = 16 / 3 * r                                   # the example's volume-map cell
 scene = {
     "Configuration": {"pause": False, "stopAt": args.end, "sim2D": True, "particleRadius": r, "density0": 1000,
                       "simulationMethod": 4, "gravitation": [0, -9.81, 0], "cflMethod": 1, "cflFactor": 1,
                       "cflMaxTimeStepSize": args.dt_max, "maxIterations": args.max_iterations, "maxError": 0.1,
                       "maxIterationsV": args.max_iterations, "maxErrorV": 0.1, "enableDivergenceSolver": True,
-                      "boundaryHandlingMethod": 2 if args.boundary == "volume-map" else 0, "enablePartioExport": False, "enableVTKExport": False},
+                      "boundaryHandlingMethod": 2, "enablePartioExport": False, "enableVTKExport": False},
     "Materials": [{"id": "Fluid", "viscosityMethod": 1, "viscosity": 0.01}],
     "RigidBodies": [{"geometryFile": unit_box, "translation": [length / 2, height / 2, 0],
                      "rotationAxis": [1, 0, 0], "rotationAngle": 0, "scale": [length, height, 1],
