@@ -228,6 +228,9 @@ class RigidBody:
     state: np.ndarray = field(default_factory=lambda: np.zeros(6))      # x, y, theta, u, v, omega
     acceleration: np.ndarray = field(default_factory=lambda: np.zeros(3))
     load: np.ndarray = field(default_factory=lambda: np.zeros(3))        # Fx, Fy, M_B (fluid only)
+    #: the load integrated over the steps since the last row (N s, N m s) and their duration (s)
+    load_impulse: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    load_time: float = 0.0
     rest: np.ndarray = field(default_factory=lambda: np.zeros(3))        # x, y, theta at t = 0
 
     @property
@@ -255,6 +258,8 @@ class RigidBody:
     def advance(self, load: np.ndarray, t1: float, dt: float):
         """One step to ``t1`` under the fluid load (Fx, Fy, M about G) of this step."""
         self.load = np.asarray(load, dtype=float)
+        self.load_impulse += dt * self.load
+        self.load_time += dt
         inertia = (self.mass, self.mass, self.inertia)
         q = (self.load[0], self.load[1] - self.mass * self.gravity, self.load[2])
         for dof in range(3):
@@ -274,9 +279,27 @@ class RigidBody:
                 self.acceleration[dof] = 0.0
                 self.state[3 + dof] = 0.0
 
+    def interval_load(self) -> np.ndarray:
+        """The fluid load averaged over the steps since the last call (weighted by their durations), or
+        the last step's where none was taken; the average restarts.
+
+        ``bodies.csv`` writes this mean over each output interval, not the last step's load: a load that
+        swings from step to step (the pressure's period-2 mode under a body, README "Floating bodies")
+        would otherwise be sampled in one phase whenever the interval holds an even number of steps.
+        The mean over ``(t_prev, t]`` is centred half an interval before the row's ``t``;
+        :func:`roll_analysis.load_times` gives the times to fit it against."""
+        if self.load_time > 0.0:
+            mean = self.load_impulse / self.load_time
+        else:
+            mean = self.load.copy()
+        self.load_impulse[:] = 0.0
+        self.load_time = 0.0
+        return mean
+
     def row(self, t: float) -> dict:
+        """One ``bodies.csv`` row: the state at ``t`` and the fluid load over the interval ending at ``t``."""
         x, y, th, u, v, om = (float(q) for q in self.state)
-        fx, fy, mb = (float(q) for q in self.load)
+        fx, fy, mb = (float(q) for q in self.interval_load())
         return {"t": t, "body": self.name, "x": x, "y": y, "theta_deg": math.degrees(th), "u": u, "v": v,
                 "omega": om, "Fx": fx, "Fy": fy, "M_B": mb}
 

@@ -17,6 +17,8 @@ import numpy as np
 from .scene import FLUID
 
 FORMAT_VERSION = 1
+#: columns of the "bodies" array: state (6), acceleration (3), load (3), interval load impulse (3) and its time
+BODY_ROW = 16
 
 
 def checkpoint_path(run_dir: Path) -> Path:
@@ -45,7 +47,8 @@ def capture(sim, state: dict = None) -> dict:
         "wall_time_s": np.float64(sim._wall_time),
         "n_particles": np.int64(m.n),
         "format_version": np.int64(FORMAT_VERSION),
-        "bodies": np.array([np.concatenate([b.state, b.acceleration, b.load]) for b in m.bodies]).reshape(-1, 12),
+        "bodies": np.array([np.concatenate([b.state, b.acceleration, b.load, b.load_impulse, [b.load_time]])
+                            for b in m.bodies]).reshape(-1, BODY_ROW),
         "parameters": np.asarray(json.dumps(sim.scene.model_dump(mode="json"), sort_keys=True)),
     }
 
@@ -84,13 +87,16 @@ def restore(sim, state: dict):
     m.pressure.from_numpy(state["pressure"])
     m.neighbour.from_numpy(state["neighbour"])
     m.neighbour_count.from_numpy(state["neighbour_count"])
-    saved = state.get("bodies", np.zeros((0, 12)))
+    saved = state.get("bodies", np.zeros((0, BODY_ROW)))
     if len(saved) != len(m.bodies):
         raise ValueError(f"checkpoint has {len(saved)} bodies, the scene has {len(m.bodies)}")
     for body, row in zip(m.bodies, saved):
         body.state[:] = row[:6]
         body.acceleration[:] = row[6:9]
         body.load[:] = row[9:12]
+        if len(row) >= BODY_ROW:      # older checkpoints (12 columns) hold no interval sums
+            body.load_impulse[:] = row[12:15]
+            body.load_time = float(row[15])
         m.place_body(body)
     m.time = float(state["time"])
     m.step_count = int(state["step"])

@@ -411,6 +411,24 @@ def read_bodies_csv(path) -> dict[str, dict[str, np.ndarray]]:
     return {name: {k: np.asarray(v) for k, v in h.items()} for name, h in out.items()}
 
 
+def loads_at_row_times(t, load) -> np.ndarray:
+    """A load column of ``bodies.csv`` at its rows' times.
+
+    Each row holds the load's mean over the output interval ``(t_prev, t]`` (``RigidBody.interval_load``),
+    which is the load at the interval's midpoint to second order; interpolating those midpoint values
+    back to the row times puts them in phase with the roll written beside them (a mean left at ``t``
+    would lag by half an interval, 0.6 % of a 0.8-s wave period at the 0.01-s interval: enough to bias a
+    damping fitted from forced roll)."""
+    t = np.asarray(t, float)
+    load = np.asarray(load, float)
+    if t.size < 2:
+        return load
+    mid = np.empty_like(t)
+    mid[0] = t[0]
+    mid[1:] = 0.5 * (t[1:] + t[:-1])
+    return np.interp(t, mid, load)
+
+
 def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
     ``roll_<body>.png`` (roll and M_B against time, with theory) and, in waves, ``moment_<body>.png``
@@ -421,6 +439,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
 
     run_dir = Path(run_dir)
     records = read_bodies_csv(run_dir / "bodies.csv")
+    for rec in records.values():
+        for column in ("Fx", "Fy", "M_B"):
+            if column in rec:
+                rec[column] = loads_at_row_times(rec["t"], rec[column])
     results = {}
     for spec in scene.bodies:
         rec = records.get(spec.name)

@@ -300,3 +300,43 @@ def test_a_body_denser_than_water_sinks_to_the_floor_and_stays_in_the_tank(tmp_p
     d = analyze_bodies(tmp_path, scene)["brick"]["heave_decay"]
     assert d["sinks"] is True and d["equilibrium_draft"] == pytest.approx(0.15)
     assert 0.0 < d["final_keel_height"] < scene.spacing
+
+
+def test_bodies_csv_loads_are_means_over_the_output_interval(tmp_path):
+    """A row's Fx, Fy, M_B are the step-duration-weighted means of the steps since the previous row, so a
+    load that alternates from step to step is not sampled in one phase (README, Floating bodies)."""
+    scene = load_scene({"name": "mean", "discretisation": {"spacing": 0.02},
+                        "time": {"dt": 0.002, "end": 0.3}, "output": {"interval": 0.02},
+                        "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2},
+                        "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [0.45, 0.2], "density": 500.0,
+                                    "initial_roll_deg": 10.0, "free": ["roll"]}]})
+    sim = Simulation(scene, out_dir=tmp_path, frames=False)
+    body = sim.model.bodies[0]
+    steps = []
+    sim.add_callback(lambda s: steps.append((s.time, *body.load)))
+    assert sim.run() == "completed", sim.diagnosis
+    sim.close()
+    steps = np.array(steps)
+    h = sim.body_histories()["box"]
+    assert h["t"].size == 16 and np.all(h["M_B"][0] == 0.0)
+    for k in range(1, h["t"].size):
+        sel = (steps[:, 0] > h["t"][k - 1] + 1e-9) & (steps[:, 0] <= h["t"][k] + 1e-9)
+        assert sel.sum() == 10
+        for col, name in ((1, "Fx"), (2, "Fy"), (3, "M_B")):
+            assert h[name][k] == pytest.approx(steps[sel, col].mean(), rel=1e-12, abs=1e-12)
+    # the moment swings (the box rolls from 10 deg), so the mean differs from the last step's load
+    last = steps[np.isclose(steps[:, 0], h["t"][-1])][0]
+    assert abs(h["M_B"][-1] - last[3]) > 1e-6
+
+
+def test_interval_mean_loads_are_put_back_in_phase_with_the_row_times():
+    from taichi_mps.roll_analysis import loads_at_row_times
+
+    omega, dt_out = 2 * math.pi / 0.8, 0.01
+    t = np.arange(0.0, 3.0 + 1e-9, dt_out)
+    mean = np.zeros_like(t)        # the exact mean of sin over (t - dt_out, t]
+    mean[1:] = (np.cos(omega * t[:-1]) - np.cos(omega * t[1:])) / (omega * dt_out)
+    aligned = loads_at_row_times(t, mean)
+    inner = t > 0.05
+    assert np.abs(aligned[inner] - np.sin(omega * t[inner])).max() < 2e-3
+    assert np.abs(mean[inner] - np.sin(omega * t[inner])).max() > 3e-2      # the half-interval lag it removes
