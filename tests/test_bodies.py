@@ -185,7 +185,9 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     fitted over 1.6-6 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping above the
     radiation value (eddies shed at the sharp corners, which potential flow has not).
 
-    Measured: 0.1272 kg m^2 (+10.4 %), damping 0.52 (2.7x).  Before the face pressure was carried to the
+    Measured: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x), from the interval-mean moments of
+    ``bodies.csv`` (0.1288, +11.9 %, with a 0.02-s interval of 10 steps; 0.1272 and 0.52 from the last
+    step's moment, as written before 2026-12-18).  Before the face pressure was carried to the
     face with the face's acceleration (``solver.face_pressure``) it was 0.1504 (+30.6 %): the carry
     without ``a_n`` adds ``rho (dp/2) B^3/12`` = 0.0225 kg m^2 at this spacing.  At dp = 0.01 over 20
     periods: 0.1282 (+11.3 %)."""
