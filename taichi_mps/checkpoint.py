@@ -113,8 +113,18 @@ def restore(sim, state: dict):
 
 def scene_mismatch(sim, state: dict) -> list[str]:
     """Dotted keys whose value differs between the checkpoint's scene and this one (``time.end`` and
-    ``output.*`` may change on resume)."""
+    ``output.*`` may change on resume).
+
+    The checkpoint's scene is read through today's schema first, so a key added to the schema since the
+    checkpoint was written counts as its default there (a newer version resumes an older run unless the
+    scene sets that key to something else); a key since removed is reported."""
+    from .config import ConfigError, load_scene
+
     old = json.loads(str(state["parameters"]))
+    try:
+        old = load_scene(old).model_dump(mode="json")
+    except ConfigError:
+        pass            # removed or renamed keys: compared as written, and reported below
     new = sim.scene.model_dump(mode="json")
     out = []
 

@@ -132,3 +132,25 @@ def test_a_pressure_matrix_beyond_its_capacity_stops_with_a_diagnosis(monkeypatc
     model, _ = model_for(scene)
     with pytest.raises(solver.DivergenceError, match="capacity"):
         model.step(scene.time.dt)
+
+
+def test_a_checkpoint_from_before_a_new_key_still_matches_its_scene():
+    """A key the schema gained since the checkpoint was written counts as its default there; a changed
+    value, or a key the schema no longer has, is still reported."""
+    from types import SimpleNamespace
+
+    from taichi_mps.checkpoint import scene_mismatch
+    from taichi_mps.config import load_scene
+
+    scene = load_scene(json.loads(json.dumps(SCENE)))
+    written = scene.model_dump(mode="json")
+    del written["discretisation"]["lattice"]            # as if written before `lattice` existed
+    state = {"parameters": json.dumps(written)}
+    assert scene_mismatch(SimpleNamespace(scene=scene), state) == []
+    other = load_scene(json.loads(json.dumps(SCENE)), {"discretisation.lattice": "hexagonal"})
+    assert scene_mismatch(SimpleNamespace(scene=other), state) == [
+        "discretisation.lattice: checkpoint 'square', scene 'hexagonal'"]
+    written["discretisation"]["retired_key"] = 1.0
+    assert scene_mismatch(SimpleNamespace(scene=scene), {"parameters": json.dumps(written)}) == [
+        "discretisation.lattice: checkpoint None, scene 'square'",
+        "discretisation.retired_key: checkpoint 1.0, scene None"]
