@@ -287,7 +287,7 @@ class RigidBody:
         swings from step to step (the pressure's period-2 mode under a body, README "Floating bodies")
         would otherwise be sampled in one phase whenever the interval holds an even number of steps.
         The mean over ``(t_prev, t]`` is centred half an interval before the row's ``t``;
-        :func:`roll_analysis.load_times` gives the times to fit it against."""
+        :func:`roll_analysis.loads_at_row_times` puts it back at the row times."""
         if self.load_time > 0.0:
             mean = self.load_impulse / self.load_time
         else:
