@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .config import ConfigError, load_scene
 from .scene import FLUID
 
 FORMAT_VERSION = 1
@@ -118,8 +119,6 @@ def scene_mismatch(sim, state: dict) -> list[str]:
     The checkpoint's scene is read through today's schema first, so a key added to the schema since the
     checkpoint was written counts as its default there (a newer version resumes an older run unless the
     scene sets that key to something else); a key since removed is reported."""
-    from .config import ConfigError, load_scene
-
     old = json.loads(str(state["parameters"]))
     try:
         old = load_scene(old).model_dump(mode="json")
