@@ -1,7 +1,7 @@
 """Save and restore the full state of a run (``checkpoints/latest.npz`` in the run directory).
 
-A checkpoint holds everything the next step reads: positions, velocities, the pressure (the CG warm
-start) and the neighbour lists built during the last step (the viscous term of the next step uses them),
+A checkpoint holds everything the next step reads: positions, velocities, the last two pressures (the
+CG warm start) and the neighbour lists built during the last step (the viscous term of the next step uses them),
 plus the run's clock and statistics.  Restoring it and stepping on is bit-identical to never stopping
 when the model runs its loops serially (``--deterministic``).  Files are written to a temporary name and
 renamed, so a kill at any moment leaves the previous checkpoint intact.
@@ -37,6 +37,7 @@ def capture(sim, state: dict = None) -> dict:
         "position": state["position"],
         "velocity": state["velocity"],
         "pressure": state["pressure"],
+        "pressure_previous": m.pressure_previous.to_numpy(),
         "neighbour": m.neighbour.to_numpy(),
         "neighbour_count": m.neighbour_count.to_numpy(),
         "time": np.float64(m.time),
@@ -86,6 +87,9 @@ def restore(sim, state: dict):
     m.position_n.from_numpy(state["position"])
     m.velocity.from_numpy(state["velocity"])
     m.pressure.from_numpy(state["pressure"])
+    # the projected warm start's second vector (older checkpoints: the pressure itself, so the first
+    # step's start is the best multiple of it)
+    m.pressure_previous.from_numpy(state.get("pressure_previous", state["pressure"]))
     m.neighbour.from_numpy(state["neighbour"])
     m.neighbour_count.from_numpy(state["neighbour_count"])
     saved = state.get("bodies", np.zeros((0, BODY_ROW)))

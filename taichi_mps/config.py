@@ -70,6 +70,9 @@ class Solver(_Section):
         "jacobi", description="Jacobi (the reference) or the cell-aggregation multigrid V-cycle (multigrid.py)")
     tolerance: float = Field(1.0e-8, gt=0, lt=1, description="CG residual relative to ||b||")
     max_iterations: int = Field(5000, gt=0)
+    warm_start: Literal["projection", "previous"] = Field(
+        "projection", description="CG's first guess: the combination of the last two pressures closest to "
+        "the solution in the A-norm, or the last pressure")
 
 
 class Time(_Section):

@@ -148,6 +148,8 @@ class MPSModel:
         self.is_surface = ti.field(ti.i32, n)
         self.is_unknown = ti.field(ti.i32, n)
         self.pressure = ti.field(ti.f64, n)
+        #: the pressure of the step before the last (the projected warm start's second vector)
+        self.pressure_previous = ti.field(ti.f64, n)
         self.rhs = ti.field(ti.f64, n)
         self.diag = ti.field(ti.f64, n)
         self.dirichlet_weight = ti.field(ti.f64, n)
@@ -186,6 +188,8 @@ class MPSModel:
         self.boundary.from_numpy(particles.boundary)
         self.dummy_wall.from_numpy(particles.dummy_wall)
         self.pressure.fill(0.0)
+        self.pressure_previous.fill(0.0)
+        self.projected_warm_start = scene.solver.warm_start == "projection"
         self._init_bodies(scene, particles)
         from .scene import material
 
@@ -720,7 +724,83 @@ class MPSModel:
 
     @ti.func
     def _cg_start(self, tolerance):
-        """r = b - A x0 (warm start: x0 is the previous pressure), z = r / diag, p = 0; returns ||b||."""
+        """r = b - A x0, z = r / diag, p = 0; returns ||b||.  The warm start x0 is the previous pressure,
+        or with ``solver.warm_start: projection`` the combination of the last two that is closest to
+        the solution in the A-norm (:meth:`_projected_start`)."""
+        if ti.static(self.projected_warm_start):
+            return self._projected_start(tolerance)
+        else:
+            return self._previous_start(tolerance)
+
+    @ti.func
+    def _projected_start(self, tolerance):
+        """x0 = a P^n + c P^(n-1), with (a, c) minimising ||x0 - x||_A over the two pressures' span
+        (the Galerkin condition ``[p.Ap, p.Aq; q.Ap, q.Aq] (a, c) = (p.b, q.b)`` on this step's matrix).
+        The span holds the previous pressure (the plain warm start), its linear extrapolation
+        ``2 P^n - P^(n-1)`` and a pressure that alternates from step to step, so the start is never
+        further from the solution in the A-norm than the plain one.  It costs one more matrix-vector
+        product: the residual ``b - a Ap - c Aq`` needs no other.  Where the two are nearly parallel (a
+        steady pressure) or the older is zero (the first step), x0 is the best multiple of P^n."""
+        pu = 0.0
+        pv = 0.0
+        qv = 0.0
+        pb = 0.0
+        qb = 0.0
+        bb = 0.0
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                u = self.matvec_row(self.pressure, i)
+                v = self.matvec_row(self.pressure_previous, i)
+                self.cg_Ap[i] = u
+                self.cg_z[i] = v
+                p = self.pressure[i]
+                q = self.pressure_previous[i]
+                b = self.rhs[i]
+                pu += p * u
+                pv += p * v
+                qv += q * v
+                pb += p * b
+                qb += q * b
+                bb += b * b
+        a = 1.0
+        c = 0.0
+        det = pu * qv - pv * pv
+        if pu > 0.0 and qv > 0.0 and det > 1e-8 * pu * qv:
+            a = (pb * qv - qb * pv) / det
+            c = (pu * qb - pv * pb) / det
+        elif pu > 0.0:
+            a = pb / pu
+        rz = 0.0
+        rr = 0.0
+        ti.loop_config(serialize=self.streaming_serial)
+        for i in range(self.n):
+            self.cg_p[i] = 0.0
+            p = self.pressure[i]
+            if self.is_unknown[i] == 1:
+                r = self.rhs[i] - a * self.cg_Ap[i] - c * self.cg_z[i]
+                self.pressure[i] = a * p + c * self.pressure_previous[i]
+                z = r / self.diag[i]
+                self.cg_r[i] = r
+                self.cg_z[i] = z
+                rz += r * z
+                rr += r * r
+            self.pressure_previous[i] = p
+        return self._cg_scalars(tolerance, rz, rr, bb)
+
+    @ti.func
+    def _cg_scalars(self, tolerance, rz, rr, bb):
+        target = tolerance * tolerance * bb
+        self.cg_scalar[0] = rz
+        self.cg_scalar[1] = rr
+        self.cg_scalar[2] = target
+        self.cg_scalar[3] = 0.0
+        self.cg_scalar[4] = 1.0 if rr <= target else 0.0
+        self.cg_scalar[5] = 0.0
+        return ti.sqrt(bb)
+
+    @ti.func
+    def _previous_start(self, tolerance):
         rz = 0.0
         rr = 0.0
         bb = 0.0
@@ -735,14 +815,7 @@ class MPSModel:
                 rz += r * z
                 rr += r * r
                 bb += self.rhs[i] * self.rhs[i]
-        target = tolerance * tolerance * bb
-        self.cg_scalar[0] = rz
-        self.cg_scalar[1] = rr
-        self.cg_scalar[2] = target
-        self.cg_scalar[3] = 0.0
-        self.cg_scalar[4] = 1.0 if rr <= target else 0.0
-        self.cg_scalar[5] = 0.0
-        return ti.sqrt(bb)
+        return self._cg_scalars(tolerance, rz, rr, bb)
 
     @ti.func
     def cg_jacobi_iteration(self):

@@ -112,6 +112,46 @@ def test_pcg_matches_scipy_on_the_still_water_system():
     assert np.linalg.norm(x - ref) / np.linalg.norm(ref) < 1e-5
 
 
+def test_projected_warm_start_is_the_a_norm_closest_combination():
+    """solver.warm_start: projection starts CG from the combination of the last two pressures that is
+    closest to the solution in the A-norm: checked against the 2 x 2 Galerkin system built with scipy on
+    the exported matrix, and against the plain start's error."""
+    sim, scene = _still(0.02, 0.05)
+    assert scene.solver.warm_start == "projection"
+    model = sim.model
+    model.viscous_and_body_forces()
+    model.advance_explicit(scene.time.dt)
+    model.update_neighbours()
+    model.detect_surface()
+    model.assemble_pressure_equation(scene.time.dt)
+    A, b, unknown = model.export_matrix()
+    exact = spla.spsolve(A.tocsc(), b)
+    y = model.position.to_numpy()[:, 1]
+    rng = np.random.default_rng(3)
+    p = np.zeros(model.n)
+    q = np.zeros(model.n)
+    p[unknown] = exact * 0.9 + 50.0 * rng.standard_normal(unknown.size)       # last step's pressure
+    q[unknown] = exact * 1.1 - 30.0 * y[unknown] + 50.0 * rng.standard_normal(unknown.size)
+    model.pressure.from_numpy(p)
+    model.pressure_previous.from_numpy(q)
+    model.cg_start(scene.solver.tolerance)
+    x0 = model.pressure.to_numpy()[unknown]
+    pu, qu = p[unknown], q[unknown]
+    G = np.array([[pu @ A @ pu, pu @ A @ qu], [qu @ A @ pu, qu @ A @ qu]])
+    a, c = np.linalg.solve(G, [pu @ b, qu @ b])
+    assert np.abs(x0 - (a * pu + c * qu)).max() < 1e-9 * np.abs(x0).max()
+    assert np.array_equal(model.pressure_previous.to_numpy()[unknown], pu)     # P^n kept for the next step
+    r = model.cg_r.to_numpy()[unknown]
+    assert np.abs(r - (b - A @ x0)).max() < 1e-9 * np.abs(b).max()
+
+    def a_norm(e):
+        return math.sqrt(e @ A @ e)
+
+    # the span's optimum: closer than the plain start (P^n), its extrapolation and the older pressure
+    for other in (pu, 2.0 * pu - qu, qu):
+        assert a_norm(x0 - exact) < 0.999 * a_norm(other - exact)
+
+
 def test_dam_break_front_advances_monotonically():
     """Column 0.1 m x 0.2 m at dp = 0.005 through the impact on the far wall (0.4 m) to t = 0.6 s.
     The front gauge resolves one particle spacing, so 'monotonic' allows one spacing back."""
