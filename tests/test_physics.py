@@ -89,16 +89,23 @@ def test_still_water_maximum_speed_below_one_percent(ten_seconds_of_still_water)
     assert s["vmax"].max() < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)
 
 
-def test_pcg_matches_scipy_on_the_still_water_system():
+def _still_water_system(run_until=None):
+    """The still-water tank at dp = 0.02 (run to ``run_until`` first, if given) with the next step's PPE
+    assembled: (scene, model, A, b, unknown) of ``model.export_matrix``."""
     sim, scene = _still(0.02, 0.05)
-    sim.run(until=0.05)
+    if run_until is not None:
+        sim.run(until=run_until)
     model = sim.model
     model.viscous_and_body_forces()
     model.advance_explicit(scene.time.dt)
     model.update_neighbours()
     model.detect_surface()
     model.assemble_pressure_equation(scene.time.dt)
-    A, b, unknown = model.export_matrix()
+    return (scene, model) + model.export_matrix()
+
+
+def test_pcg_matches_scipy_on_the_still_water_system():
+    scene, model, A, b, unknown = _still_water_system(run_until=0.05)
     assert abs(A - A.T).max() < 1e-9 * abs(A).max()       # symmetric
     p, its, res = model.solve_with_rhs(model.rhs.to_numpy())
     tol = scene.solver.tolerance
@@ -116,15 +123,8 @@ def test_projected_warm_start_is_the_a_norm_closest_combination():
     """solver.warm_start: projection starts CG from the combination of the last two pressures that is
     closest to the solution in the A-norm: checked against the 2 x 2 Galerkin system built with scipy on
     the exported matrix, and against the plain start's error."""
-    sim, scene = _still(0.02, 0.05)
+    scene, model, A, b, unknown = _still_water_system()
     assert scene.solver.warm_start == "projection"
-    model = sim.model
-    model.viscous_and_body_forces()
-    model.advance_explicit(scene.time.dt)
-    model.update_neighbours()
-    model.detect_surface()
-    model.assemble_pressure_equation(scene.time.dt)
-    A, b, unknown = model.export_matrix()
     exact = spla.spsolve(A.tocsc(), b)
     y = model.position.to_numpy()[:, 1]
     rng = np.random.default_rng(3)
