@@ -1402,9 +1402,12 @@ class MPSModel:
         return A.tocsr(), self.rhs.to_numpy()[unknown], unknown
 
     def solve_with_rhs(self, rhs: np.ndarray, initial: Optional[np.ndarray] = None) -> tuple[np.ndarray, int, float]:
-        """Solve the assembled matrix with a given right-hand side (``A P = rhs``) by the solver's CG."""
+        """Solve the assembled matrix with a given right-hand side (``A P = rhs``) by the solver's CG, from
+        ``initial`` (zero by default; with the projected warm start, from its best multiple)."""
         self.rhs.from_numpy(np.ascontiguousarray(rhs, dtype=np.float64))
-        self.pressure.from_numpy(np.zeros(self.n) if initial is None else np.ascontiguousarray(initial, dtype=np.float64))
+        start = np.zeros(self.n) if initial is None else np.ascontiguousarray(initial, dtype=np.float64)
+        self.pressure.from_numpy(start)
+        self.pressure_previous.from_numpy(start)
         its, res = self.solve_pressure()
         return self.pressure.to_numpy(), its, res
 
