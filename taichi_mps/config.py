@@ -54,6 +54,9 @@ class Discretisation(_Section):
     collision_distance: float = Field(
         0.98, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
+    collision_load: bool = Field(
+        False, description="add the pair collisions' reaction on body particles to the body's load (momentum "
+        "balanced); off: the load is the face pressures and the viscous reaction alone")
     wall_collision_distance: float = Field(
         0.9, ge=0, lt=1, description="after the pair collisions, no fluid particle closer than this many spacings "
         "to a tank-wall, dummy, wave-maker or beach particle still approaches it (the wall has the last word; "

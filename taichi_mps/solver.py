@@ -110,6 +110,7 @@ class MPSModel:
         self.skip_dry_boundary = not d.gradient_dry_boundary and not self.conservative_gradient
         self.collision_distance = d.collision_distance
         self.collision_restitution = d.collision_restitution
+        self.collision_load = d.collision_load
         self.wall_collision_distance = d.wall_collision_distance
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
@@ -233,6 +234,8 @@ class MPSModel:
         self.body_face_b = ti.Vector.field(2, ti.f64, m)
         self.body_face_geometry = ti.Vector.field(6, ti.f64, m)   # length, depth, shift of face a; of b
         self.body_viscous = ti.field(ti.f64, (max(1, len(self.bodies)), 3))
+        #: the impulse (Jx, Jy, moment about G) the pair collisions of the last step gave each body
+        self.body_collision = ti.field(ti.f64, (max(1, len(self.bodies)), 3))
         self.body_centre = ti.Vector.field(2, ti.f64, max(1, len(self.bodies)))
         if self.has_bodies:
             self.body_local.from_numpy(particles.body_local)
@@ -323,22 +326,30 @@ class MPSModel:
         return ti.Vector([force[0], force[1], moment])
 
     @ti.kernel
+    def read_body_collision(self, k: ti.i32) -> ti.types.vector(3, ti.f64):
+        return ti.Vector([self.body_collision[k, 0], self.body_collision[k, 1], self.body_collision[k, 2]])
+
+    @ti.kernel
     def read_body_viscous(self, k: ti.i32) -> ti.types.vector(3, ti.f64):
         return ti.Vector([self.body_viscous[k, 0], self.body_viscous[k, 1], self.body_viscous[k, 2]])
 
-    def body_load(self, body) -> np.ndarray:
+    def body_load(self, body, dt: Optional[float] = None) -> np.ndarray:
         """Fluid force and moment about G on ``body``: face pressures of this step plus the viscous
-        reaction accumulated in this step's explicit stage."""
+        reaction accumulated in this step's explicit stage, and with ``discretisation.collision_load``
+        and a step ``dt`` the reaction of this step's pair collisions on its particles, impulse / dt."""
         x, y, th = body.state[:3]
         ax, ay, alpha = body.acceleration
         load = np.array(self.body_pressure_load(body.start, body.end, x, y, th, body.state[5], ax, ay, alpha),
                         dtype=float)
-        return load + np.array(self.read_body_viscous(body.index), dtype=float)
+        load += np.array(self.read_body_viscous(body.index), dtype=float)
+        if self.collision_load and dt:
+            load += np.array(self.read_body_collision(body.index), dtype=float) / dt
+        return load
 
     def advance_bodies(self, dt: float):
         t1 = self.time + dt
         for body in self.bodies:
-            body.advance(self.body_load(body), t1, dt)
+            body.advance(self.body_load(body, dt), t1, dt)
             self.place_body(body)
 
     # ------------------------------------------------------------------ neighbour search (cell list)
@@ -1084,6 +1095,11 @@ class MPSModel:
         particle counts as infinitely heavy, so the fluid one loses all of it).  It is what stops fluid
         entering a dry wall, where both pressures are zero and the pressure term exerts no force."""
         limit = self.collision_distance * self.dp
+        mass = self.rho * self.particle_area
+        if ti.static(self.has_bodies):
+            for k in range(self.n_bodies):
+                for c in ti.static(range(3)):
+                    self.body_collision[k, c] = 0.0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             du = ti.Vector([0.0, 0.0])
@@ -1097,7 +1113,16 @@ class MPSModel:
                         approach = (self.velocity[i] - self.velocity[j]).dot(e)
                         if approach > 0.0:
                             share = 0.5 if self.kind[j] == FLUID else 1.0
-                            du -= share * (1.0 + restitution) * approach * e
+                            change = share * (1.0 + restitution) * approach * e
+                            du -= change
+                            if ti.static(self.has_bodies):
+                                b = self.boundary[j] - FIRST_BODY
+                                if b >= 0:
+                                    impulse = mass * change
+                                    arm = self.position[j] - self.body_centre[b]
+                                    ti.atomic_add(self.body_collision[b, 0], impulse[0])
+                                    ti.atomic_add(self.body_collision[b, 1], impulse[1])
+                                    ti.atomic_add(self.body_collision[b, 2], arm[0] * impulse[1] - arm[1] * impulse[0])
             self.acceleration[i] = du
 
     @ti.func
