@@ -202,9 +202,10 @@ class CellMultigrid:
     def gauss_seidel_update(self, l, c, fresh: ti.template()):
         """e_c = (r_c - sum_{j != c} a_cj e_j) / a_cc in place on cell c of level l.  An empty cell (its
         inverse diagonal is zero) is skipped, so it stays at zero: a dam break's box of occupied cells is
-        up to two-thirds empty, and the skip cut its V-cycle by 14-38 % (bench/dam_break.py's tank).  ``fresh``: the offset in y (-1 or +1) of the neighbour the
-        previous update wrote, whose term is added last so that the chain from one update to the next is
-        one multiply-add long; 0 where there is none (a colour of the parallel sweep)."""
+        up to two-thirds empty, and the skip cut its V-cycle by 14-38 % (bench/dam_break.py's tank).
+        ``fresh``: the offset in y (-1 or +1) of the neighbour the previous update wrote, whose term is
+        added last so that the chain from one update to the next is one multiply-add long; 0 where there
+        is none (a colour of the parallel sweep)."""
         g = self.level_offset[l] + c
         inverse_diagonal = self.inverse_diagonal[g]
         if inverse_diagonal != 0.0:
