@@ -235,6 +235,7 @@ class MPSModel:
         self.body_face_geometry = ti.Vector.field(6, ti.f64, m)   # length, depth, shift of face a; of b
         self.body_viscous = ti.field(ti.f64, (max(1, len(self.bodies)), 3))
         #: the impulse (Jx, Jy, moment about G) the pair collisions of the last step gave each body
+        #: (summed with ``discretisation.collision_load`` only)
         self.body_collision = ti.field(ti.f64, (max(1, len(self.bodies)), 3))
         self.body_centre = ti.Vector.field(2, ti.f64, max(1, len(self.bodies)))
         if self.has_bodies:
@@ -325,13 +326,27 @@ class MPSModel:
                         moment += arm[0] * fseg[1] - arm[1] * fseg[0]
         return ti.Vector([force[0], force[1], moment])
 
-    @ti.kernel
-    def read_body_collision(self, k: ti.i32) -> ti.types.vector(3, ti.f64):
-        return ti.Vector([self.body_collision[k, 0], self.body_collision[k, 1], self.body_collision[k, 2]])
+    @ti.func
+    def _zero_body_sums(self, sums: ti.template()):
+        for k in range(self.n_bodies):
+            for c in ti.static(range(3)):
+                sums[k, c] = 0.0
+
+    @ti.func
+    def _add_body_reaction(self, sums: ti.template(), b, f, arm):
+        """Add the force (or impulse) ``f`` acting at ``arm`` from G to body ``b``'s (x, y, moment) sums."""
+        ti.atomic_add(sums[b, 0], f[0])
+        ti.atomic_add(sums[b, 1], f[1])
+        ti.atomic_add(sums[b, 2], arm[0] * f[1] - arm[1] * f[0])
 
     @ti.kernel
-    def read_body_viscous(self, k: ti.i32) -> ti.types.vector(3, ti.f64):
-        return ti.Vector([self.body_viscous[k, 0], self.body_viscous[k, 1], self.body_viscous[k, 2]])
+    def read_body_sums(self, sums: ti.template(), k: ti.i32) -> ti.types.vector(3, ti.f64):
+        return ti.Vector([sums[k, 0], sums[k, 1], sums[k, 2]])
+
+    def read_body_collision(self, k: int) -> np.ndarray:
+        """The impulse (Jx, Jy, moment about G) of the last step's pair collisions on body ``k``
+        (accumulated with ``discretisation.collision_load`` only)."""
+        return np.array(self.read_body_sums(self.body_collision, k), dtype=float)
 
     def body_load(self, body, dt: Optional[float] = None) -> np.ndarray:
         """Fluid force and moment about G on ``body``: face pressures of this step plus the viscous
@@ -341,9 +356,9 @@ class MPSModel:
         ax, ay, alpha = body.acceleration
         load = np.array(self.body_pressure_load(body.start, body.end, x, y, th, body.state[5], ax, ay, alpha),
                         dtype=float)
-        load += np.array(self.read_body_viscous(body.index), dtype=float)
+        load += np.array(self.read_body_sums(self.body_viscous, body.index), dtype=float)
         if self.collision_load and dt:
-            load += np.array(self.read_body_collision(body.index), dtype=float) / dt
+            load += self.read_body_collision(body.index) / dt
         return load
 
     def advance_bodies(self, dt: float):
@@ -496,9 +511,7 @@ class MPSModel:
         coeff = 2.0 * DIM / (self.n0 * self.lam)
         mass = self.rho * self.dp ** DIM
         if ti.static(self.has_bodies):
-            for k in range(self.n_bodies):
-                for c in ti.static(range(3)):
-                    self.body_viscous[k, c] = 0.0
+            self._zero_body_sums(self.body_viscous)
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
@@ -514,9 +527,7 @@ class MPSModel:
                             f = -mass * self.nu * coeff * pair
                             g = self.body_centre[b]
                             arm = self.position[j] - g
-                            ti.atomic_add(self.body_viscous[b, 0], f[0])
-                            ti.atomic_add(self.body_viscous[b, 1], f[1])
-                            ti.atomic_add(self.body_viscous[b, 2], arm[0] * f[1] - arm[1] * f[0])
+                            self._add_body_reaction(self.body_viscous, b, f, arm)
                 self.acceleration[i] = self.nu * coeff * lap + ti.Vector([0.0, self.gravity_y])
 
     @ti.kernel
@@ -791,13 +802,19 @@ class MPSModel:
             if self.is_unknown[i] == 1:
                 r = self.rhs[i] - a * self.cg_Ap[i] - c * self.cg_z[i]
                 self.pressure[i] = a * p + c * self.pressure_previous[i]
-                z = r / self.diag[i]
-                self.cg_r[i] = r
-                self.cg_z[i] = z
+                z = self._start_residual(i, r)
                 rz += r * z
                 rr += r * r
             self.pressure_previous[i] = p
         return self._cg_scalars(tolerance, rz, rr, bb)
+
+    @ti.func
+    def _start_residual(self, i, r):
+        """Store unknown i's first residual and its Jacobi-preconditioned one; returns z = r / diag."""
+        z = r / self.diag[i]
+        self.cg_r[i] = r
+        self.cg_z[i] = z
+        return z
 
     @ti.func
     def _cg_scalars(self, tolerance, rz, rr, bb):
@@ -820,9 +837,7 @@ class MPSModel:
             self.cg_p[i] = 0.0
             if self.is_unknown[i] == 1:
                 r = self.rhs[i] - self.matvec_row(self.pressure, i)
-                z = r / self.diag[i]
-                self.cg_r[i] = r
-                self.cg_z[i] = z
+                z = self._start_residual(i, r)
                 rz += r * z
                 rr += r * r
                 bb += self.rhs[i] * self.rhs[i]
@@ -1096,10 +1111,8 @@ class MPSModel:
         entering a dry wall, where both pressures are zero and the pressure term exerts no force."""
         limit = self.collision_distance * self.dp
         mass = self.rho * self.particle_area
-        if ti.static(self.has_bodies):
-            for k in range(self.n_bodies):
-                for c in ti.static(range(3)):
-                    self.body_collision[k, c] = 0.0
+        if ti.static(self.has_bodies and self.collision_load):
+            self._zero_body_sums(self.body_collision)
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             du = ti.Vector([0.0, 0.0])
@@ -1115,14 +1128,11 @@ class MPSModel:
                             share = 0.5 if self.kind[j] == FLUID else 1.0
                             change = share * (1.0 + restitution) * approach * e
                             du -= change
-                            if ti.static(self.has_bodies):
+                            if ti.static(self.has_bodies and self.collision_load):
                                 b = self.boundary[j] - FIRST_BODY
                                 if b >= 0:
-                                    impulse = mass * change
-                                    arm = self.position[j] - self.body_centre[b]
-                                    ti.atomic_add(self.body_collision[b, 0], impulse[0])
-                                    ti.atomic_add(self.body_collision[b, 1], impulse[1])
-                                    ti.atomic_add(self.body_collision[b, 2], arm[0] * impulse[1] - arm[1] * impulse[0])
+                                    self._add_body_reaction(self.body_collision, b, mass * change,
+                                                            self.position[j] - self.body_centre[b])
             self.acceleration[i] = du
 
     @ti.func
