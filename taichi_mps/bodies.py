@@ -60,6 +60,50 @@ class BodyParticles:
     face_geometry: Optional[np.ndarray] = None
 
 
+def body_particles(body: Body, dp: float, cell=None) -> BodyParticles:
+    """The body's particles in its own frame: :func:`box_particles` or :func:`circle_particles`."""
+    if body.shape == "circle":
+        return circle_particles(body, dp)
+    return box_particles(body, dp, cell)
+
+
+def circle_particles(body: Body, dp: float) -> BodyParticles:
+    """A circular cylinder of radius ``R`` as concentric rings: ring ``k`` at radius ``R - (k + 1/2) dp``
+    with ``round(2 pi r_k / dp)`` particles evenly spaced (each ring turned half a spacing from the one
+    outside it), down to the last ring of radius at least ``dp/2``.  The outer ring is ``WALL``, the rest
+    ``DUMMY``, on either fluid lattice.  Each ring particle owns the arc of the outline between its
+    neighbours' bisectors, taken as a face segment of the arc's length ``2 pi R / n_0`` along the radial
+    normal, ``dp/2`` outside the particle: the segments add up to the circumference, and their normals
+    are the circle's, so a uniform pressure gives no net force and every segment's force passes through
+    the centre (a circle feels no moment about its centre from pressure)."""
+    R = float(body.radius)
+    gx, gy = body.gravity_centre
+    cx, cy = body.center[0] - gx, body.center[1] - gy
+    points, ring, normals, lengths = [], [], [], []
+    k = 0
+    while R - (k + 0.5) * dp >= 0.5 * dp - 1e-12:
+        r = R - (k + 0.5) * dp
+        n = max(3, int(round(2 * math.pi * r / dp)))
+        phi = 2 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
+        points.append(np.column_stack([cx + r * np.cos(phi), cy + r * np.sin(phi)]))
+        ring.append(np.full(n, k == 0))
+        normals.append(np.column_stack([np.cos(phi), np.sin(phi)]) if k == 0 else np.zeros((n, 2)))
+        lengths.append(np.full(n, 2 * math.pi * R / n if k == 0 else 0.0))
+        k += 1
+    if R - (k - 0.5) * dp > dp:          # a hole of more than a spacing left in the middle
+        points.append(np.array([[cx, cy]]))
+        ring.append(np.array([False]))
+        normals.append(np.zeros((1, 2)))
+        lengths.append(np.zeros(1))
+    local = np.concatenate(points)
+    face_a = np.concatenate(normals)
+    length = np.concatenate(lengths)
+    geometry = np.zeros((len(local), 6))
+    geometry[:, 0] = length
+    geometry[length > 0, 1] = 0.5 * dp
+    return BodyParticles(local, np.concatenate(ring), face_a, np.zeros_like(face_a), 2 * R / dp, 2 * R / dp, geometry)
+
+
 def box_particles(body: Body, dp: float, cell=None) -> BodyParticles:
     """Lattice of the box in its frame; the number of particles per side is ``round(size / dp)``.
 
@@ -154,11 +198,14 @@ def rotation(theta: float) -> np.ndarray:
 
 
 def outline_distance(points: np.ndarray, body: Body, nx: int, ny: int, dp: float) -> np.ndarray:
-    """Signed distance of ``points`` to the box outline in its initial pose (negative inside)."""
+    """Signed distance of ``points`` to the outline in its initial pose (negative inside): the box of
+    ``nx dp`` by ``ny dp``, or the circle of diameter ``nx dp``."""
     gx, gy = body.gravity_centre
     R = rotation(math.radians(body.initial_roll_deg))
     local = (points - np.array([gx, gy])) @ R          # world -> body frame (R^T p, row vectors)
     cx, cy = body.center[0] - gx, body.center[1] - gy
+    if body.shape == "circle":
+        return np.hypot(local[:, 0] - cx, local[:, 1] - cy) - 0.5 * nx * dp
     hx, hy = 0.5 * nx * dp, 0.5 * ny * dp
     qx = np.abs(local[:, 0] - cx) - hx
     qy = np.abs(local[:, 1] - cy) - hy
@@ -168,28 +215,60 @@ def outline_distance(points: np.ndarray, body: Body, nx: int, ny: int, dp: float
 
 
 def default_added_mass(body: Body, scene: Scene) -> tuple[float, float, float]:
-    """Flat-plate estimates at a free surface (see the module docstring); only their size matters."""
+    """Flat-plate estimates at a free surface (see the module docstring); only their size matters.  A
+    circle: the half-immersed cylinder's ``rho pi R^2 / 2`` in surge and heave, and in roll that surge
+    value times the squared distance from G to the centre (a circle turning about its centre moves
+    no water)."""
     rho = scene.physics.density
-    b = 0.5 * body.size[0]
+    if body.shape == "circle":
+        m = rho * math.pi * body.radius ** 2 / 2
+        gx, gy = body.gravity_centre
+        return (m, m, m * ((body.center[0] - gx) ** 2 + (body.center[1] - gy) ** 2))
+    b = 0.5 * body.extent[0]
     depth = scene.water.depth if scene.water.depth is not None else body.center[1]
-    draft = min(max(depth - (body.center[1] - 0.5 * body.size[1]), 0.0), body.size[1])
+    draft = min(max(depth - (body.center[1] - 0.5 * body.extent[1]), 0.0), body.extent[1])
     return (rho * math.pi * draft ** 2 / 2, rho * math.pi * b * b / 2, rho * math.pi * b ** 4 / 16)
 
 
+def circle_segment(radius: float, draft: float) -> tuple[float, float, float]:
+    """A circle of ``radius`` immersed to ``draft`` (0 to 2R above its lowest point): the immersed area,
+    its centroid's height above the lowest point (KB) and the waterline's half-width."""
+    d = min(max(draft, 0.0), 2 * radius)
+    h = radius - d                                  # the centre above the waterline
+    half = math.sqrt(max(radius * radius - h * h, 0.0))
+    area = radius * radius * math.acos(max(-1.0, min(1.0, h / radius))) - h * half
+    if area <= 0.0:
+        return 0.0, 0.0, 0.0
+    return area, radius - 2.0 * half ** 3 / (3.0 * area), half
+
+
 def equilibrium_draft(body: Body, scene: Scene) -> float:
-    """Draft at which the upright box's buoyancy carries its weight, ``m / (rho B)`` (may exceed its height:
-    then it sinks)."""
-    return body.body_mass / (scene.physics.density * body.size[0])
+    """Draft at which the upright body's buoyancy carries its weight (may reach its height: then it
+    sinks): a box's ``m / (rho B)``; a circle's by bisection on :func:`circle_segment`'s area (the
+    volume ratio times the diameter where it is denser than the water)."""
+    displaced = body.body_mass / scene.physics.density
+    if body.shape == "circle":
+        R = body.radius
+        if displaced >= math.pi * R * R:
+            return 2 * R * displaced / (math.pi * R * R)
+        lo, hi = 0.0, 2 * R
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if circle_segment(R, mid)[0] < displaced else (lo, mid)
+        return 0.5 * (lo + hi)
+    return displaced / body.extent[0]
 
 
-def box_hydrostatics(body: Body, scene: Scene) -> dict:
-    """Upright box at the still level: draft, displaced area, buoyancy, KB, BM, GM and C44 (wall-sided).
+def hydrostatics(body: Body, scene: Scene) -> dict:
+    """Upright body at the still level: draft, displaced area, buoyancy, KB, BM, GM, C44, the waterline's
+    width and KG.  A box is wall-sided; a circle's metacentre is its centre (``KB + BM = R`` at any
+    draft), so ``GM`` is the height of the centre above G.
 
-    The draft is the one the box is placed at (``placed_draft``) where it cannot heave (held, forced, or
+    The draft is the one the body is placed at (``placed_draft``) where it cannot heave (held, forced, or
     heave not free: the paper's cases), and its equilibrium draft where it heaves freely (``draft_from``
     says which), since that is where it rolls; the centre of gravity keeps its height above the keel."""
     rho, g = scene.physics.density, scene.physics.gravity
-    B, Hb = body.size
+    _, Hb = body.extent
     bottom = body.center[1] - 0.5 * Hb
     depth = scene.water.depth
     if depth is None:
@@ -198,20 +277,42 @@ def box_hydrostatics(body: Body, scene: Scene) -> dict:
     d, draft_from = placed, "placement"
     if "heave" in body.free and body.motion is None and 0.0 < equilibrium_draft(body, scene) < Hb:
         d, draft_from = equilibrium_draft(body, scene), "equilibrium"
-    area = B * d
     kg = body.gravity_centre[1] - bottom           # centre of gravity above the keel
-    kb = 0.5 * d
-    bm = B * B / (12 * d) if d > 0 else math.inf
-    gm = kb + bm - kg
+    if body.shape == "circle":
+        area, kb, half = circle_segment(body.radius, d)
+        waterline = 2 * half
+    else:
+        waterline = body.extent[0]
+        area, kb = waterline * d, 0.5 * d
+    bm = waterline ** 3 / (12 * area) if area > 0 else math.inf
+    gm = body.radius - kg if body.shape == "circle" and area > 0 else kb + bm - kg
     return {"draft": d, "placed_draft": placed, "draft_from": draft_from, "area": area, "buoyancy": rho * g * area,
-            "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm}
+            "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm, "waterline": waterline, "KG": kg}
+
+
 
 
 def wall_sided_moment(body: Body, scene: Scene, theta: float) -> float:
     """Restoring moment rho g A sin(theta) (GM + BM tan^2(theta) / 2) about G (REFERENCE.md 3)."""
-    h = box_hydrostatics(body, scene)
+    h = hydrostatics(body, scene)
     return scene.physics.density * scene.physics.gravity * h["area"] * math.sin(theta) * (
         h["GM"] + 0.5 * h["BM"] * math.tan(theta) ** 2)
+
+
+def restoring_moment(body: Body, scene: Scene, theta: float) -> float:
+    """The hydrostatic restoring moment about G of the body held with G in place and rolled by ``theta``
+    (the fluid's moment is its negative).  A box: :func:`wall_sided_moment`.  A circle, exactly: the
+    buoyancy of the segment below the still level acts up through the centre ``O``, which the roll
+    moves to ``G + R(theta) (O - G)``, so the moment is ``rho g A(d(theta)) (x_G - x_O)`` with the draft
+    ``d`` that the centre's new height gives."""
+    if body.shape != "circle":
+        return wall_sided_moment(body, scene, theta)
+    gx, gy = body.gravity_centre
+    ox, oy = body.center[0] - gx, body.center[1] - gy
+    c, s = math.cos(theta), math.sin(theta)
+    x_o, y_o = gx + c * ox - s * oy, gy + s * ox + c * oy
+    area = circle_segment(body.radius, scene.water.depth - (y_o - body.radius))[0]
+    return scene.physics.density * scene.physics.gravity * area * (gx - x_o)
 
 
 @dataclass

@@ -110,13 +110,13 @@ def cmd_check(args) -> int:
         else:
             print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
     if scene.bodies:
-        from .bodies import box_hydrostatics, default_added_mass
+        from .bodies import hydrostatics, default_added_mass
 
         for b, (lo, hi) in zip(scene.bodies, particles.body_ranges):
             am = b.added_mass if b.added_mass is not None else default_added_mass(b, scene)
             print(f"  body {b.name:11s} {hi - lo} particles, mass {b.body_mass:.4g} kg/m, inertia {b.body_inertia:.4g} "
                   f"kg m^2 about G, free {b.free or 'none'}" + (f", forced {b.motion.dof}" if b.motion else ""))
-            h = box_hydrostatics(b, scene) if scene.water.depth is not None else {}
+            h = hydrostatics(b, scene) if scene.water.depth is not None else {}
             if h:
                 where = "floating upright" if h["draft_from"] == "equilibrium" else "upright as placed"
                 print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy "

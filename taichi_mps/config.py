@@ -144,12 +144,14 @@ class BodyMotion(_Section):
 
 
 class Body(_Section):
-    """A rigid box of wall + dummy particles (DESIGN.md 3.5).  ``center`` is the geometric centre and
-    ``center_of_gravity`` G, both in the upright pose; the body is then rotated by ``initial_roll_deg``
-    about G.  Mass from ``mass`` or ``density`` (per metre of span); ``inertia`` about G defaults to a
-    uniform box's."""
+    """A rigid body of wall + dummy particles (DESIGN.md 3.5): a box (``size``) or a circular cylinder
+    (``shape: circle``, ``radius``).  ``center`` is the geometric centre and ``center_of_gravity`` G, both
+    in the upright pose; the body is then rotated by ``initial_roll_deg`` about G.  Mass from ``mass`` or
+    ``density`` (per metre of span); ``inertia`` about G defaults to a uniform body's."""
     name: str = Field(min_length=1)
-    size: tuple[float, float] = Field(description="width, height, m")
+    shape: Literal["box", "circle"] = "box"
+    size: Optional[tuple[float, float]] = Field(None, description="box: width, height, m")
+    radius: Optional[float] = Field(None, gt=0, description="circle: radius, m")
     center: tuple[float, float]
     center_of_gravity: Optional[tuple[float, float]] = None
     mass: Optional[float] = Field(None, gt=0, description="kg per metre of span")
@@ -162,8 +164,22 @@ class Body(_Section):
         None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
 
     @property
+    def extent(self) -> tuple[float, float]:
+        """Width and height of the upright outline (a circle's: its diameter twice)."""
+        if self.shape == "circle":
+            d = 2.0 * (self.radius or 0.0)
+            return d, d
+        return tuple(self.size) if self.size is not None else (0.0, 0.0)
+
+    @property
+    def area(self) -> float:
+        if self.shape == "circle":
+            return math.pi * (self.radius or 0.0) ** 2
+        return self.extent[0] * self.extent[1]
+
+    @property
     def body_mass(self) -> float:
-        return self.mass if self.mass is not None else self.density * self.size[0] * self.size[1]
+        return self.mass if self.mass is not None else self.density * self.area
 
     @property
     def gravity_centre(self) -> tuple[float, float]:
@@ -173,9 +189,11 @@ class Body(_Section):
     def body_inertia(self) -> float:
         if self.inertia is not None:
             return self.inertia
-        b, h = self.size
         gx, gy = self.gravity_centre
         off2 = (gx - self.center[0]) ** 2 + (gy - self.center[1]) ** 2
+        if self.shape == "circle":
+            return self.body_mass * (0.5 * self.radius ** 2 + off2)
+        b, h = self.extent
         return self.body_mass * ((b * b + h * h) / 12.0 + off2)
 
 
@@ -383,17 +401,34 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
     return problems
 
 
-def body_corners(body: Body, roll_deg: Optional[float] = None) -> list[tuple[float, float]]:
-    """The box's four corners in the initial pose (rotated by ``initial_roll_deg`` about G)."""
-    th = math.radians(body.initial_roll_deg if roll_deg is None else roll_deg)
-    c, s = math.cos(th), math.sin(th)
+def outline_offsets(body: Body, points: int = 64) -> list[tuple[float, float]]:
+    """The upright outline relative to G: a box's four corners, or ``points`` points on a circle."""
     gx, gy = body.gravity_centre
-    out = []
-    for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-        lx = body.center[0] + 0.5 * sx * body.size[0] - gx
-        ly = body.center[1] + 0.5 * sy * body.size[1] - gy
-        out.append((gx + c * lx - s * ly, gy + s * lx + c * ly))
-    return out
+    cx, cy = body.center[0] - gx, body.center[1] - gy
+    if body.shape == "circle":
+        r = body.radius
+        return [(cx + r * math.cos(2 * math.pi * k / points), cy + r * math.sin(2 * math.pi * k / points))
+                for k in range(points)]
+    w, h = body.extent
+    return [(cx + 0.5 * sx * w, cy + 0.5 * sy * h) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+
+
+def body_outline(body: Body, x: Optional[float] = None, y: Optional[float] = None,
+                 roll: Optional[float] = None, points: int = 64) -> list[tuple[float, float]]:
+    """The outline (:func:`outline_offsets`) with G at ``(x, y)`` rolled by ``roll`` radians; by default
+    the initial pose (G where the scene puts it, rotated by ``initial_roll_deg``)."""
+    gx, gy = body.gravity_centre
+    x = gx if x is None else x
+    y = gy if y is None else y
+    th = math.radians(body.initial_roll_deg) if roll is None else roll
+    c, s = math.cos(th), math.sin(th)
+    return [(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in outline_offsets(body, points)]
+
+
+def body_corners(body: Body, roll_deg: Optional[float] = None) -> list[tuple[float, float]]:
+    """The outline's points in the initial pose (rotated by ``initial_roll_deg`` about G): a box's four
+    corners, a circle's polygon."""
+    return body_outline(body, roll=None if roll_deg is None else math.radians(roll_deg))
 
 
 def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
@@ -408,14 +443,28 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
         names.add(b.name)
         if (b.mass is None) == (b.density is None):
             problems.append((f"{key}.mass", b.mass, "give exactly one of mass or density"))
-        for axis, size in zip(("width", "height"), b.size):
-            if size < 3 * dp:
-                problems.append((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)"))
-            elif size <= 0:
-                problems.append((f"{key}.size", list(b.size), "must be positive"))
+        if b.shape == "box":
+            if b.size is None:
+                problems.append((f"{key}.size", None, "a box needs its size [width, height]"))
+                continue
+            if b.radius is not None:
+                problems.append((f"{key}.radius", b.radius, "a box has a size, not a radius (or shape: circle)"))
+            for axis, size in zip(("width", "height"), b.size):
+                if size < 3 * dp:
+                    problems.append((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)"))
+                elif size <= 0:
+                    problems.append((f"{key}.size", list(b.size), "must be positive"))
+        else:
+            if b.radius is None:
+                problems.append((f"{key}.radius", None, "a circle needs its radius"))
+                continue
+            if b.size is not None:
+                problems.append((f"{key}.size", list(b.size), "a circle has a radius, not a size (or shape: box)"))
+            if b.radius < 3 * dp:
+                problems.append((f"{key}.radius", b.radius, f"under three spacings ({3 * dp} m)"))
         corners = body_corners(b)
         if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
-            problems.append((f"{key}.center", list(b.center), f"the box (initial pose) leaves the tank [0, {L}] x [0, {H}]"))
+            problems.append((f"{key}.center", list(b.center), f"the {b.shape} (initial pose) leaves the tank [0, {L}] x [0, {H}]"))
         if len(set(b.free)) != len(b.free):
             problems.append((f"{key}.free", list(b.free), "each degree of freedom at most once"))
         if b.motion is not None and b.motion.dof in b.free:
@@ -424,14 +473,14 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
             problems.append((f"{key}.added_mass", list(b.added_mass), "estimates must be >= 0"))
         if b.center_of_gravity is not None:
             gx, gy = b.center_of_gravity
-            if abs(gx - b.center[0]) > b.size[0] or abs(gy - b.center[1]) > b.size[1]:
+            if abs(gx - b.center[0]) > b.extent[0] or abs(gy - b.center[1]) > b.extent[1]:
                 problems.append((f"{key}.center_of_gravity", list(b.center_of_gravity),
                                  "more than a body size away from the geometric centre"))
         for j, sp in enumerate(scene.sponges):
             lo, hi = (0.0, sp.length) if sp.side == "left" else (L - sp.length, L)
             xs = [x for x, _ in corners]
             if max(xs) > lo and min(xs) < hi and sp.strength > 0:
-                problems.append((f"{key}.center", list(b.center), f"the box overlaps sponges[{j}] ({lo:g} to {hi:g} m)"))
+                problems.append((f"{key}.center", list(b.center), f"the {b.shape} overlaps sponges[{j}] ({lo:g} to {hi:g} m)"))
     return problems
 
 
@@ -485,18 +534,18 @@ def scene_warnings(scene: Scene) -> list[str]:
 def _floating_body_warnings(scene: Scene) -> list[str]:
     """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
     and one heavier than the water it can displace sinks."""
-    from .bodies import box_hydrostatics, equilibrium_draft
+    from .bodies import hydrostatics, equilibrium_draft
 
     out = []
     for i, b in enumerate(scene.bodies):
         if "heave" not in b.free or b.motion is not None:
             continue
-        B, Hb = b.size
+        Hb = b.extent[1]
         floating = equilibrium_draft(b, scene)
-        placed = box_hydrostatics(b, scene)["placed_draft"]
+        placed = hydrostatics(b, scene)["placed_draft"]
         if floating >= Hb:
-            out.append(f"bodies[{i}].density = {b.body_mass / (B * Hb):.4g} kg/m^3 (mass {b.body_mass:.4g} kg/m): "
-                       f"not less than the water's {scene.physics.density:g}, so the box, free to heave, sinks")
+            out.append(f"bodies[{i}].density = {b.body_mass / b.area:.4g} kg/m^3 (mass {b.body_mass:.4g} kg/m): "
+                       f"not less than the water's {scene.physics.density:g}, so the {b.shape}, free to heave, sinks")
         elif abs(placed - floating) > scene.spacing:
             y = scene.water.depth - floating + 0.5 * Hb
             out.append(f"bodies[{i}].center = {list(b.center)}: placed at a draft of {placed:.4g} m, its floating "

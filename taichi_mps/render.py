@@ -188,19 +188,14 @@ def vorticity(snapshot: dict, radius_spacings: float = 2.1) -> np.ndarray:
 
 
 def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, float]]:
-    """(name, corners in metres, roll in degrees) of each body at the saved states (x, y, theta)."""
+    """(name, outline points in metres, roll in degrees) of each body at the saved states (x, y, theta)."""
+    from .config import body_outline
+
     out = []
     if body_states is None:
         return out
     for spec, (x, y, th) in zip(scene.bodies, np.asarray(body_states).reshape(-1, 3)):
-        gx, gy = spec.gravity_centre
-        c, s = np.cos(th), np.sin(th)
-        corners = []
-        for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-            lx = spec.center[0] - gx + 0.5 * sx * spec.size[0]
-            ly = spec.center[1] - gy + 0.5 * sy * spec.size[1]
-            corners.append((x + c * lx - s * ly, y + s * lx + c * ly))
-        out.append((spec.name, corners, float(np.degrees(th))))
+        out.append((spec.name, body_outline(spec, float(x), float(y), float(th)), float(np.degrees(th))))
     return out
 
 
@@ -401,7 +396,7 @@ def phases_image(run_dir: Path, scene, period: Optional[float] = None, t0: Optio
     # the view: the body (or the tank's middle) with room for the waves around it
     depth = scene.water.depth if scene.water.depth is not None else 0.5 * scene.tank.height
     if spec is not None:
-        cx, size = spec.gravity_centre[0], max(spec.size)
+        cx, size = spec.gravity_centre[0], max(spec.extent)
     else:
         cx, size = 0.5 * scene.tank.length, 0.2 * scene.tank.length
     hw = half_width or max(2.0 * size, 0.3)

@@ -30,19 +30,19 @@ def tank_applies(scene) -> bool:
 
 def box_theory(spec, scene, modes: int = 40, tank: bool = False):
     """The linear potential-flow model (``potential_flow.FloatingBox``) of a body upright at its draft
-    (``bodies.box_hydrostatics``: placed, or floating where heave is free), G where the scene puts it;
+    (``bodies.hydrostatics``: placed, or floating where heave is free), G where the scene puts it;
     None where there is none: water given as blocks, or a box that does not pierce the surface.
 
     ``tank``: in the scene's tank instead of open water, the wave-maker (piston or flap, or the plain
     wall at x = 0 where there is none) at its rest position reflecting the body's waves and the far end
     absorbing them; the exciting loads are then those the paddle's motion makes, per unit amplitude of
     the open-water wave it would make.  None where :func:`tank_applies` says the tank is not of that kind."""
-    from .bodies import box_hydrostatics
+    from .bodies import hydrostatics
     from .potential_flow import FloatingBox
 
-    if scene.water.depth is None or (tank and not tank_applies(scene)):
+    if spec.shape != "box" or scene.water.depth is None or (tank and not tank_applies(scene)):
         return None
-    hydro = box_hydrostatics(spec, scene)
+    hydro = hydrostatics(spec, scene)
     d = hydro["draft"]
     if not 0.0 < d < spec.size[1]:
         return None
@@ -435,7 +435,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     (M_B over one wave period, the paper's Fig. 7)."""
     from pathlib import Path
 
-    from .bodies import box_hydrostatics
+    from .bodies import hydrostatics
 
     run_dir = Path(run_dir)
     records = read_bodies_csv(run_dir / "bodies.csv")
@@ -450,7 +450,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             continue
         t = rec["t"]
         t1 = end if end is not None else float(t[-1])
-        hydro = box_hydrostatics(spec, scene) if scene.water.depth is not None else {}
+        hydro = hydrostatics(spec, scene) if scene.water.depth is not None else {}
         entry: dict = {"hydrostatics": hydro}
         inertia = spec.body_inertia
         theory = {}
@@ -464,7 +464,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 restoring = hydro.get("C44", 0.0)
             elif dof == "heave":
                 disp, load = rec["y"] - rec["y"][0], rec["Fy"] - rec["Fy"][0]
-                restoring = scene.physics.density * scene.physics.gravity * spec.size[0]
+                restoring = scene.physics.density * scene.physics.gravity * hydro.get("waterline", 0.0)
             else:
                 disp, load = rec["x"] - rec["x"][0], rec["Fx"]
                 restoring = 0.0
@@ -547,8 +547,8 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
 
 
 def _keel_height(spec, y_g):
-    """Height of the upright box's keel for its centre of gravity at ``y_g`` (G keeps its height above it)."""
-    return y_g - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.size[1]))
+    """Height of the upright body's keel for its centre of gravity at ``y_g`` (G keeps its height above it)."""
+    return y_g - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.extent[1]))
 
 
 def heave_decay(spec, scene, rec, hydro) -> dict:
@@ -561,7 +561,7 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
     reported instead."""
     from .bodies import equilibrium_draft
 
-    B, Hb = spec.size
+    Hb = spec.extent[1]
     rho, g = scene.physics.density, scene.physics.gravity
     draft = equilibrium_draft(spec, scene)
     if draft >= Hb:
@@ -583,7 +583,7 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
         d["equilibrium_draft_measured"] = draft - (d["equilibrium"] - y_eq)
     box = box_theory(spec, scene)
     if box is not None:
-        theory = potential_flow_decay(box, rho * g * B, spec.body_mass, dof="heave")
+        theory = potential_flow_decay(box, rho * g * spec.extent[0], spec.body_mass, dof="heave")
         d["potential_flow"] = theory
         if math.isfinite(d["period"]):
             d["period_error"] = d["period"] / theory["period"] - 1

@@ -334,13 +334,13 @@ def build_particles(scene: Scene) -> ParticleSet:
         fluid = fluid[fluid[:, 1] > scene.beach.slope * (fluid[:, 0] - scene.beach.start)]
     body_sets = []
     if scene.bodies:
-        from .bodies import box_particles, outline_distance
+        from .bodies import body_particles, outline_distance
 
         cell = lattice_geometry(scene)
         for body in scene.bodies:
-            bp = box_particles(body, scene.spacing, cell)
+            bp = body_particles(body, scene.spacing, cell)
             distance = outline_distance(fluid, body, bp.nx, bp.ny, scene.spacing)
-            if cell is not None:
+            if cell is not None and body.shape == "box":
                 fluid = fluid[distance > 0.0]      # the box's own sites are the lattice's: no gap to keep
             else:
                 fluid = fluid[distance >= BODY_CLEARANCE * scene.spacing - 1e-9]

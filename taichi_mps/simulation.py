@@ -26,7 +26,7 @@ from . import checkpoint
 from .config import ConfigError, Scene, load_scene
 from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
 from .scene import build_particles
-from .bodies import BODY_COLUMNS, box_hydrostatics
+from .bodies import BODY_COLUMNS, hydrostatics
 from .solver import DivergenceError, MPSModel
 
 DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
@@ -461,7 +461,7 @@ class Simulation:
         for body in self.model.bodies:
             out[body.name] = {"mass": body.mass, "inertia": body.inertia, "added_mass_estimate": list(body.added_mass),
                               "particles": body.end - body.start,
-                              "hydrostatics": box_hydrostatics(body.spec, self.scene)}
+                              "hydrostatics": hydrostatics(body.spec, self.scene)}
         return {"bodies": out}
 
     def write_summary(self):

@@ -170,7 +170,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .bodies import box_hydrostatics
+    from .bodies import hydrostatics
     from .roll_analysis import box_theory, potential_flow_roll_amplitude
     from .wavemaker import wavenumber
 
@@ -195,7 +195,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
             box = box_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
             if box is None or not pts:
                 continue
-            h = box_hydrostatics(spec, scene)
+            h = hydrostatics(spec, scene)
             periods = [p[0] for p in pts]
             grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
             rao = []

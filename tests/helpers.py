@@ -35,3 +35,17 @@ def interior(particles, scene, margin):
 
 def all_unknown(particles):
     return np.zeros(particles.kind.size, dtype=np.int32)
+
+
+def body_load_rows(scene, t_from=0.3):
+    """Run ``scene`` and return, after ``t_from``, one row a step of body 0: ``t, Fx, Fy, M, x, y, theta,
+    u, v, omega``, with the simulation."""
+    from taichi_mps.simulation import Simulation
+
+    sim = Simulation(scene)
+    body = sim.model.bodies[0]
+    rows = []
+    sim.add_callback(lambda s: rows.append((s.time, *body.load, *body.state)))
+    assert sim.run() == "completed", sim.diagnosis
+    rows = np.array(rows)
+    return sim, rows[rows[:, 0] > t_from]

@@ -10,10 +10,12 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.bodies import box_hydrostatics, box_particles, wall_sided_moment
+from taichi_mps.bodies import box_particles, hydrostatics, wall_sided_moment
 from taichi_mps.config import ConfigError, load_scene
 from taichi_mps.scene import FIRST_BODY, FLUID, build_particles
 from taichi_mps.simulation import Simulation
+
+from helpers import body_load_rows
 
 
 def _scene(roll=0.0, free=(), spacing=0.01, end=0.8, **body):
@@ -24,13 +26,7 @@ def _scene(roll=0.0, free=(), spacing=0.01, end=0.8, **body):
 
 
 def _loads(scene, t_from=0.3):
-    sim = Simulation(scene)
-    body = sim.model.bodies[0]
-    rows = []
-    sim.add_callback(lambda s: rows.append((s.time, *body.load, *body.state)))
-    assert sim.run() == "completed", sim.diagnosis
-    rows = np.array(rows)
-    return sim, rows[rows[:, 0] > t_from]
+    return body_load_rows(scene, t_from)
 
 
 def test_box_lattice_owns_the_perimeter_in_face_segments():
@@ -47,7 +43,7 @@ def test_box_lattice_owns_the_perimeter_in_face_segments():
 def test_reference_hydrostatics_of_the_box():
     """REFERENCE.md section 3: draft, buoyancy, GM, C44 and the wall-sided moments at 5-18 deg."""
     scene = _scene()
-    h = box_hydrostatics(scene.bodies[0], load_scene({**scene.model_dump(), "physics": {"gravity": 9.81}}))
+    h = hydrostatics(scene.bodies[0], load_scene({**scene.model_dump(), "physics": {"gravity": 9.81}}))
     assert h["draft"] == pytest.approx(0.05) and h["buoyancy"] == pytest.approx(147.15)
     assert (h["KB"], h["BM"], h["GM"]) == pytest.approx((0.025, 0.15, 0.125))
     assert h["C44"] == pytest.approx(18.394, rel=1e-4)
@@ -63,8 +59,8 @@ def test_a_box_free_to_heave_rolls_about_its_floating_draft_not_its_placement():
     # density 600 placed at a draft of 0.05 m; it floats at 0.06 m: KB 0.03, BM 0.09 / (12 0.06), KG 0.05
     held = _scene(density=600.0, free=["roll"]).bodies[0]
     scene = _scene(density=600.0, free=["heave", "roll"])
-    h_held = box_hydrostatics(held, scene)
-    h = box_hydrostatics(scene.bodies[0], scene)
+    h_held = hydrostatics(held, scene)
+    h = hydrostatics(scene.bodies[0], scene)
     assert h_held["draft"] == pytest.approx(0.05) and h_held["draft_from"] == "placement"
     assert h["draft"] == pytest.approx(0.06) and h["draft_from"] == "equilibrium" and h["placed_draft"] == pytest.approx(0.05)
     assert h["buoyancy"] == pytest.approx(scene.bodies[0].body_mass * scene.physics.gravity)
@@ -121,7 +117,7 @@ def _pairwise_reaction(state, scene, rho):
 def test_held_upright_box_feels_rho_g_A_within_two_percent():
     scene = _scene()
     sim, rows = _loads(scene)
-    buoyancy = box_hydrostatics(scene.bodies[0], scene)["buoyancy"]
+    buoyancy = hydrostatics(scene.bodies[0], scene)["buoyancy"]
     assert abs(rows[:, 2].mean() / buoyancy - 1) < 0.02
     assert abs(rows[:, 1].mean()) < 0.01 * buoyancy            # no net sideways force
     assert abs(rows[:, 3].mean()) < 0.02                        # nor moment (N m)

@@ -198,7 +198,7 @@ def test_box_on_the_hexagonal_lattice_feels_the_hydrostatic_load(degrees):
     upright, rho g A within 2 % and no moment (measured -0.39 %, -0.004 N m); heeled 10 deg, the
     wall-sided restoring moment within 5 % (+0.31 %).  Before the box was put on the fluid's lattice
     (its own square lattice in a hexagonal fluid), the upright box felt 9 % less than rho g A."""
-    from taichi_mps.bodies import box_hydrostatics, wall_sided_moment
+    from taichi_mps.bodies import hydrostatics, wall_sided_moment
     from taichi_mps.simulation import Simulation
 
     scene = load_scene({"name": "hold", "discretisation": {"spacing": 0.01, "lattice": "hexagonal"},
@@ -212,7 +212,7 @@ def test_box_on_the_hexagonal_lattice_feels_the_hydrostatic_load(degrees):
     assert sim.run() == "completed", sim.diagnosis
     rows = np.array([r for r in rows if r[0] >= 0.3])
     if degrees == 0.0:
-        buoyancy = box_hydrostatics(scene.bodies[0], scene)["buoyancy"]
+        buoyancy = hydrostatics(scene.bodies[0], scene)["buoyancy"]
         assert abs(rows[:, 2].mean() / buoyancy - 1) < 0.02
         assert abs(rows[:, 3].mean()) < 0.02
     else:
