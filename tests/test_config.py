@@ -140,3 +140,14 @@ def test_a_wave_tank_without_a_far_sponge_warns_when_the_reflection_returns_in_t
     absorbed = load_scene(dict(waves, sponges=[{"side": "right", "length": 0.5, "strength": 10.0}],
                                time={"dt": 1e-3, "end": 2 * back}))
     assert not any(w.startswith("sponges") for w in scene_warnings(absorbed))
+
+
+def test_every_shipped_scene_loads_and_is_named_after_its_file():
+    """The scene files under ``scenes/`` are valid as shipped (a schema change must keep them so)."""
+    from pathlib import Path
+
+    scenes = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.yaml"))
+    assert len(scenes) >= 6
+    for path in scenes:
+        scene = load_scene(path)
+        assert scene.name == path.stem, path
