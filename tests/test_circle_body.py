@@ -25,10 +25,11 @@ def _trapezoid(y, x):
     return float(0.5 * ((y[1:] + y[:-1]) * np.diff(x)).sum())
 
 
-def _scene(roll=0.0, free=(), spacing=0.01, end=0.8, **body):
+def _scene(roll=0.0, free=(), spacing=0.01, end=0.8, lattice="square", **body):
     b = {"name": "cylinder", "shape": "circle", "radius": R, "center": [0.45, 0.2], "density": 500.0,
          "initial_roll_deg": roll, "free": list(free), **body}
-    return load_scene({"name": "circle", "discretisation": {"spacing": spacing}, "time": {"dt": 1e-3, "end": end},
+    return load_scene({"name": "circle", "discretisation": {"spacing": spacing, "lattice": lattice},
+                       "time": {"dt": 1e-3, "end": end},
                        "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2}, "bodies": [b]})
 
 
@@ -97,8 +98,9 @@ def test_circle_hydrostatics_are_exact():
     assert restoring_moment(low, scene, theta) == pytest.approx(1000 * 9.81 * area * 0.05 * math.sin(theta))
 
 
-def test_held_circle_feels_rho_g_A_and_no_moment_about_its_centre():
-    scene = _scene()
+@pytest.mark.parametrize("lattice", ["square", "hexagonal"])
+def test_held_circle_feels_rho_g_A_and_no_moment_about_its_centre(lattice):
+    scene = _scene(lattice=lattice)
     rows = _loads(scene)
     buoyancy = hydrostatics(scene.bodies[0], scene)["buoyancy"]
     assert abs(rows[:, 2].mean() / buoyancy - 1) < 0.02
