@@ -425,12 +425,6 @@ def body_outline(body: Body, x: Optional[float] = None, y: Optional[float] = Non
     return [(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in outline_offsets(body, points)]
 
 
-def body_corners(body: Body, roll_deg: Optional[float] = None) -> list[tuple[float, float]]:
-    """The outline's points in the initial pose (rotated by ``initial_roll_deg`` about G): a box's four
-    corners, a circle's polygon."""
-    return body_outline(body, roll=None if roll_deg is None else math.radians(roll_deg))
-
-
 def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
     problems = []
     L, H = scene.tank.length, scene.tank.height
@@ -462,7 +456,7 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append((f"{key}.size", list(b.size), "a circle has a radius, not a size (or shape: box)"))
             if b.radius < 3 * dp:
                 problems.append((f"{key}.radius", b.radius, f"under three spacings ({3 * dp} m)"))
-        corners = body_corners(b)
+        corners = body_outline(b)
         if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
             problems.append((f"{key}.center", list(b.center), f"the {b.shape} (initial pose) leaves the tank [0, {L}] x [0, {H}]"))
         if len(set(b.free)) != len(b.free):
