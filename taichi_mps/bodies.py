@@ -1,4 +1,4 @@
-"""Rigid bodies: box geometry in particles, the rigid-body equations of eq. 20 and their coupling.
+"""Rigid bodies: box and circle geometry in particles, the rigid-body equations of eq. 20 and their coupling.
 
 Choices (DESIGN.md 3.5), stated here and tested in ``tests/test_bodies.py``:
 
@@ -9,7 +9,8 @@ Choices (DESIGN.md 3.5), stated here and tested in ``tests/test_bodies.py``:
   segments add up to the perimeter.  Fluid lattice sites closer than ``dp/4`` to the outline, or inside
   it, are removed (``scene.BODY_CLEARANCE``).  On the hexagonal lattice (``discretisation.lattice``) a
   box is instead the lattice's own sites inside its outline and only the sites inside are removed
-  (:func:`hexagonal_box_particles`).
+  (:func:`hexagonal_box_particles`).  A circular cylinder is concentric rings on either lattice, each
+  ring particle owning an arc of the circumference (:func:`circle_particles`).
 * **Fluid force: the pressure on the outline.**  ``F = -sum_faces P_face n dp`` and its moment about G.
   The pairwise reaction of the default gradient (``P_j - P_hat_i``) cannot serve: it carries pressure
   *differences* only, so the buoyancy it gives is of order ``rho g dp`` per wetted particle instead of
@@ -53,7 +54,7 @@ class BodyParticles:
     ring: np.ndarray         # (m,) bool, the WALL layer
     face_a: np.ndarray       # (m, 2) outward normal of the first face segment, or 0
     face_b: np.ndarray       # (m, 2) the second (corners), or 0
-    nx: float                # the outline is nx dp by ny dp (whole numbers on the square lattice)
+    nx: float                # the outline is nx dp by ny dp (whole numbers on the square lattice; a circle's diameter)
     ny: float
     #: (m, 6): of face a, then of face b: the segment's length, the particle's depth below the face and
     #: the segment centre's shift from the particle's foot along the tangent (the normal turned +90 deg)

@@ -583,7 +583,7 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
         d["equilibrium_draft_measured"] = draft - (d["equilibrium"] - y_eq)
     box = box_theory(spec, scene)
     if box is not None:
-        theory = potential_flow_decay(box, rho * g * spec.extent[0], spec.body_mass, dof="heave")
+        theory = potential_flow_decay(box, rho * g * hydro["waterline"], spec.body_mass, dof="heave")
         d["potential_flow"] = theory
         if math.isfinite(d["period"]):
             d["period_error"] = d["period"] / theory["period"] - 1
