@@ -61,6 +61,10 @@ class Discretisation(_Section):
         0.9, ge=0, lt=1, description="after the pair collisions, no fluid particle closer than this many spacings "
         "to a tank-wall, dummy, wave-maker or beach particle still approaches it (the wall has the last word; "
         "body particles are left out); 0 turns it off")
+    fluid_rows_see_boundary_velocity: Literal["none", "bodies", "all"] = Field(
+        "bodies", description="whose velocities the fluid rows' div(u*) sums besides the fluid's: no boundary's "
+        "(the wall rows alone carry them), the bodies' particles (their Neumann condition counted in both rows of "
+        "a fluid-body pair), or every wall's too")
     gradient_density: Literal["local", "n0"] = Field(
         "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")

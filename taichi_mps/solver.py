@@ -8,7 +8,12 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
   ``P_d = max(0, P_w + rho g (y_w - y_d))``, for the pressure gradient.
 * **Wall Neumann condition counted once.**  The divergence ``div(u*)`` of a *fluid* row sums fluid
   neighbours only; a *wall* row sums its fluid neighbours' motion relative to the wall.  So fluid moving
-  into a wall raises the wall particle's pressure, not both ends of the pair.
+  into a wall raises the wall particle's pressure, not both ends of the pair.  Next to a body
+  the fluid rows sum the body particles' velocities too (``discretisation.fluid_rows_see_boundary_velocity:
+  bodies``, the default; ``none`` is the wall-rows-only rule everywhere, ``all`` extends it to the tank's
+  walls and the wave-maker): counted in the fluid rows as well, the body's motion no longer feeds the
+  period-2 swing of its load, and the forced roll's added inertia comes to within a few per cent of
+  potential flow (README, Floating bodies).
 * **Number density in eq. 12.**  The paper's text says ``n^k`` in eq. 12 and ``n*`` in eq. 11; we use
   ``n*`` (the density at the temporary positions, the ones the PPE is solved on).
 * **Pressure gradient.**  Eq. 5's momentum-conservative form ``(P_i + P_j)`` is kept selectable
@@ -111,6 +116,8 @@ class MPSModel:
         self.collision_distance = d.collision_distance
         self.collision_restitution = d.collision_restitution
         self.collision_load = d.collision_load
+        self.fluid_rows_see_bodies = d.fluid_rows_see_boundary_velocity in ("bodies", "all")
+        self.fluid_rows_see_walls = d.fluid_rows_see_boundary_velocity == "all"
         self.wall_collision_distance = d.wall_collision_distance
         self.n = n = particles.kind.size
         #: serial loops below this size: Taichi's parallel dispatch costs ~50 us a loop on CPU
@@ -625,6 +632,20 @@ class MPSModel:
         self._fill_pressure_equation(dt)
 
     @ti.func
+    def _in_fluid_row_divergence(self, i, j, kind_j) -> ti.i32:
+        """Whether neighbour ``j`` (not a dummy) enters row ``i``'s ``div(u*)``: a fluid neighbour always (a
+        wall row sums its fluid neighbours' motion relative to the wall), a boundary one only in a fluid
+        row and where ``discretisation.fluid_rows_see_boundary_velocity`` names its kind."""
+        seen = kind_j == FLUID
+        if ti.static(self.fluid_rows_see_walls or self.fluid_rows_see_bodies):
+            if self.kind[i] == FLUID:
+                if ti.static(self.fluid_rows_see_walls):
+                    seen = True
+                elif self.boundary[j] >= FIRST_BODY:
+                    seen = True
+        return seen
+
+    @ti.func
     def _fill_pressure_equation(self, dt):
         """Rows of -lap(P) = -[(1-gamma) rho/dt div(u*) - gamma rho/dt^2 (n*-n0)/n0] for each unknown.
 
@@ -662,7 +683,7 @@ class MPSModel:
                             self.matrix_val[m] = c
                             offsum += c
                             m += 1
-                        if kind == FLUID:
+                        if self._in_fluid_row_divergence(i, j, kind):
                             div += (self.velocity[j] - vi).dot(dx) * w
                 div *= div_coeff
                 compression = (self.number_density[i] - self.n0) / self.n0

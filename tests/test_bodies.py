@@ -185,6 +185,9 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     at 2e-8 / 1e-8 / 5e-9 / 3e-9 / 1e-9, either warm start) moved the estimate fitted over 1.6-6 s
     between +8.4 % and +15.2 % (11 runs: mean +11.8 %, SD 2.2 %; damping 0.48-0.55).  Over 1.6-10 s
     the same changes give +10.4 % to +13.3 % (6 runs: mean +11.4 %, SD 1.1 %; damping 0.45-0.51).
+    Since the fluid rows' divergence counts the body particles' velocities
+    (``fluid_rows_see_boundary_velocity: bodies``): +1.1 %, damping 0.355 (+12.9 % and 0.528 before,
+    the same driver and day).
 
     Measured over 1.6-6 s before that: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x), from the
     interval-mean moments of ``bodies.csv`` (0.1288, +11.9 %, with a 0.02-s interval of 10 steps;

@@ -6,6 +6,7 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from helpers import box_scene
+from taichi_mps.config import Body
 from taichi_mps.scene import FLUID
 from taichi_mps.simulation import Simulation
 
@@ -171,3 +172,36 @@ def test_dam_break_front_advances_monotonically():
     p = st["position"][fl]
     assert p[:, 0].min() > -0.5 * scene.spacing and p[:, 0].max() < scene.tank.length + 0.5 * scene.spacing
     assert p[:, 1].min() > -0.5 * scene.spacing
+
+
+@pytest.mark.parametrize("mode", ["none", "bodies", "all"])
+def test_fluid_rows_see_the_boundary_velocities_the_option_names(mode):
+    """``discretisation.fluid_rows_see_boundary_velocity``: a velocity given to the tank's wall particles,
+    or to a held box's, changes the wall rows' right-hand side in every mode, and the fluid rows' only
+    where the mode names that boundary."""
+    from helpers import model_for
+    from taichi_mps.scene import FIRST_BODY, WALL
+
+    scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3, **{"discretisation.fluid_rows_see_boundary_velocity": mode})
+    scene = scene.model_copy(update={"bodies": [Body(name="box", size=(0.2, 0.1), center=(0.3, 0.3), density=500.0)]})
+    model, particles = model_for(scene)
+    model.update_neighbours()
+    model.detect_surface()
+    kind, boundary = particles.kind, particles.boundary
+
+    def changed_rows(moving):
+        def rhs(speed):
+            v = np.zeros((kind.size, 2))
+            v[moving] = (0.0, speed)
+            model.velocity.from_numpy(v)
+            model.assemble_pressure_equation(scene.time.dt)
+            return model.rhs.to_numpy()
+        still, moved = rhs(0.0), rhs(0.01)
+        unknown = model.is_unknown.to_numpy() == 1
+        return set(kind[unknown & (np.abs(moved - still) > 1e-9 * np.abs(still).max())])
+
+    tank = changed_rows((kind == WALL) & (boundary < FIRST_BODY))
+    body = changed_rows(boundary >= FIRST_BODY)
+    assert WALL in tank and WALL in body
+    assert (FLUID in tank) == (mode == "all")
+    assert (FLUID in body) == (mode in ("bodies", "all"))
