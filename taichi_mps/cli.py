@@ -141,13 +141,20 @@ def cmd_check(args) -> int:
 def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     """What linear potential flow expects of the body: its natural roll period (G held) and, in the
     scene's waves, the amplitudes of its free degrees of freedom."""
-    from .roll_analysis import box_theory, potential_flow_decay, potential_flow_response
+    from .roll_analysis import body_theory, potential_flow_decay, potential_flow_response
     from .wavemaker import wavenumber
 
-    box = box_theory(body, scene)
-    if box is None or not hydro or hydro["C44"] <= 0:
+    box = body_theory(body, scene)
+    if box is None or not hydro:
         return []
     lines = []
+    if "heave" in body.free and body.motion is None:
+        stiffness = scene.physics.density * scene.physics.gravity * hydro["waterline"]
+        heave = potential_flow_decay(box, stiffness, body.body_mass, dof="heave")
+        lines.append(f"potential flow: natural heave period {heave['period']:.4g} s (a33 {heave['added_inertia']:.4g} "
+                     f"kg/m), radiation-only amplitude ratio {heave['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+    if hydro["C44"] <= 0:
+        return lines
     decay = potential_flow_decay(box, hydro["C44"], body.body_inertia)
     lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
                  f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
@@ -162,7 +169,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         if "roll" in xi:
             parts.append(f"roll RAO {abs(xi['roll']) / (k * 0.5 * w.height):.3g}")
         lines.append("potential flow in these waves: " + ", ".join(parts))
-        tank = box_theory(body, scene, tank=True)
+        tank = body_theory(body, scene, tank=True)
         if tank is not None:
             xi = potential_flow_response(tank, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
                                          0.5 * w.height)
@@ -171,7 +178,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
                          + ", ".join(parts))
     elif w is None and body.free and body.motion is None and "roll" in body.free:
-        tank = box_theory(body, scene, tank=True)
+        tank = body_theory(body, scene, tank=True)
         if tank is not None:
             d = potential_flow_decay(tank, hydro["C44"], body.body_inertia)
             lines.append(f"  beside the tank's left wall ({tank.paddle_distance:.3g} m away): natural roll period "

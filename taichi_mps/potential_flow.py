@@ -1,4 +1,6 @@
-"""Linear potential flow about a floating rectangular box in water of finite depth (numpy only).
+"""Linear potential flow about a floating section in water of finite depth (numpy only): a rectangular
+box by eigenfunction matching (:class:`FloatingBox`, below), any other hull by hybrid boundary elements
+(:class:`FloatingSection`, at the end).
 
 The theory the analyses compare with, for any box the scene can hold: added mass, radiation damping
 and wave-exciting loads in sway, heave and roll about any centre of gravity, at any frequency.  The
@@ -402,3 +404,232 @@ class FloatingBox:
         left = (zs - self.z_g)                        # n = (-1, 0)
         bottom = -(xb - self.x_g)                     # n = (0, -1)
         return right, left, bottom
+
+
+# ---------------------------------------------------------------------------------------------------------
+# Any section: a hybrid boundary-element solution
+# ---------------------------------------------------------------------------------------------------------
+def _panel_integrals(px, pz, x1, z1, x2, z2):
+    """For field points ``(px, pz)`` (shape (P,)) and straight panels from ``(x1, z1)`` to ``(x2, z2)``
+    (shape (Q,)): ``Int ln r ds`` and ``Int d(ln r)/dn ds`` over each panel (r from the field point, n the
+    panel's normal ``(t_z, -t_x)``, t its direction), in closed form; (P, Q) arrays.  A field point on a
+    panel's own line gets the principal value 0 for the second."""
+    tx, tz = x2 - x1, z2 - z1
+    length = np.hypot(tx, tz)
+    tx, tz = tx / length, tz / length
+    dx1 = x1[None, :] - px[:, None]
+    dz1 = z1[None, :] - pz[:, None]
+    u1 = dx1 * tx + dz1 * tz
+    u2 = u1 + length
+    v = dx1 * tz - dz1 * tx                                 # (panel - point) . n, the same along the panel
+    small = np.abs(v) < 1e-12 * length
+    vs = np.where(small, 1.0, v)
+
+    def antiderivative(u):
+        r2 = u * u + v * v
+        with np.errstate(divide="ignore", invalid="ignore"):
+            log_part = np.where(r2 > 0, 0.5 * u * np.log(np.where(r2 > 0, r2, 1.0)), 0.0)
+        return log_part - u + np.where(small, 0.0, v * np.arctan(u / vs))
+
+    log_integral = antiderivative(u2) - antiderivative(u1)
+    angle = np.where(small, 0.0, np.arctan(u2 / vs) - np.arctan(u1 / vs))
+    return log_integral, angle
+
+
+def _graded(a: float, b: float, count: int, ends: str = "both") -> np.ndarray:
+    """``count + 1`` points from a to b, closer together at both ends (cosine) or at ``a`` only."""
+    s = np.linspace(0.0, 1.0, count + 1)
+    if ends == "both":
+        s = 0.5 * (1 - np.cos(math.pi * s))
+    elif ends == "start":
+        s = 1 - np.cos(0.5 * math.pi * s)
+    return a + (b - a) * s
+
+
+class FloatingSection:
+    """Linear potential flow about any surface-piercing section in water ``depth`` deep, open water: the
+    same coefficients as :class:`FloatingBox` (sway, heave, roll about G; per metre of span) for a hull
+    given by its wetted contour.
+
+    ``hull``: vertices (x, z) from the body's reference point (x) and the still water level (z, up), from
+    the waterline on the +x side down around the keel to the waterline on the -x side, both ends at
+    z = 0 (:meth:`circle` and :meth:`box` make them).  ``x_g, z_g``: G in the same frame.
+
+    The method (a hybrid of a Rankine-source boundary-element inner region and eigenfunction expansions
+    outside, after Yeung's hybrid method): the fluid between two vertical lines ``x = -c, +c``
+    (``margin`` beyond the waterline, half the depth by default) is bounded by the wetted hull, the free
+    surface and those lines; the bottom is carried by the image of ``G = ln r / 2 pi`` in it.  Green's
+    identity at each panel's midpoint (constant panels), ``phi_i / 2 = sum_j (phi_j H_ij - q_j G_ij)``,
+    with ``q = dphi/dn`` (n out of the fluid): ``-n_k`` on the hull (the body's velocity), ``K phi`` on
+    the free surface (``K = omega^2 / g``), and on the vertical lines the exact outgoing condition
+    through the expansion ``phi = sum_n A_n Z_n(z) exp(-kappa_n (|x| - c))`` of
+    :class:`FloatingBox`: ``A_n`` is the projection of the line's ``phi`` on ``Z_n``, so
+    ``q = -sum_n kappa_n A_n Z_n``, a dense map of the line's own values (``modes`` terms).  No
+    irregular frequencies: the free surface is discretised, not built into the Green's function.
+    Loads as in :class:`FloatingBox` (``-rho Int phi_j n_k dS = a_kj + i b_kj / omega``; the exciting
+    loads by Haskind's relation).  ``panels``: on the hull; the free surface and the lines get panels of
+    about the same size, at most a 30th of the wavelength.  Checked against :class:`FloatingBox` for a
+    box (``tests/test_potential_flow.py``)."""
+
+    def __init__(self, hull, depth: float, x_g: float = 0.0, z_g: float = 0.0, density: float = 1000.0,
+                 gravity: float = 9.81, panels: int = 160, margin: float | None = None, modes: int | None = None):
+        hull = np.asarray(hull, dtype=float)
+        if hull.ndim != 2 or hull.shape[1] != 2 or hull.shape[0] < 2:
+            raise ValueError("hull: expected a list of at least two (x, z) vertices")
+        if abs(hull[0, 1]) > 1e-12 or abs(hull[-1, 1]) > 1e-12 or not hull[0, 0] > hull[-1, 0]:
+            raise ValueError("hull: must run from the waterline on the +x side (z = 0) to the waterline on "
+                             "the -x side (z = 0)")
+        if np.any(hull[1:-1, 1] >= 0.0) and hull.shape[0] > 2:
+            raise ValueError("hull: the contour between its waterline ends must lie below the still water")
+        if not hull[:, 1].min() > -depth:
+            raise ValueError(f"hull: the keel at z = {hull[:, 1].min():g} m must clear the bottom at "
+                             f"-{depth:g} m")
+        self.hull = hull
+        self.h = depth
+        self.x_g = x_g
+        self.z_g = z_g
+        self.rho = density
+        self.g = gravity
+        self.panels = panels
+        #: the waterline: its ends, and half its breadth (the heave stiffness is rho g 2 b)
+        self.x_right, self.x_left = float(hull[0, 0]), float(hull[-1, 0])
+        self.b = 0.5 * (self.x_right - self.x_left)
+        self.d = float(-hull[:, 1].min())
+        self.margin = 0.5 * depth if margin is None else margin
+        self.modes = modes
+
+    @classmethod
+    def circle(cls, radius: float, centre_depth: float, depth: float, **kw) -> "FloatingSection":
+        """A circular cylinder of ``radius`` whose centre is ``centre_depth`` below the still water (negative:
+        above it), G and x from its centre line; the arc cut at the waterline."""
+        if not abs(centre_depth) < radius:
+            raise ValueError(f"centre_depth = {centre_depth:g} m: the circle (radius {radius:g} m) must pierce "
+                             f"the surface")
+        half = math.acos(centre_depth / radius)              # from straight down to the waterline
+        n = max(8, int(kw.get("panels", 160)))
+        angles = np.linspace(-half, half, n + 1)[::-1]       # +x waterline first (angle from the keel)
+        hull = np.column_stack([radius * np.sin(angles), -centre_depth - radius * np.cos(angles)])
+        hull[0, 1] = hull[-1, 1] = 0.0
+        return cls(hull, depth, **kw)
+
+    @classmethod
+    def box(cls, beam: float, draft: float, depth: float, **kw) -> "FloatingSection":
+        """The rectangle of :class:`FloatingBox` (the same frame), for comparison."""
+        b = 0.5 * beam
+        return cls([(b, 0.0), (b, -draft), (-b, -draft), (-b, 0.0)], depth, **kw)
+
+    # ------------------------------------------------------------------ the panels
+    def _hull_panels(self):
+        """Vertices of the hull's panels: each edge of the contour cut in proportion to its length, graded
+        towards its ends (a corner's singular flow); the edges of a fine contour (a circle's) are kept."""
+        hull = self.hull
+        edges = np.hypot(*np.diff(hull, axis=0).T)
+        if hull.shape[0] - 1 >= self.panels:
+            return hull
+        points = [hull[:1]]
+        for (a, b_), length in zip(zip(hull[:-1], hull[1:]), edges):
+            count = max(2, int(round(self.panels * length / edges.sum())))
+            s = _graded(0.0, 1.0, count)[1:]
+            points.append(a[None, :] + s[:, None] * (b_ - a)[None, :])
+        return np.vstack(points)
+
+    def _boundary(self, omega: float, k0: float):
+        """Panels of the inner region's boundary, counter-clockwise around the fluid: the right line
+        upwards, the free surface leftwards to the hull, the hull, the free surface on to the left line,
+        the left line downwards.  Returns (x1, z1, x2, z2, kind) with kind 0 hull, 1 free surface,
+        2 right line, 3 left line."""
+        h = self.h
+        hull = self._hull_panels()
+        size = float(np.median(np.hypot(*np.diff(hull, axis=0).T)))
+        size = min(2.0 * size, 2 * math.pi / k0 / 30.0, 0.05 * h)
+        c_r, c_l = self.x_right + self.margin, self.x_left - self.margin
+        n_fs = max(8, int(math.ceil(self.margin / size)))
+        n_side = max(16, int(math.ceil(h / max(size, 0.02 * h))))
+        z_side = _graded(0.0, -h, n_side, ends="start")[::-1]          # -h .. 0, fine at the surface
+        pieces = [
+            (np.full(n_side + 1, c_r), z_side, 2),                                       # right line, up
+            (_graded(c_r, self.x_right, n_fs, ends="both"), np.zeros(n_fs + 1), 1),      # free surface
+            (hull[:, 0], hull[:, 1], 0),                                                  # hull
+            (_graded(self.x_left, c_l, n_fs, ends="both"), np.zeros(n_fs + 1), 1),       # free surface
+            (np.full(n_side + 1, c_l), z_side[::-1], 3),                                 # left line, down
+        ]
+        x1, z1, x2, z2, kind = [], [], [], [], []
+        for xs, zs, k in pieces:
+            x1.append(xs[:-1])
+            z1.append(zs[:-1])
+            x2.append(xs[1:])
+            z2.append(zs[1:])
+            kind.append(np.full(xs.size - 1, k))
+        return tuple(np.concatenate(a) for a in (x1, z1, x2, z2)) + (np.concatenate(kind),)
+
+    # ------------------------------------------------------------------ the solution
+    def coefficients(self, omega: float) -> BoxCoefficients:
+        h, g, rho = self.h, self.g, self.rho
+        K = omega * omega / g
+        k0 = wavenumber(2 * math.pi / omega, h, g)
+        x1, z1, x2, z2, kind = self._boundary(omega, k0)
+        xm, zm = 0.5 * (x1 + x2), 0.5 * (z1 + z2)
+        length = np.hypot(x2 - x1, z2 - z1)
+        nx, nz = (z2 - z1) / length, -(x2 - x1) / length         # out of the fluid
+        # influence matrices: the source and its image in the bottom (the image of the field point)
+        log_a, ang_a = _panel_integrals(xm, zm, x1, z1, x2, z2)
+        log_b, ang_b = _panel_integrals(xm, -2 * h - zm, x1, z1, x2, z2)
+        Gm = (log_a + log_b) / (2 * math.pi)
+        Hm = (ang_a + ang_b) / (2 * math.pi)
+        n = xm.size
+        system = (0.5 * np.eye(n) - Hm).astype(complex)
+        fs = kind == 1
+        system[:, fs] += K * Gm[:, fs]
+        # the vertical lines: q = T phi through the expansion in Z_n
+        n_modes = self.modes or int(np.count_nonzero(kind == 2))
+        k = np.concatenate([[k0], evanescent_wavenumbers(omega, h, g, n_modes)])
+        kappa = k.astype(complex)
+        kappa[0] = -1j * k0
+        for side in (2, 3):
+            sel = np.flatnonzero(kind == side)
+            za, zb = np.minimum(z1[sel], z2[sel]), np.maximum(z1[sel], z2[sel])
+            integral = self._mode_integrals(k, za, zb)                 # (modes, panels): int_panel Z_n dz
+            norm = self._mode_norms(k)
+            T = -(kappa[:, None] * integral / length[sel][None, :]).T @ (integral / norm[:, None])
+            system[:, sel] += Gm[:, sel] @ T
+        # the hull's velocity: q = -n_k (n_k out of the body, the fluid's n reversed)
+        hull = kind == 0
+        bx, bz = -nx[hull], -nz[hull]
+        normals = np.vstack([bx, bz, (xm[hull] - self.x_g) * bz - (zm[hull] - self.z_g) * bx])   # (3, hull)
+        rhs = -Gm[:, hull] @ (-normals.T)
+        phi = np.linalg.solve(system, rhs.astype(complex))             # (panels, 3)
+        phi_hull = phi[hull]
+        weights = length[hull]
+        integral = (normals * weights) @ phi_hull                      # [k, j] = Int phi_j n_k dS
+        added = -rho * integral.real
+        damping = -rho * omega * integral.imag
+        # Haskind: X_k = -i omega rho Int (phi_I n_k - phi_k dphi_I/dn) dS, incident eta = e^{i(k x - w t)}
+        amp = -1j * g / omega
+        xs, zs = xm[hull], zm[hull]
+        phi_i = amp * _cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
+        dphi_dx = 1j * k0 * phi_i
+        dphi_dz = amp * k0 * _sinh_cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
+        dn = dphi_dx * bx + dphi_dz * bz
+        exciting = np.array([-1j * omega * rho * ((phi_i * normals[m] - phi_hull[:, m] * dn) * weights).sum()
+                             for m in range(3)])
+        coeff = BoxCoefficients(omega, k0, added, damping, exciting)
+        coeff.panels = n
+        return coeff
+
+    def _mode_integrals(self, k, za, zb):
+        """``Int_za^zb Z_n dz`` for each mode (rows) and panel (columns); Z_0 = cosh k0 (z + h) / cosh k0 h."""
+        h = self.h
+        k0 = k[0]
+        out = np.empty((k.size, za.size))
+        out[0] = (_sinh_cosh_ratio(k0, zb + h, h) - _sinh_cosh_ratio(k0, za + h, h)) / k0
+        out[1:] = (np.sin(k[1:, None] * (zb + h)) - np.sin(k[1:, None] * (za + h))) / k[1:, None]
+        return out
+
+    def _mode_norms(self, k):
+        h = self.h
+        k0 = k[0]
+        k0h = k0 * h
+        # int cosh^2 k0 (z + h) dz / cosh^2 k0 h = (h / 2 + sinh(2 k0 h) / (4 k0)) / cosh^2 k0 h
+        first = (0.5 * h / math.cosh(k0h) ** 2 + 0.5 * math.tanh(k0h) / k0) if k0h < 350 else 0.5 / k0
+        rest = 0.5 * h + np.sin(2 * k[1:] * h) / (4 * k[1:])
+        return np.concatenate([[first], rest])

@@ -11,7 +11,8 @@
   (k a); and the same with the body's free roll (a damped sinusoid near its natural period) fitted
   beside it (:func:`response_with_free_transient`), which a record shorter than a few beat periods needs.
 * **Theory** for any surface-piercing box (``potential_flow``: eigenfunction matching, checked against the
-  BEM values of REFERENCE.md section 4): the damped period and radiation-only decay, the forced-motion
+  BEM values of REFERENCE.md section 4) or circle (the hybrid boundary elements of
+  ``potential_flow.FloatingSection``): the damped period and radiation-only decay, the forced-motion
   coefficients and the response of the free degrees of freedom in waves.
 """
 from __future__ import annotations
@@ -22,33 +23,43 @@ import numpy as np
 
 
 def tank_applies(scene) -> bool:
-    """The tank form of the theory (:func:`box_theory` with ``tank=True``) assumes a reflecting paddle or
+    """The tank form of the theory (:func:`body_theory` with ``tank=True``) assumes a reflecting paddle or
     wall at x = 0 (no left sponge) and a far end that absorbs (a beach or a right sponge)."""
     sides = {s.side for s in scene.sponges}
     return "left" not in sides and ("right" in sides or scene.beach is not None)
 
 
-def box_theory(spec, scene, modes: int = 40, tank: bool = False):
-    """The linear potential-flow model (``potential_flow.FloatingBox``) of a body upright at its draft
-    (``bodies.hydrostatics``: placed, or floating where heave is free), G where the scene puts it;
-    None where there is none: water given as blocks, or a box that does not pierce the surface.
+def body_theory(spec, scene, modes: int = 40, tank: bool = False):
+    """The linear potential-flow model of a body upright at its draft (``bodies.hydrostatics``: placed,
+    or floating where heave is free), G where the scene puts it: a box by eigenfunction matching
+    (``potential_flow.FloatingBox``), any other shape by the hybrid boundary-element solution
+    (``potential_flow.FloatingSection``: a circle's wetted arc).  None where there is none: water given as
+    blocks, or a body that does not pierce the surface.
 
     ``tank``: in the scene's tank instead of open water, the wave-maker (piston or flap, or the plain
     wall at x = 0 where there is none) at its rest position reflecting the body's waves and the far end
     absorbing them; the exciting loads are then those the paddle's motion makes, per unit amplitude of
-    the open-water wave it would make.  None where :func:`tank_applies` says the tank is not of that kind."""
+    the open-water wave it would make.  Boxes only; None where :func:`tank_applies` says the tank is not
+    of that kind, and for other shapes."""
     from .bodies import hydrostatics
-    from .potential_flow import FloatingBox
+    from .potential_flow import FloatingBox, FloatingSection
 
-    if spec.shape != "box" or scene.water.depth is None or (tank and not tank_applies(scene)):
+    if scene.water.depth is None or (tank and not tank_applies(scene)):
+        return None
+    if spec.shape != "box" and tank:
         return None
     hydro = hydrostatics(spec, scene)
     d = hydro["draft"]
-    if not 0.0 < d < spec.size[1]:
+    height = spec.extent[1]
+    if not 0.0 < d < height:
         return None
     gx, gy = spec.gravity_centre
-    bottom = spec.center[1] - 0.5 * spec.size[1]
+    bottom = spec.center[1] - 0.5 * height
     z_g = -d + (gy - bottom)                          # G above the still water, the keel at -d
+    common = {"x_g": gx - spec.center[0], "z_g": z_g, "density": scene.physics.density,
+              "gravity": scene.physics.gravity}
+    if spec.shape == "circle":
+        return FloatingSection.circle(spec.radius, d - spec.radius, scene.water.depth, **common)
     extra = {}
     if tank:
         w = scene.wavemaker
@@ -56,8 +67,7 @@ def box_theory(spec, scene, modes: int = 40, tank: bool = False):
                  "paddle_hinge": w.hinge_height if w is not None and w.type == "flap" else None}
         if not extra["paddle_distance"] > 0.5 * spec.size[0]:
             return None
-    return FloatingBox(spec.size[0], d, scene.water.depth, x_g=gx - spec.center[0], z_g=z_g,
-                       density=scene.physics.density, gravity=scene.physics.gravity, modes=modes, **extra)
+    return FloatingBox(spec.size[0], d, scene.water.depth, modes=modes, **common, **extra)
 
 
 def roll_coefficients(box, omega: float) -> dict:
@@ -470,7 +480,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 restoring = 0.0
             coeff = forced_motion_coefficients(t, disp, load, omega, restoring, t0, t1)
             entry["forced"] = {"dof": dof, "omega": omega, "restoring": restoring, **coeff}
-            box = box_theory(spec, scene)
+            box = body_theory(spec, scene)
             if box is not None:
                 from .potential_flow import MODES
 
@@ -482,12 +492,12 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
         elif "roll" in spec.free and scene.wavemaker is None:
             d = decay_analysis(t, rec["theta_deg"])
             entry["decay"] = d
-            box = box_theory(spec, scene)
+            box = body_theory(spec, scene)
             if hydro and box is not None and hydro["C44"] > 0:
                 theory = potential_flow_decay(box, hydro["C44"], inertia)
                 entry["potential_flow"] = theory
                 entry["period_error"] = d["period"] / theory["period"] - 1 if math.isfinite(d["period"]) else None
-                tank_box = box_theory(spec, scene, tank=True)
+                tank_box = body_theory(spec, scene, tank=True)
                 if tank_box is not None:
                     entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
         elif spec.free and scene.wavemaker is not None:
@@ -510,10 +520,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     p, q, _ = harmonic_coefficients(t[win], rec["M_B"][win], piston.omega)
                     resp["M_B_amplitude"] = math.hypot(p, q)
                     entry["waves"] = resp
-                    box = box_theory(spec, scene)
+                    box = body_theory(spec, scene)
                     if hydro and hydro.get("C44", 0.0) > 0:
                         # the natural period in this tank where the tank theory applies, else open water's
-                        tank_box = box_theory(spec, scene, tank=True)
+                        tank_box = body_theory(spec, scene, tank=True)
                         guess = tank_box if tank_box is not None else box
                         natural = (potential_flow_decay(guess, hydro["C44"], inertia)["period"] if guess is not None
                                    else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
@@ -535,7 +545,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
                             "phase_periods": r["phase_periods"], "window": r["window"]}
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
-                    box = box_theory(spec, scene, tank=tank)
+                    box = body_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
@@ -581,7 +591,7 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
     d.update(sinks=False, initial_offset=offset, equilibrium_theory=y_eq, equilibrium_draft=draft)
     if math.isfinite(d["equilibrium"]):
         d["equilibrium_draft_measured"] = draft - (d["equilibrium"] - y_eq)
-    box = box_theory(spec, scene)
+    box = body_theory(spec, scene)
     if box is not None:
         theory = potential_flow_decay(box, rho * g * hydro["waterline"], spec.body_mass, dof="heave")
         d["potential_flow"] = theory

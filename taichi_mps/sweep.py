@@ -171,7 +171,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
     import matplotlib.pyplot as plt
 
     from .bodies import hydrostatics
-    from .roll_analysis import box_theory, potential_flow_roll_amplitude
+    from .roll_analysis import body_theory, potential_flow_roll_amplitude
     from .wavemaker import wavenumber
 
     scene = load_scene(scene_path, overrides)
@@ -192,7 +192,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
         for tank, style, label in ((False, "k--", "linear potential flow, open water"),
                                    (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
             # 20 modes: within ~1 % of the converged curve, enough for a plot, 4x cheaper
-            box = box_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
+            box = body_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
             if box is None or not pts:
                 continue
             h = hydrostatics(spec, scene)

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from taichi_mps.config import load_scene
-from taichi_mps.potential_flow import FloatingBox, evanescent_wavenumbers
-from taichi_mps.roll_analysis import box_theory, potential_flow_response
+from taichi_mps.potential_flow import FloatingBox, FloatingSection, evanescent_wavenumbers
+from taichi_mps.roll_analysis import body_theory, potential_flow_decay, potential_flow_response
 from taichi_mps.wavemaker import group_velocity, wavenumber
 
 #: REFERENCE.md section 4: omega (rad/s), a44 (kg m^2), b44 (N m s), wave moment per unit amplitude (N m / m)
@@ -82,22 +82,22 @@ def test_evanescent_roots_solve_their_dispersion_relation():
     assert np.all(np.diff(k) > 0)
 
 
-def test_box_theory_follows_the_scene_and_refuses_a_box_that_does_not_pierce_the_surface():
+def test_body_theory_follows_the_scene_and_refuses_a_box_that_does_not_pierce_the_surface():
     def scene(center_y, free=("roll",), g_y=None):
         return load_scene({"name": "b", "discretisation": {"spacing": 0.01}, "time": {"dt": 1e-3, "end": 1.0},
                            "tank": {"length": 3.0, "height": 1.5}, "water": {"depth": 0.9},
                            "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [1.0, center_y],
                                        "center_of_gravity": [1.0, g_y or center_y], "density": 500.0, "free": list(free)}]})
     s = scene(0.9)
-    box = box_theory(s.bodies[0], s)
+    box = body_theory(s.bodies[0], s)
     assert (box.b, box.d, box.h, box.z_g) == pytest.approx((0.15, 0.05, 0.9, 0.0))
     s = scene(0.9, g_y=0.87)                                             # G below the waterline
-    assert box_theory(s.bodies[0], s).z_g == pytest.approx(-0.03)
+    assert body_theory(s.bodies[0], s).z_g == pytest.approx(-0.03)
     s = scene(0.93, free=("heave", "roll"))                              # floats at its 0.05 m draft
-    box = box_theory(s.bodies[0], s)
+    box = body_theory(s.bodies[0], s)
     assert (box.d, box.z_g) == pytest.approx((0.05, 0.0))
     s = scene(1.2)                                                       # in the air
-    assert box_theory(s.bodies[0], s) is None
+    assert body_theory(s.bodies[0], s) is None
 
 
 def test_free_sway_changes_the_roll_response_and_held_dofs_stay_out():
@@ -164,7 +164,7 @@ def test_the_paper_tank_reflects_the_box_waves_back():
 
     scene = load_scene("scenes/box_in_waves.yaml")
     spec = scene.bodies[0]
-    tank = box_theory(spec, scene, tank=True)
+    tank = body_theory(spec, scene, tank=True)
     assert tank.paddle_distance == pytest.approx(1.05) and tank.paddle_hinge is None
     om = 2 * math.pi / scene.wavemaker.period
     xi = potential_flow_response(tank, om, ["roll"], spec.body_mass, spec.body_inertia, 18.375, 0.0145)["roll"]
@@ -187,12 +187,12 @@ def test_the_paper_tank_reflects_the_box_waves_back():
 
 def test_tank_theory_needs_a_reflecting_paddle_and_an_absorbing_far_end():
     base = "scenes/box_in_waves.yaml"
-    assert box_theory(load_scene(base).bodies[0], load_scene(base), tank=True) is not None
+    assert body_theory(load_scene(base).bodies[0], load_scene(base), tank=True) is not None
     both = load_scene(base, {"sponges": [{"side": "right", "length": 1.0, "strength": 10.0},
                                          {"side": "left", "length": 0.5, "strength": 10.0}]})
-    assert box_theory(both.bodies[0], both, tank=True) is None
+    assert body_theory(both.bodies[0], both, tank=True) is None
     closed = load_scene(base, {"sponges": [], "beach": None})
-    assert box_theory(closed.bodies[0], closed, tank=True) is None
+    assert body_theory(closed.bodies[0], closed, tank=True) is None
     with pytest.raises(ValueError, match="paddle_distance"):
         FloatingBox(0.3, 0.05, H, paddle_distance=0.1)
 
@@ -215,3 +215,108 @@ def test_tank_elevation_far_field_and_paddle_side():
     assert env.max() / env.min() > 10            # the held box reflects most of the wave
     with pytest.raises(ValueError, match="outside the box"):
         box.tank_elevation(c, 0.0, [0, 0, 0], 1.0)
+
+
+# ------------------------------------------------------------------ any section: the boundary elements
+#: (beam, draft, depth, omega): the paper's box in its deep tank, and a deep box in shallow water, where the
+#: bottom (the Green's function's image) matters
+BOX_CASES = [(0.3, 0.05, H, 5.0), (0.3, 0.05, H, 7.0), (0.3, 0.05, H, 9.0), (0.3, 0.1, 0.2, 4.0), (0.3, 0.1, 0.2, 8.0)]
+
+
+@pytest.fixture(scope="module")
+def box_both_ways():
+    """Boxes by eigenfunction matching and by the hybrid boundary elements, each refined past the test's
+    tolerance (the shallow box's roll moment: 8.084 / 8.093 N m at 120 / 200 modes, 8.115 / 8.104 at 320 /
+    1280 panels)."""
+    out = {}
+    for B, d, h, w in BOX_CASES:
+        eig = FloatingBox(B, d, h, gravity=G, modes=120).coefficients(w)
+        bem = FloatingSection.box(B, d, h, gravity=G, panels=320).coefficients(w)
+        out[(B, d, h, w)] = (eig, bem)
+    return out
+
+
+def test_boundary_elements_reproduce_the_eigenfunction_solution_of_a_box(box_both_ways):
+    """Two independent methods on the same box: the radiation impedance ``a + i b / omega`` within 1 % (each
+    entry relative to the geometric mean of its two diagonal entries' magnitudes), the exciting loads
+    within 1 % and 0.01 rad.  Measured: the added masses' diagonals within 0.1-0.4 %, damping within
+    0.7 % where it is not negligible against the added mass."""
+    for case, (eig, bem) in box_both_ways.items():
+        w = case[3]
+        z_eig = eig.added_mass + 1j * eig.damping / w
+        z_bem = bem.added_mass + 1j * bem.damping / w
+        scale = np.sqrt(np.outer(np.abs(np.diag(z_eig)), np.abs(np.diag(z_eig))))
+        assert np.all(np.abs(z_bem - z_eig) <= 0.01 * scale), (case, z_eig, z_bem)
+        assert np.abs(bem.exciting) == pytest.approx(np.abs(eig.exciting), rel=0.01), case
+        assert np.angle(bem.exciting / eig.exciting) == pytest.approx(np.zeros(3), abs=0.01), case
+
+
+def test_boundary_elements_converge_with_the_panels():
+    fine = FloatingSection.box(0.3, 0.05, H, gravity=G, panels=640).coefficients(7.0)
+    for panels, tol in ((160, 0.004), (320, 0.0015)):
+        c = FloatingSection.box(0.3, 0.05, H, gravity=G, panels=panels).coefficients(7.0)
+        assert np.diag(c.added_mass) == pytest.approx(np.diag(fine.added_mass), rel=tol)
+        assert np.diag(c.damping) == pytest.approx(np.diag(fine.damping), rel=2 * tol)
+
+
+@pytest.fixture(scope="module")
+def half_immersed_circle():
+    """R = 0.1 m, centre on the still water, G 0.05 m below it, in 0.9 m of water."""
+    section = FloatingSection.circle(0.1, 0.0, H, z_g=-0.05, gravity=G)
+    return section, {w: section.coefficients(w) for w in (3.0, 8.0, 15.0)}
+
+
+def test_a_circle_rolls_about_its_centre_without_load_and_about_G_as_it_sways(half_immersed_circle):
+    """Every normal of a circle passes through its centre, so roll about G is sway times the lever
+    s = z_G - z_centre: n_3 = s n_1.  Hence a33 = s^2 a11, a13 = s a11 (the same for damping) and X3 = s X1,
+    to round-off, and about the centre nothing at all."""
+    _, coeffs = half_immersed_circle
+    s = -0.05
+    for c in coeffs.values():
+        for m in (c.added_mass, c.damping):
+            assert m[2, 2] == pytest.approx(s * s * m[0, 0], rel=1e-9)
+            assert m[0, 2] == pytest.approx(s * m[0, 0], rel=1e-9)
+            assert abs(m[1, 2]) < 1e-9 * m[1, 1]
+        assert c.exciting[2] == pytest.approx(s * c.exciting[0], rel=1e-9)
+    about_centre = FloatingSection.circle(0.1, 0.0, H, gravity=G).coefficients(8.0)
+    assert abs(about_centre.added_mass[2, 2]) < 1e-12 and abs(about_centre.exciting[2]) < 1e-9
+
+
+def test_circle_damping_is_its_radiated_energy_flux(half_immersed_circle):
+    _, coeffs = half_immersed_circle
+    for w, c in coeffs.items():
+        cg = group_velocity(2 * math.pi / w, H, G)
+        for k in (0, 1):
+            assert c.damping[k, k] == pytest.approx(abs(c.exciting[k]) ** 2 / (2 * 1000 * G * cg), rel=0.01)
+        for m in (c.added_mass, c.damping):
+            assert np.allclose(m, m.T, rtol=0.01, atol=1e-9)
+
+
+def test_slow_sway_of_a_half_immersed_circle_carries_half_a_cylinders_added_mass():
+    """omega -> 0 in deep water: the free surface acts as a rigid lid, the mirror image makes a whole circle
+    translating in unbounded fluid (added mass rho pi R^2), and the half below carries half of it.  At
+    h = 40 R and K R = 0.003 the boundary elements give +0.4 %."""
+    c = FloatingSection.circle(0.1, 0.0, 4.0, gravity=G).coefficients(0.5)
+    assert c.added_mass[0, 0] == pytest.approx(1000 * math.pi * 0.01 / 2, rel=0.01)
+
+
+def test_body_theory_of_a_circle_is_the_boundary_element_section_at_its_draft():
+    scene = load_scene("scenes/cylinder_heave.yaml")
+    spec = scene.bodies[0]
+    section = body_theory(spec, scene)
+    assert isinstance(section, FloatingSection)
+    assert (section.b, section.d, section.h) == pytest.approx((0.1, 0.1, 0.4))     # floats half immersed
+    assert section.z_g == pytest.approx(0.0)
+    assert body_theory(spec, scene, tank=True) is None                             # no tank form yet
+    heave = potential_flow_decay(section, 1000 * 9.81 * 0.2, spec.body_mass, dof="heave")
+    c = section.coefficients(heave["omega"])
+    assert heave["omega"] ** 2 * (spec.body_mass + c.added_mass[1, 1]) == pytest.approx(1000 * 9.81 * 0.2, rel=1e-6)
+
+
+def test_section_input_errors_say_what_is_wrong():
+    with pytest.raises(ValueError, match="waterline"):
+        FloatingSection([(0.1, -0.01), (-0.1, 0.0)], H)
+    with pytest.raises(ValueError, match="bottom"):
+        FloatingSection([(0.1, 0.0), (0.1, -1.0), (-0.1, -1.0), (-0.1, 0.0)], H)
+    with pytest.raises(ValueError, match="pierce"):
+        FloatingSection.circle(0.1, 0.15, H)
