@@ -447,9 +447,9 @@ def _graded(a: float, b: float, count: int, ends: str = "both") -> np.ndarray:
 
 
 class FloatingSection:
-    """Linear potential flow about any surface-piercing section in water ``depth`` deep, open water: the
-    same coefficients as :class:`FloatingBox` (sway, heave, roll about G; per metre of span) for a hull
-    given by its wetted contour.
+    """Linear potential flow about any surface-piercing section in water ``depth`` deep: the same
+    coefficients as :class:`FloatingBox` (sway, heave, roll about G; per metre of span) for a hull given
+    by its wetted contour, in open water or, with ``paddle_distance``, in a tank.
 
     ``hull``: vertices (x, z) from the body's reference point (x) and the still water level (z, up), from
     the waterline on the +x side down around the keel to the waterline on the -x side, both ends at
@@ -466,13 +466,21 @@ class FloatingSection:
     :class:`FloatingBox`: ``A_n`` is the projection of the line's ``phi`` on ``Z_n``, so
     ``q = -sum_n kappa_n A_n Z_n``, a dense map of the line's own values (``modes`` terms).  No
     irregular frequencies: the free surface is discretised, not built into the Green's function.
-    Loads as in :class:`FloatingBox` (``-rho Int phi_j n_k dS = a_kj + i b_kj / omega``; the exciting
-    loads by Haskind's relation).  ``panels``: on the hull; the free surface and the lines get panels of
-    about the same size, at most a 30th of the wavelength.  Checked against :class:`FloatingBox` for a
-    box (``tests/test_potential_flow.py``)."""
+    Loads as in :class:`FloatingBox` (``-rho Int phi_j n_k dS = a_kj + i b_kj / omega``; in open water
+    the exciting loads by Haskind's relation).  ``panels``: on the hull; the free surface and the lines
+    get panels of about the same size, at most a 30th of the wavelength.
+
+    **In a tank** (``paddle_distance``, ``paddle_hinge`` as for :class:`FloatingBox`): the left line is the
+    wave-maker's paddle at ``x = -paddle_distance``, a wall for the radiation problems (``q = 0``) and,
+    for one more problem with the body held, moving at unit velocity (a piston, or a flap hinged
+    ``paddle_hinge`` above the bottom); its loads on the body, per unit amplitude of the open-water wave
+    that the same paddle makes, are the exciting loads, and the coefficients carry ``transmission``,
+    ``outgoing_right`` and :meth:`tank_elevation` as the box's do.  Checked against :class:`FloatingBox`
+    for a box, in open water and in the tank (``tests/test_potential_flow.py``)."""
 
     def __init__(self, hull, depth: float, x_g: float = 0.0, z_g: float = 0.0, density: float = 1000.0,
-                 gravity: float = 9.81, panels: int = 160, margin: float | None = None, modes: int | None = None):
+                 gravity: float = 9.81, panels: int = 160, margin: float | None = None, modes: int | None = None,
+                 paddle_distance: float | None = None, paddle_hinge: float | None = None):
         hull = np.asarray(hull, dtype=float)
         if hull.ndim != 2 or hull.shape[1] != 2 or hull.shape[0] < 2:
             raise ValueError("hull: expected a list of at least two (x, z) vertices")
@@ -484,6 +492,12 @@ class FloatingSection:
         if not hull[:, 1].min() > -depth:
             raise ValueError(f"hull: the keel at z = {hull[:, 1].min():g} m must clear the bottom at "
                              f"-{depth:g} m")
+        if paddle_distance is not None and not paddle_distance > -hull[-1, 0]:
+            raise ValueError(f"paddle_distance = {paddle_distance:g} m: the paddle must lie beyond the hull's "
+                             f"waterline ({-hull[-1, 0]:g} m on the -x side)")
+        if paddle_hinge is not None and not 0.0 <= paddle_hinge < depth:
+            raise ValueError(f"paddle_hinge = {paddle_hinge:g} m: a flap's hinge must lie in the water "
+                             f"(0 <= hinge < depth = {depth:g} m)")
         self.hull = hull
         self.h = depth
         self.x_g = x_g
@@ -497,6 +511,8 @@ class FloatingSection:
         self.d = float(-hull[:, 1].min())
         self.margin = 0.5 * depth if margin is None else margin
         self.modes = modes
+        self.paddle_distance = paddle_distance
+        self.paddle_hinge = paddle_hinge
 
     @classmethod
     def circle(cls, radius: float, centre_depth: float, depth: float, **kw) -> "FloatingSection":
@@ -533,24 +549,26 @@ class FloatingSection:
             points.append(a[None, :] + s[:, None] * (b_ - a)[None, :])
         return np.vstack(points)
 
-    def _boundary(self, omega: float, k0: float):
+    def _boundary(self, k0: float):
         """Panels of the inner region's boundary, counter-clockwise around the fluid: the right line
-        upwards, the free surface leftwards to the hull, the hull, the free surface on to the left line,
-        the left line downwards.  Returns (x1, z1, x2, z2, kind) with kind 0 hull, 1 free surface,
-        2 right line, 3 left line."""
+        upwards, the free surface leftwards to the hull, the hull, the free surface on to the left line
+        (the paddle in a tank), the left line downwards.  Returns (x1, z1, x2, z2, kind) with kind 0 hull,
+        1 free surface, 2 right line, 3 left line."""
         h = self.h
         hull = self._hull_panels()
         size = float(np.median(np.hypot(*np.diff(hull, axis=0).T)))
         size = min(2.0 * size, 2 * math.pi / k0 / 30.0, 0.05 * h)
-        c_r, c_l = self.x_right + self.margin, self.x_left - self.margin
+        c_r = self.x_right + self.margin
+        c_l = -self.paddle_distance if self.paddle_distance is not None else self.x_left - self.margin
         n_fs = max(8, int(math.ceil(self.margin / size)))
+        n_fs_left = max(8, int(math.ceil((self.x_left - c_l) / size)))
         n_side = max(16, int(math.ceil(h / max(size, 0.02 * h))))
         z_side = _graded(0.0, -h, n_side, ends="start")[::-1]          # -h .. 0, fine at the surface
         pieces = [
             (np.full(n_side + 1, c_r), z_side, 2),                                       # right line, up
             (_graded(c_r, self.x_right, n_fs, ends="both"), np.zeros(n_fs + 1), 1),      # free surface
             (hull[:, 0], hull[:, 1], 0),                                                  # hull
-            (_graded(self.x_left, c_l, n_fs, ends="both"), np.zeros(n_fs + 1), 1),       # free surface
+            (_graded(self.x_left, c_l, n_fs_left, ends="both"), np.zeros(n_fs_left + 1), 1),
             (np.full(n_side + 1, c_l), z_side[::-1], 3),                                 # left line, down
         ]
         x1, z1, x2, z2, kind = [], [], [], [], []
@@ -562,12 +580,16 @@ class FloatingSection:
             kind.append(np.full(xs.size - 1, k))
         return tuple(np.concatenate(a) for a in (x1, z1, x2, z2)) + (np.concatenate(kind),)
 
+    def _paddle_profile(self, z: np.ndarray) -> np.ndarray:
+        return FloatingBox._paddle_profile(self, z)
+
     # ------------------------------------------------------------------ the solution
     def coefficients(self, omega: float) -> BoxCoefficients:
         h, g, rho = self.h, self.g, self.rho
+        tank = self.paddle_distance is not None
         K = omega * omega / g
         k0 = wavenumber(2 * math.pi / omega, h, g)
-        x1, z1, x2, z2, kind = self._boundary(omega, k0)
+        x1, z1, x2, z2, kind = self._boundary(k0)
         xm, zm = 0.5 * (x1 + x2), 0.5 * (z1 + z2)
         length = np.hypot(x2 - x1, z2 - z1)
         nx, nz = (z2 - z1) / length, -(x2 - x1) / length         # out of the fluid
@@ -580,41 +602,100 @@ class FloatingSection:
         system = (0.5 * np.eye(n) - Hm).astype(complex)
         fs = kind == 1
         system[:, fs] += K * Gm[:, fs]
-        # the vertical lines: q = T phi through the expansion in Z_n
+        # the outgoing lines (the right one; the left one too in open water): q = T phi through the
+        # expansion in Z_n
         n_modes = self.modes or int(np.count_nonzero(kind == 2))
         k = np.concatenate([[k0], evanescent_wavenumbers(omega, h, g, n_modes)])
         kappa = k.astype(complex)
         kappa[0] = -1j * k0
-        for side in (2, 3):
+        norm = self._mode_norms(k)
+        projections = {}
+        for side in ((2,) if tank else (2, 3)):
             sel = np.flatnonzero(kind == side)
             za, zb = np.minimum(z1[sel], z2[sel]), np.maximum(z1[sel], z2[sel])
             integral = self._mode_integrals(k, za, zb)                 # (modes, panels): int_panel Z_n dz
-            norm = self._mode_norms(k)
+            projections[side] = (sel, integral / norm[:, None])       # A_n = projection @ phi_line
             T = -(kappa[:, None] * integral / length[sel][None, :]).T @ (integral / norm[:, None])
             system[:, sel] += Gm[:, sel] @ T
-        # the hull's velocity: q = -n_k (n_k out of the body, the fluid's n reversed)
+        # the hull's velocity: q = -n_k (n_k out of the body, the fluid's n reversed); in a tank one more
+        # problem, the body held and the paddle moving into the fluid (q = -U on the left line)
         hull = kind == 0
         bx, bz = -nx[hull], -nz[hull]
         normals = np.vstack([bx, bz, (xm[hull] - self.x_g) * bz - (zm[hull] - self.z_g) * bx])   # (3, hull)
-        rhs = -Gm[:, hull] @ (-normals.T)
-        phi = np.linalg.solve(system, rhs.astype(complex))             # (panels, 3)
+        q = np.zeros((n, 4 if tank else 3))
+        q[hull, :3] = -normals.T
+        if tank:
+            left = np.flatnonzero(kind == 3)
+            za, zb = np.minimum(z1[left], z2[left]), np.maximum(z1[left], z2[left])
+            zq, wq = _legendre(8)
+            zz = 0.5 * (zb - za)[:, None] * zq[None, :] + 0.5 * (zb + za)[:, None]
+            q[left, 3] = -(self._paddle_profile(zz) * wq[None, :]).sum(axis=1) / 2   # the panel's mean
+        phi = np.linalg.solve(system, (-Gm @ q).astype(complex))          # (panels, problems)
         phi_hull = phi[hull]
         weights = length[hull]
-        integral = (normals * weights) @ phi_hull                      # [k, j] = Int phi_j n_k dS
+        integral = (normals * weights) @ phi_hull[:, :3]               # [k, j] = Int phi_j n_k dS
         added = -rho * integral.real
         damping = -rho * omega * integral.imag
-        # Haskind: X_k = -i omega rho Int (phi_I n_k - phi_k dphi_I/dn) dS, incident eta = e^{i(k x - w t)}
-        amp = -1j * g / omega
-        xs, zs = xm[hull], zm[hull]
-        phi_i = amp * _cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
-        dphi_dx = 1j * k0 * phi_i
-        dphi_dz = amp * k0 * _sinh_cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
-        dn = dphi_dx * bx + dphi_dz * bz
-        exciting = np.array([-1j * omega * rho * ((phi_i * normals[m] - phi_hull[:, m] * dn) * weights).sum()
-                             for m in range(3)])
-        coeff = BoxCoefficients(omega, k0, added, damping, exciting)
+        sel, projection = projections[2]
+        outgoing = projection @ phi[sel]                               # A_n on the right, per problem
+        if not tank:
+            # Haskind: X_k = -i omega rho Int (phi_I n_k - phi_k dphi_I/dn) dS, incident eta = e^{i(k x - w t)}
+            amp = -1j * g / omega
+            xs, zs = xm[hull], zm[hull]
+            phi_i = amp * _cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
+            dphi_dx = 1j * k0 * phi_i
+            dphi_dz = amp * k0 * _sinh_cosh_ratio(k0, zs + h, h) * np.exp(1j * k0 * xs)
+            dn = dphi_dx * bx + dphi_dz * bz
+            exciting = np.array([-1j * omega * rho * ((phi_i * normals[m] - phi_hull[:, m] * dn) * weights).sum()
+                                 for m in range(3)])
+            coeff = BoxCoefficients(omega, k0, added, damping, exciting)
+        else:
+            loads = -1j * omega * rho * (normals * weights) @ phi_hull[:, 3]
+            # the open-water wave of a unit paddle velocity at the body's reference point (FloatingBox's)
+            zfull, wfull = _gauss(-h, 0.0, 400)
+            z0 = _cosh_ratio(k0, zfull + h, h)
+            a0 = (self._paddle_profile(zfull) * z0 * wfull).sum() / (1j * k0 * norm[0])
+            eta = 1j * omega / g * a0 * np.exp(1j * k0 * self.paddle_distance)
+            coeff = BoxCoefficients(omega, k0, added, damping, loads / eta)
+            coeff.paddle_loads = loads
+            coeff.wave_per_paddle_velocity = complex(eta)
+            coeff.transmission = abs(1j * omega / g * outgoing[0, 3] / eta)
+            # energy: the paddle's mean power, 1/2 Re{Int p U dz} (p = i omega rho phi on the paddle), against
+            # the flux of the wave leaving on the right, 1/2 rho g c_g |a_T|^2 (per unit paddle velocity)
+            coeff.paddle_power = 0.5 * (1j * omega * rho * (phi[left, 3] * -q[left, 3] * length[left]).sum()).real
+            k0h = k0 * h
+            c_g = 0.5 * omega / k0 * (1 + 2 * k0h / math.sinh(2 * k0h)) if k0h < 350 else 0.5 * omega / k0
+            coeff.transmitted_flux = 0.5 * rho * g * c_g * abs(1j * omega / g * outgoing[0, 3]) ** 2
+            scale = np.array([1.0, 1.0, 1.0, 1.0 / eta])
+            # the progressive wave's potential amplitude on the right, referred to x = +b as the box's
+            shift = np.exp(-1j * k0 * (self.x_right + self.margin - self.b))
+            coeff.outgoing_right = outgoing[0] * scale * shift
+            coeff._surface = (xm[fs], phi[fs] * scale[None, :])
+            coeff._line = (self.x_right + self.margin, outgoing * scale[None, :], kappa, k)
         coeff.panels = n
         return coeff
+
+    def tank_elevation(self, coeff: BoxCoefficients, x: float, velocities, wave_amplitude: float) -> complex:
+        """Complex free-surface elevation at ``x`` (from the body's reference point, on the water outside the
+        body) in the tank, as :meth:`FloatingBox.tank_elevation`: the paddle's wave of open-water amplitude
+        ``wave_amplitude`` with the body held plus what the body's ``velocities`` (sway, heave, roll)
+        radiate; between the panels' midpoints linearly, past the right line by its expansion."""
+        L = self.paddle_distance
+        if not (-L <= x <= self.x_left or x >= self.x_right):
+            raise ValueError(f"x = {x:g} m: on the water outside the body, in [-{L:g}, {self.x_left:g}] or "
+                             f"beyond {self.x_right:g}")
+        weights = np.array(list(velocities) + [wave_amplitude], dtype=complex)
+        c, amplitudes, kappa, k = coeff._line
+        if x >= c:
+            z0 = np.concatenate([[1.0], np.cos(k[1:] * self.h)])      # Z_n at the still water level
+            phi = (z0[:, None] * amplitudes * np.exp(-kappa * (x - c))[:, None]).sum(axis=0) @ weights
+        else:
+            xs, values = coeff._surface
+            side = xs >= self.x_right if x >= self.x_right else xs <= self.x_left
+            order = np.argsort(xs[side])
+            xs_side, total = xs[side][order], (values[side] @ weights)[order]
+            phi = np.interp(x, xs_side, total.real) + 1j * np.interp(x, xs_side, total.imag)
+        return complex(1j * coeff.omega / self.g * phi)
 
     def _mode_integrals(self, k, za, zb):
         """``Int_za^zb Z_n dz`` for each mode (rows) and panel (columns); Z_0 = cosh k0 (z + h) / cosh k0 h."""

@@ -39,14 +39,12 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
     ``tank``: in the scene's tank instead of open water, the wave-maker (piston or flap, or the plain
     wall at x = 0 where there is none) at its rest position reflecting the body's waves and the far end
     absorbing them; the exciting loads are then those the paddle's motion makes, per unit amplitude of
-    the open-water wave it would make.  Boxes only; None where :func:`tank_applies` says the tank is not
-    of that kind, and for other shapes."""
+    the open-water wave it would make.  None where :func:`tank_applies` says the tank is not of that
+    kind."""
     from .bodies import hydrostatics
     from .potential_flow import FloatingBox, FloatingSection
 
     if scene.water.depth is None or (tank and not tank_applies(scene)):
-        return None
-    if spec.shape != "box" and tank:
         return None
     hydro = hydrostatics(spec, scene)
     d = hydro["draft"]
@@ -58,15 +56,18 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
     z_g = -d + (gy - bottom)                          # G above the still water, the keel at -d
     common = {"x_g": gx - spec.center[0], "z_g": z_g, "density": scene.physics.density,
               "gravity": scene.physics.gravity}
-    if spec.shape == "circle":
-        return FloatingSection.circle(spec.radius, d - spec.radius, scene.water.depth, **common)
     extra = {}
     if tank:
         w = scene.wavemaker
         extra = {"paddle_distance": spec.center[0],
                  "paddle_hinge": w.hinge_height if w is not None and w.type == "flap" else None}
-        if not extra["paddle_distance"] > 0.5 * spec.size[0]:
+    if spec.shape == "circle":
+        half = hydro["waterline"] / 2
+        if tank and not extra["paddle_distance"] > half:
             return None
+        return FloatingSection.circle(spec.radius, d - spec.radius, scene.water.depth, **common, **extra)
+    if tank and not extra["paddle_distance"] > 0.5 * spec.size[0]:
+        return None
     return FloatingBox(spec.size[0], d, scene.water.depth, modes=modes, **common, **extra)
 
 

@@ -307,7 +307,8 @@ def test_body_theory_of_a_circle_is_the_boundary_element_section_at_its_draft():
     assert isinstance(section, FloatingSection)
     assert (section.b, section.d, section.h) == pytest.approx((0.1, 0.1, 0.4))     # floats half immersed
     assert section.z_g == pytest.approx(0.0)
-    assert body_theory(spec, scene, tank=True) is None                             # no tank form yet
+    tank = body_theory(spec, scene, tank=True)                                     # sponges at both ends
+    assert tank is None
     heave = potential_flow_decay(section, 1000 * 9.81 * 0.2, spec.body_mass, dof="heave")
     c = section.coefficients(heave["omega"])
     assert heave["omega"] ** 2 * (spec.body_mass + c.added_mass[1, 1]) == pytest.approx(1000 * 9.81 * 0.2, rel=1e-6)
@@ -320,3 +321,47 @@ def test_section_input_errors_say_what_is_wrong():
         FloatingSection([(0.1, 0.0), (0.1, -1.0), (-0.1, -1.0), (-0.1, 0.0)], H)
     with pytest.raises(ValueError, match="pierce"):
         FloatingSection.circle(0.1, 0.15, H)
+
+
+@pytest.mark.parametrize("hinge", [None, 0.3])
+def test_boundary_elements_in_the_tank_reproduce_the_eigenfunction_tank(hinge):
+    """The paper's box 1.05 m from a piston (or a flap hinged 0.3 m up), T = 0.8 s: the two methods' tank
+    forms agree on the radiation impedance and the paddle-driven loads within 1 %, on the transmission
+    and the elevations outside the box within 1 %, and so on the roll in the tank (2.36 deg)."""
+    w = 2 * math.pi / 0.8
+    kw = {"gravity": G, "paddle_distance": 1.05, "paddle_hinge": hinge}
+    eig_box = FloatingBox(0.3, 0.05, H, modes=120, **kw)
+    bem_box = FloatingSection.box(0.3, 0.05, H, panels=320, **kw)
+    eig, bem = eig_box.coefficients(w), bem_box.coefficients(w)
+    z_eig = eig.added_mass + 1j * eig.damping / w
+    z_bem = bem.added_mass + 1j * bem.damping / w
+    scale = np.sqrt(np.outer(np.abs(np.diag(z_eig)), np.abs(np.diag(z_eig))))
+    assert np.all(np.abs(z_bem - z_eig) <= 0.01 * scale)
+    assert np.abs(bem.exciting) == pytest.approx(np.abs(eig.exciting), rel=0.01)
+    assert np.angle(bem.exciting / eig.exciting) == pytest.approx(np.zeros(3), abs=0.01)
+    assert bem.transmission == pytest.approx(eig.transmission, rel=0.01)
+    assert np.abs(bem.outgoing_right) == pytest.approx(np.abs(eig.outgoing_right), rel=0.01)
+    velocities, a = [0.01, 0.02j, 0.3], 0.0145
+    for x in (-0.9, -0.5, -0.2, 0.3, 0.8, 1.2):          # between paddle and box, and beyond the right line
+        e, b = eig_box.tank_elevation(eig, x, velocities, a), bem_box.tank_elevation(bem, x, velocities, a)
+        assert abs(b - e) < 0.01 * a, x
+    roll = [abs(potential_flow_response(m, w, ["roll"], 15.0, 0.36, 18.394, a)["roll"]) for m in (eig_box, bem_box)]
+    assert roll[1] == pytest.approx(roll[0], rel=0.01)
+    if hinge is None:
+        assert math.degrees(roll[0]) == pytest.approx(2.36, abs=0.01)
+
+
+def test_a_circle_in_the_wave_tank_gets_the_tank_form():
+    """A piston and a right sponge make the cylinder's scene a wave tank: the circle gets the boundary
+    elements' tank form, whose held-body problem conserves the paddle's energy."""
+    scene = load_scene("scenes/cylinder_heave.yaml", {"sponges": [{"side": "right", "length": 0.6, "strength": 10.0}],
+                                                       "wavemaker": {"type": "piston", "period": 0.8, "height": 0.02}})
+    spec = scene.bodies[0]
+    tank = body_theory(spec, scene, tank=True)
+    assert isinstance(tank, FloatingSection) and tank.paddle_distance == pytest.approx(1.05)
+    for hinge in (None, 0.2):
+        tank.paddle_hinge = hinge
+        c = tank.coefficients(2 * math.pi / 0.8)
+        # what the paddle puts in leaves past the held circle (the far end absorbs): within 1 %
+        assert c.transmitted_flux == pytest.approx(c.paddle_power, rel=0.01)
+        assert 0.3 < c.transmission < 0.6                 # 0.43: a held half-immersed circle at K R = 0.63 reflects most
