@@ -139,8 +139,9 @@ def cmd_check(args) -> int:
 
 
 def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
-    """What linear potential flow expects of the body: its natural roll period (G held) and, in the
-    scene's waves, the amplitudes of its free degrees of freedom."""
+    """What linear potential flow expects of the body: its natural heave period (heave free), its natural
+    roll period (G held; where it has a roll stiffness) and, in the scene's waves, the amplitudes of its
+    free degrees of freedom, in open water and in this tank."""
     from .roll_analysis import body_theory, potential_flow_decay, potential_flow_response
     from .wavemaker import wavenumber
 
@@ -153,11 +154,11 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         heave = potential_flow_decay(box, stiffness, body.body_mass, dof="heave")
         lines.append(f"potential flow: natural heave period {heave['period']:.4g} s (a33 {heave['added_inertia']:.4g} "
                      f"kg/m), radiation-only amplitude ratio {heave['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
-    if hydro["C44"] <= 0:
-        return lines
-    decay = potential_flow_decay(box, hydro["C44"], body.body_inertia)
-    lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
-                 f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+    rolls = hydro["C44"] > 1e-9 * hydro["buoyancy"] * max(body.extent)    # not a circle with G at its centre
+    if rolls:
+        decay = potential_flow_decay(box, hydro["C44"], body.body_inertia)
+        lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
+                     f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
     w = scene.wavemaker
     if w is not None and body.free and body.motion is None:
         omega = 2 * math.pi / w.period
@@ -177,7 +178,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
                      for dof, v in xi.items()]
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
                          + ", ".join(parts))
-    elif w is None and body.free and body.motion is None and "roll" in body.free:
+    elif w is None and body.free and body.motion is None and "roll" in body.free and rolls:
         tank = body_theory(body, scene, tank=True)
         if tank is not None:
             d = potential_flow_decay(tank, hydro["C44"], body.body_inertia)

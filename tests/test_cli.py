@@ -75,3 +75,17 @@ def test_check_previews_the_potential_flow_response_of_a_body():
     assert abs(float(line.split("roll")[1].split()[0]) - 3.7) < 0.1
     line = next(x for x in r.stdout.splitlines() if "in this tank" in x)      # the paddle reflecting
     assert abs(float(line.split("roll")[1].split()[0]) - 2.36) < 0.01
+
+
+def test_check_previews_a_circles_heave_and_skips_the_roll_it_has_no_stiffness_for():
+    """The half-immersed cylinder in waves: G at its centre gives no roll stiffness, so no roll line; its
+    heave by the boundary elements, in open water and in this tank."""
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml"],
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "natural roll period" not in r.stdout
+    line = next(x for x in r.stdout.splitlines() if "natural heave period" in x)
+    assert abs(float(line.split("period")[1].split()[0]) - 0.7168) < 0.001
+    open_water = next(x for x in r.stdout.splitlines() if "in these waves" in x)
+    tank = next(x for x in r.stdout.splitlines() if "in this tank" in x)
+    assert "heave" in open_water and "heave" in tank
