@@ -62,10 +62,123 @@ class BodyParticles:
 
 
 def body_particles(body: Body, dp: float, cell=None) -> BodyParticles:
-    """The body's particles in its own frame: :func:`box_particles` or :func:`circle_particles`."""
+    """The body's particles in its own frame: :func:`box_particles`, :func:`circle_particles` or
+    :func:`polygon_particles`."""
     if body.shape == "circle":
         return circle_particles(body, dp)
+    if body.shape == "polygon":
+        return polygon_particles(body, dp)
     return box_particles(body, dp, cell)
+
+
+def polygon_particles(body: Body, dp: float) -> BodyParticles:
+    """A convex polygon as layers parallel to its outline: layer ``k`` is the outline moved
+    ``(k + 1/2) dp`` inwards (:func:`polygon.inward_offset`), with a particle at each of its corners and
+    the rest evenly along each edge, ``round(length / dp)`` intervals to an edge, until nothing is left
+    (a box's layers are then exactly :func:`box_particles`' lattice).  A layer thinner than ``0.75 dp``
+    becomes the particles of its centre line, and a centre particle fills a hole of more than
+    ``0.75 dp`` left inside the last layer.  The outer layer is ``WALL``, the rest ``DUMMY``, on either
+    fluid lattice.
+
+    Faces: each wall particle's foot is its projection on the outline edge its layer edge runs along;
+    the outline is cut at the midpoints between consecutive feet, so the segments tile the perimeter
+    exactly.  A segment that turns a corner gives its particle two faces, one on each edge, each with
+    its own length, the particle's depth below that edge's line and the shift of the segment's centre
+    along it (the face geometry of the hexagonal box), so the pressure's force and moment follow the
+    outline's corners."""
+    from . import polygon as pg
+
+    gx, gy = body.gravity_centre
+    poly = body.polygon() - np.array([gx, gy])
+    normals, edge_length, offsets = pg.edge_normals(poly)
+    outline_ends = np.cumsum(edge_length)
+    total = outline_ends[-1]
+    points, ring, face_a, face_b, geometry = [], [], [], [], []
+    k = 0
+    last = None
+    while True:
+        layer, labels = pg.inward_offset(poly, (k + 0.5) * dp)
+        if len(layer) < 3 or pg.area_centroid(layer)[0] <= 0.0 or pg.perimeter(layer) < dp:
+            break
+        last = layer
+        thin = pg.thickness(layer) < 0.75 * dp
+        if thin:
+            pos = pg.centre_line(layer, dp)
+            edge = None
+        else:
+            pos, edge = pg.corners_and_edges(layer, dp)
+        n = len(pos)
+        points.append(pos)
+        ring.append(np.full(n, k == 0))
+        fa, fb, geo = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 6))
+        if k == 0:
+            if thin:
+                raise ValueError(f"body {body.name}: the polygon is too thin for a spacing of {dp:g} m")
+            original = labels[edge]
+            foot = _outline_arc_length(poly, outline_ends, edge_length, pos, original)
+            order = np.argsort(foot)
+            f = foot[order]
+            cut = 0.5 * (f + np.roll(f, -1))
+            cut[-1] = 0.5 * (f[-1] + f[0] + total)
+            starts = np.roll(cut, 1)
+            starts[0] -= total
+            for i, a_, b_ in zip(order, starts, cut):
+                parts = _arc_parts(a_, b_, outline_ends, edge_length)
+                if len(parts) > 2:
+                    raise ValueError(f"body {body.name}: an edge of the polygon is too short for a spacing of {dp:g} m")
+                for slot, (e, lo, hi) in enumerate(parts):
+                    nrm = normals[e]
+                    tangent = np.array([-nrm[1], nrm[0]])
+                    direction = (poly[(e + 1) % len(poly)] - poly[e]) / edge_length[e]
+                    centre = poly[e] + direction * 0.5 * (lo + hi)
+                    (fa if slot == 0 else fb)[i] = nrm
+                    geo[i, 3 * slot:3 * slot + 3] = (hi - lo, offsets[e] - float(nrm @ pos[i]),
+                                                     float((centre - pos[i]) @ tangent))
+        face_a.append(fa)
+        face_b.append(fb)
+        geometry.append(geo)
+        k += 1
+        if thin:
+            break
+    if last is not None and len(pg.inward_offset(last, 0.75 * dp)[0]) >= 3:
+        points.append(pg.area_centroid(last)[1][None, :])      # a hole of more than a spacing in the middle
+        ring.append(np.array([False]))
+        face_a.append(np.zeros((1, 2)))
+        face_b.append(np.zeros((1, 2)))
+        geometry.append(np.zeros((1, 6)))
+    if not points:
+        raise ValueError(f"body {body.name}: the polygon is too thin for a spacing of {dp:g} m")
+    width, height = body.extent
+    return BodyParticles(np.concatenate(points), np.concatenate(ring), np.concatenate(face_a),
+                         np.concatenate(face_b), width / dp, height / dp, np.concatenate(geometry))
+
+
+def _outline_arc_length(poly, ends, lengths, pos, edge):
+    """Arc length along the outline (from vertex 0) of each wall particle's foot: the particle projected
+    on its edge's line, clamped to the edge."""
+    start = poly[edge]
+    direction = (np.roll(poly, -1, axis=0)[edge] - start) / lengths[edge][:, None]
+    t = np.clip(((pos - start) * direction).sum(axis=1), 0.0, lengths[edge])
+    return ends[edge] - lengths[edge] + t
+
+
+def _arc_parts(a: float, b: float, ends, lengths):
+    """The arc ``[a, b]`` of the outline (arc lengths, modulo the perimeter) split at the vertices:
+    ``(edge, from, to)`` in each edge's own arc length, in order."""
+    total = ends[-1]
+    sm = a % total
+    e = min(int(np.searchsorted(ends, sm, side="right")), len(ends) - 1)
+    lo = min(max(sm - (ends[e] - lengths[e]), 0.0), lengths[e])
+    left = b - a
+    parts = []
+    while left > 1e-12 * total:
+        hi = min(lengths[e], lo + left)
+        if hi - lo > 1e-12 * total:
+            parts.append((e, lo, hi))
+        left -= hi - lo
+        e = (e + 1) % len(ends)
+        lo = 0.0
+    return parts
 
 
 def circle_particles(body: Body, dp: float) -> BodyParticles:
@@ -200,13 +313,17 @@ def rotation(theta: float) -> np.ndarray:
 
 def outline_distance(points: np.ndarray, body: Body, nx: int, ny: int, dp: float) -> np.ndarray:
     """Signed distance of ``points`` to the outline in its initial pose (negative inside): the box of
-    ``nx dp`` by ``ny dp``, or the circle of diameter ``nx dp``."""
+    ``nx dp`` by ``ny dp``, the circle of diameter ``nx dp``, or the polygon."""
     gx, gy = body.gravity_centre
     R = rotation(math.radians(body.initial_roll_deg))
     local = (points - np.array([gx, gy])) @ R          # world -> body frame (R^T p, row vectors)
     cx, cy = body.center[0] - gx, body.center[1] - gy
     if body.shape == "circle":
         return np.hypot(local[:, 0] - cx, local[:, 1] - cy) - 0.5 * nx * dp
+    if body.shape == "polygon":
+        from .polygon import signed_distance
+
+        return signed_distance(local, body.polygon() - np.array([gx, gy]))
     hx, hy = 0.5 * nx * dp, 0.5 * ny * dp
     qx = np.abs(local[:, 0] - cx) - hx
     qy = np.abs(local[:, 1] - cy) - hy
@@ -248,6 +365,16 @@ def equilibrium_draft(body: Body, scene: Scene) -> float:
     sinks): a box's ``m / (rho B)``; a circle's by bisection on :func:`circle_segment`'s area (the
     volume ratio times the diameter where it is denser than the water)."""
     displaced = body.body_mass / scene.physics.density
+    if body.shape == "polygon":
+        bottom = float(body.polygon()[:, 1].min())
+        Hb = body.extent[1]
+        if displaced >= body.area:
+            return Hb * displaced / body.area
+        lo, hi = 0.0, Hb
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if polygon_section(body, bottom + mid)[0] < displaced else (lo, mid)
+        return 0.5 * (lo + hi)
     if body.shape == "circle":
         R = body.radius
         if displaced >= math.pi * R * R:
@@ -279,16 +406,59 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
     if "heave" in body.free and body.motion is None and 0.0 < equilibrium_draft(body, scene) < Hb:
         d, draft_from = equilibrium_draft(body, scene), "equilibrium"
     kg = body.gravity_centre[1] - bottom           # centre of gravity above the keel
+    waterline_centre = body.center[0]
     if body.shape == "circle":
         area, kb, half = circle_segment(body.radius, d)
         waterline = 2 * half
+    elif body.shape == "polygon":
+        area, centroid, ends = polygon_section(body, bottom + d)
+        kb = float(centroid[1] - bottom) if area > 0 else 0.0
+        waterline = float(ends[1] - ends[0]) if ends is not None else 0.0
+        if ends is not None:
+            waterline_centre = float(0.5 * (ends[0] + ends[1]))
     else:
         waterline = body.extent[0]
         area, kb = waterline * d, 0.5 * d
     bm = waterline ** 3 / (12 * area) if area > 0 else math.inf
     gm = body.radius - kg if body.shape == "circle" and area > 0 else kb + bm - kg
     return {"draft": d, "placed_draft": placed, "draft_from": draft_from, "area": area, "buoyancy": rho * g * area,
-            "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm, "waterline": waterline, "KG": kg}
+            "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm, "waterline": waterline, "KG": kg,
+            "waterline_centre": waterline_centre}
+
+
+def polygon_section(body: Body, level: float, theta: float = 0.0):
+    """A polygon body, rolled by ``theta`` about G (G in place), cut at ``y = level``: the area below,
+    its centroid and the waterline's ends ``(x_left, x_right)`` (None where the level misses it)."""
+    from . import polygon as pg
+
+    poly = body.polygon()
+    if theta:
+        poly = pg.rotate(poly, theta, body.gravity_centre)
+    part, _ = pg.below(poly, level)
+    area, centroid = pg.area_centroid(part) if len(part) else (0.0, np.zeros(2))
+    return area, centroid, pg.chord(poly, level)
+
+
+def wetted_hull(body: Body, scene: Scene) -> Optional[np.ndarray]:
+    """The upright body's wetted contour at its draft (``hydrostatics``), as potential flow wants it
+    (``potential_flow.FloatingSection``): vertices from the +x waterline end down round the keel to the
+    -x one, x from ``center``, z from the still water; None where it does not pierce the surface."""
+    from . import polygon as pg
+
+    h = hydrostatics(body, scene)
+    if not h or not 0.0 < h["draft"] < body.extent[1]:
+        return None
+    poly = body.polygon()
+    level = poly[:, 1].min() + h["draft"]
+    part, labels = pg.below(poly, level)
+    if len(part) < 3:
+        return None
+    # counter-clockwise, the waterline edge (label -1) runs from the +x end to the -x end: start after it
+    k = int(np.flatnonzero(labels == -1)[0])
+    path = np.roll(part, -(k + 1), axis=0)        # from the -x end, down and round, to the +x end
+    hull = path[::-1] - np.array([body.center[0], level])
+    hull[0, 1] = hull[-1, 1] = 0.0
+    return hull
 
 
 
@@ -305,7 +475,11 @@ def restoring_moment(body: Body, scene: Scene, theta: float) -> float:
     (the fluid's moment is its negative).  A box: :func:`wall_sided_moment`.  A circle, exactly: the
     buoyancy of the segment below the still level acts up through the centre ``O``, which the roll
     moves to ``G + R(theta) (O - G)``, so the moment is ``rho g A(d(theta)) (x_G - x_O)`` with the draft
-    ``d`` that the centre's new height gives."""
+    ``d`` that the centre's new height gives.  A polygon, exactly: the part under the still level of the
+    outline rolled about G, its buoyancy acting up through that part's centroid B: ``rho g A (x_G - x_B)``."""
+    if body.shape == "polygon":
+        area, centroid, _ = polygon_section(body, scene.water.depth, theta)
+        return scene.physics.density * scene.physics.gravity * area * (body.gravity_centre[0] - centroid[0])
     if body.shape != "circle":
         return wall_sided_moment(body, scene, theta)
     gx, gy = body.gravity_centre

@@ -335,7 +335,12 @@ def cmd_analyze(args) -> int:
                     f"phase {r['phase_periods']:+.3f} T")
             if f"{dof}_amplitude" in pf:
                 line += (f" (potential flow {pf[f'{dof}_amplitude'] * 1000:.3g} mm, "
-                         f"phase {pf[f'{dof}_phase_periods']:+.3f} T)")
+                         f"phase {pf[f'{dof}_phase_periods']:+.3f} T")
+                pt = b.get("potential_flow_tank", {})
+                if f"{dof}_amplitude" in pt:
+                    line += (f"; in this tank {pt[f'{dof}_amplitude'] * 1000:.3g} mm, "
+                             f"phase {pt[f'{dof}_phase_periods']:+.3f} T")
+                line += ")"
             print(line)
         if "waves" in b:
             w = b["waves"]

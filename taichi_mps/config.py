@@ -10,6 +10,7 @@ import math
 from pathlib import Path
 from typing import Any, Literal, Optional
 
+import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -148,14 +149,18 @@ class BodyMotion(_Section):
 
 
 class Body(_Section):
-    """A rigid body of wall + dummy particles (DESIGN.md 3.5): a box (``size``) or a circular cylinder
-    (``shape: circle``, ``radius``).  ``center`` is the geometric centre and ``center_of_gravity`` G, both
-    in the upright pose; the body is then rotated by ``initial_roll_deg`` about G.  Mass from ``mass`` or
-    ``density`` (per metre of span); ``inertia`` about G defaults to a uniform body's."""
+    """A rigid body of wall + dummy particles (DESIGN.md 3.5): a box (``size``), a circular cylinder
+    (``shape: circle``, ``radius``) or any convex section (``shape: polygon``, ``vertices`` relative to
+    ``center``, either turning sense).  ``center`` is the geometric centre of a box or circle and a
+    polygon's reference point; ``center_of_gravity`` is G (by default the centre, a polygon's centroid),
+    both in the upright pose; the body is then rotated by ``initial_roll_deg`` about G.  Mass from
+    ``mass`` or ``density`` (per metre of span); ``inertia`` about G defaults to a uniform body's."""
     name: str = Field(min_length=1)
-    shape: Literal["box", "circle"] = "box"
+    shape: Literal["box", "circle", "polygon"] = "box"
     size: Optional[tuple[float, float]] = Field(None, description="box: width, height, m")
     radius: Optional[float] = Field(None, gt=0, description="circle: radius, m")
+    vertices: Optional[list[tuple[float, float]]] = Field(
+        None, description="polygon: the corners relative to center, m (convex)")
     center: tuple[float, float]
     center_of_gravity: Optional[tuple[float, float]] = None
     mass: Optional[float] = Field(None, gt=0, description="kg per metre of span")
@@ -167,18 +172,37 @@ class Body(_Section):
     added_mass: Optional[tuple[float, float, float]] = Field(
         None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
 
+    def polygon(self):
+        """A polygon's vertices in the tank's frame (upright pose), counter-clockwise; None otherwise."""
+        if self.shape != "polygon" or not self.vertices or len(self.vertices) < 3:
+            return None
+        from .polygon import counter_clockwise
+
+        return counter_clockwise([(self.center[0] + x, self.center[1] + y) for x, y in self.vertices])
+
     @property
     def extent(self) -> tuple[float, float]:
-        """Width and height of the upright outline (a circle's: its diameter twice)."""
+        """Width and height of the upright outline (a circle's: its diameter twice; a polygon's bounding box)."""
         if self.shape == "circle":
             d = 2.0 * (self.radius or 0.0)
             return d, d
+        if self.shape == "polygon":
+            poly = self.polygon()
+            if poly is None:
+                return 0.0, 0.0
+            span = poly.max(axis=0) - poly.min(axis=0)
+            return float(span[0]), float(span[1])
         return tuple(self.size) if self.size is not None else (0.0, 0.0)
 
     @property
     def area(self) -> float:
         if self.shape == "circle":
             return math.pi * (self.radius or 0.0) ** 2
+        if self.shape == "polygon":
+            from .polygon import area_centroid
+
+            poly = self.polygon()
+            return area_centroid(poly)[0] if poly is not None else 0.0
         return self.extent[0] * self.extent[1]
 
     @property
@@ -187,13 +211,24 @@ class Body(_Section):
 
     @property
     def gravity_centre(self) -> tuple[float, float]:
-        return tuple(self.center_of_gravity) if self.center_of_gravity is not None else tuple(self.center)
+        if self.center_of_gravity is not None:
+            return tuple(self.center_of_gravity)
+        if self.shape == "polygon" and self.polygon() is not None:
+            from .polygon import area_centroid
+
+            c = area_centroid(self.polygon())[1]
+            return float(c[0]), float(c[1])
+        return tuple(self.center)
 
     @property
     def body_inertia(self) -> float:
         if self.inertia is not None:
             return self.inertia
         gx, gy = self.gravity_centre
+        if self.shape == "polygon":
+            from .polygon import polar_moment
+
+            return self.body_mass / self.area * polar_moment(self.polygon(), (gx, gy))
         off2 = (gx - self.center[0]) ** 2 + (gy - self.center[1]) ** 2
         if self.shape == "circle":
             return self.body_mass * (0.5 * self.radius ** 2 + off2)
@@ -406,9 +441,11 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
 
 
 def outline_offsets(body: Body, points: int = 64) -> list[tuple[float, float]]:
-    """The upright outline relative to G: a box's four corners, or ``points`` points on a circle."""
+    """The upright outline relative to G: a box's four corners, a polygon's, or ``points`` points on a circle."""
     gx, gy = body.gravity_centre
     cx, cy = body.center[0] - gx, body.center[1] - gy
+    if body.shape == "polygon":
+        return [(float(x - gx), float(y - gy)) for x, y in body.polygon()]
     if body.shape == "circle":
         r = body.radius
         return [(cx + r * math.cos(2 * math.pi * k / points), cy + r * math.sin(2 * math.pi * k / points))
@@ -427,6 +464,36 @@ def body_outline(body: Body, x: Optional[float] = None, y: Optional[float] = Non
     th = math.radians(body.initial_roll_deg) if roll is None else roll
     c, s = math.cos(th), math.sin(th)
     return [(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in outline_offsets(body, points)]
+
+
+def _polygon_problems(b: Body, dp: float) -> list[tuple[str, Any, str]]:
+    """What is wrong with a polygon body's outline (key under the body, value, reason)."""
+    from .polygon import counter_clockwise, edge_normals, is_convex, signed_area
+
+    if b.vertices is None or len(b.vertices) < 3:
+        return [("vertices", b.vertices, "a polygon needs at least three vertices [[x, y], ...] relative to center")]
+    out = []
+    if b.size is not None:
+        out.append(("size", list(b.size), "a polygon has vertices, not a size (or shape: box)"))
+    if b.radius is not None:
+        out.append(("radius", b.radius, "a polygon has vertices, not a radius (or shape: circle)"))
+    poly = np.asarray(b.vertices, dtype=float)
+    if abs(signed_area(poly)) < 1e-12:
+        return out + [("vertices", b.vertices, "the polygon has no area")]
+    poly = counter_clockwise(poly)
+    if not is_convex(poly):
+        return out + [("vertices", b.vertices, "the polygon must be convex, its vertices in order round it "
+                                                "(a concave section is not supported)")]
+    _, length, _ = edge_normals(poly)
+    if length.min() < 2 * dp:
+        k = int(np.argmin(length))
+        out.append(("vertices", b.vertices, f"the edge from {poly[k].tolist()} is {length[k]:.4g} m long, "
+                                            f"under two spacings ({2 * dp:g} m)"))
+    span = poly.max(axis=0) - poly.min(axis=0)
+    if span.min() < 3 * dp:
+        out.append(("vertices", b.vertices, f"the polygon is {span[0]:.4g} x {span[1]:.4g} m, under three "
+                                            f"spacings ({3 * dp:g} m) across"))
+    return out
 
 
 def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
@@ -452,7 +519,7 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                     problems.append((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)"))
                 elif size <= 0:
                     problems.append((f"{key}.size", list(b.size), "must be positive"))
-        else:
+        elif b.shape == "circle":
             if b.radius is None:
                 problems.append((f"{key}.radius", None, "a circle needs its radius"))
                 continue
@@ -460,6 +527,13 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append((f"{key}.size", list(b.size), "a circle has a radius, not a size (or shape: box)"))
             if b.radius < 3 * dp:
                 problems.append((f"{key}.radius", b.radius, f"under three spacings ({3 * dp} m)"))
+        else:
+            bad = _polygon_problems(b, dp)
+            if bad:
+                problems.extend((f"{key}.{k}", v, why) for k, v, why in bad)
+                continue
+        if b.shape != "polygon" and b.vertices is not None:
+            problems.append((f"{key}.vertices", b.vertices, f"a {b.shape} has no vertices (or shape: polygon)"))
         corners = body_outline(b)
         if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
             problems.append((f"{key}.center", list(b.center), f"the {b.shape} (initial pose) leaves the tank [0, {L}] x [0, {H}]"))

@@ -508,6 +508,8 @@ class FloatingSection:
         #: the waterline: its ends, and half its breadth (the heave stiffness is rho g 2 b)
         self.x_right, self.x_left = float(hull[0, 0]), float(hull[-1, 0])
         self.b = 0.5 * (self.x_right - self.x_left)
+        #: the waterline's middle (0 for a symmetric hull): the heave-roll stiffness is about it
+        self.waterline_centre = 0.5 * (self.x_right + self.x_left)
         self.d = float(-hull[:, 1].min())
         self.margin = 0.5 * depth if margin is None else margin
         self.modes = modes

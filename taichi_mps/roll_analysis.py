@@ -33,7 +33,7 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
     """The linear potential-flow model of a body upright at its draft (``bodies.hydrostatics``: placed,
     or floating where heave is free), G where the scene puts it: a box by eigenfunction matching
     (``potential_flow.FloatingBox``), any other shape by the hybrid boundary-element solution
-    (``potential_flow.FloatingSection``: a circle's wetted arc).  None where there is none: water given as
+    (``potential_flow.FloatingSection``: a circle's wetted arc, a polygon's wetted contour).  None where there is none: water given as
     blocks, or a body that does not pierce the surface.
 
     ``tank``: in the scene's tank instead of open water, the wave-maker (piston or flap, or the plain
@@ -61,6 +61,13 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
         w = scene.wavemaker
         extra = {"paddle_distance": spec.center[0],
                  "paddle_hinge": w.hinge_height if w is not None and w.type == "flap" else None}
+    if spec.shape == "polygon":
+        from .bodies import wetted_hull
+
+        hull = wetted_hull(spec, scene)
+        if hull is None or (tank and not extra["paddle_distance"] > -hull[-1, 0]):
+            return None
+        return FloatingSection(hull, scene.water.depth, **common, **extra)
     if spec.shape == "circle":
         half = hydro["waterline"] / 2
         if tank and not extra["paddle_distance"] > half:
@@ -88,7 +95,7 @@ def potential_flow_response(box, omega: float, free, mass: float, inertia: float
     """Complex amplitudes of the free degrees of freedom (``free``: any of surge, heave, roll; the others
     held) in a regular wave of ``wave_amplitude`` from ``(-omega^2 (M + A) - i omega B + C) xi = X a``.
     ``M`` = diag(mass, mass, inertia about G); ``C``: rho g B in heave, ``c44`` in roll and the heave-roll
-    coupling ``-rho g B x_G``.  Returns {dof: complex amplitude} (m, m, rad)."""
+    coupling ``-rho g B (x_G - x_W)`` (x_W the waterline's middle, 0 for a symmetric hull).  Returns {dof: complex amplitude} (m, m, rad)."""
     from .potential_flow import MODES
 
     idx = _dof_indices(free)
@@ -99,7 +106,7 @@ def potential_flow_response(box, omega: float, free, mass: float, inertia: float
     M = np.diag([mass, mass, inertia])
     C = np.zeros((3, 3))
     C[1, 1], C[2, 2] = rgb, c44
-    C[1, 2] = C[2, 1] = -rgb * box.x_g
+    C[1, 2] = C[2, 1] = -rgb * (box.x_g - getattr(box, "waterline_centre", 0.0))
     B = c.damping.copy()
     B[2, 2] += extra_roll_damping
     Z = -omega ** 2 * (M + c.added_mass) - 1j * omega * B + C
