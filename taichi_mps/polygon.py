@@ -80,12 +80,13 @@ def clip(poly: np.ndarray, normal, offset: float, labels=None, label: int = -1):
         sa, sb = side[i], side[j]
         if sa <= 0:
             out.append(a)
-            # the edge from a keeps its line if it stays inside up to b or the crossing
-            out_labels.append(labels[i])
-        if (sa <= 0) != (sb <= 0):
+            # the edge from a keeps its line if it stays inside up to b or the crossing; a vertex on the
+            # clipping line with b outside starts the edge along that line
+            out_labels.append(label if sa == 0 and sb > 0 else labels[i])
+        if (sa < 0 < sb) or (sb < 0 < sa):                      # a crossing strictly between a and b
             t = sa / (sa - sb)
             out.append(a + t * (b - a))
-            out_labels.append(label if sa <= 0 else labels[i])
+            out_labels.append(label if sa < 0 else labels[i])
     if len(out) < 3:
         return np.zeros((0, 2)), np.zeros(0, dtype=int)
     return np.array(out), np.array(out_labels, dtype=int)

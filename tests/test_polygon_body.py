@@ -177,3 +177,15 @@ def test_box_with_vertices_is_refused():
     with pytest.raises(ConfigError) as err:
         load_scene(base)
     assert any(k == "bodies[0].vertices" for k, _, _ in err.value.problems)
+
+
+def test_a_waterline_through_two_corners_gives_a_clean_wetted_contour():
+    """Clipping at a level that passes through vertices adds no duplicate points (the hull for potential
+    flow must run below the still water between its two ends)."""
+    hexagon = [[-0.15, 0.05], [-0.15, 0.0], [-0.1, -0.05], [0.1, -0.05], [0.15, 0.0], [0.15, 0.05]]
+    part, labels = pg.below(pg.counter_clockwise(hexagon), 0.0)
+    assert len(part) == 4 and list(labels).count(-1) == 1
+    scene = _scene(hexagon, center=(0.45, 0.2))
+    hull = wetted_hull(scene.bodies[0], scene)
+    assert np.allclose(hull, [[0.15, 0.0], [0.1, -0.05], [-0.1, -0.05], [-0.15, 0.0]])
+    assert body_theory(scene.bodies[0], scene) is not None
