@@ -344,7 +344,7 @@ def default_added_mass(body: Body, scene: Scene) -> tuple[float, float, float]:
         return (m, m, m * ((body.center[0] - gx) ** 2 + (body.center[1] - gy) ** 2))
     b = 0.5 * body.extent[0]
     depth = scene.water.depth if scene.water.depth is not None else body.center[1]
-    draft = min(max(depth - (body.center[1] - 0.5 * body.extent[1]), 0.0), body.extent[1])
+    draft = min(max(depth - body.keel, 0.0), body.extent[1])
     return (rho * math.pi * draft ** 2 / 2, rho * math.pi * b * b / 2, rho * math.pi * b ** 4 / 16)
 
 
@@ -397,7 +397,7 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
     says which), since that is where it rolls; the centre of gravity keeps its height above the keel."""
     rho, g = scene.physics.density, scene.physics.gravity
     _, Hb = body.extent
-    bottom = body.center[1] - 0.5 * Hb
+    bottom = body.keel
     depth = scene.water.depth
     if depth is None:
         return {}

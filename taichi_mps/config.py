@@ -195,6 +195,13 @@ class Body(_Section):
         return tuple(self.size) if self.size is not None else (0.0, 0.0)
 
     @property
+    def keel(self) -> float:
+        """Height of the upright outline's lowest point."""
+        if self.shape == "polygon" and self.polygon() is not None:
+            return float(self.polygon()[:, 1].min())
+        return self.center[1] - 0.5 * self.extent[1]
+
+    @property
     def area(self) -> float:
         if self.shape == "circle":
             return math.pi * (self.radius or 0.0) ** 2
@@ -619,7 +626,7 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
             out.append(f"bodies[{i}].density = {b.body_mass / b.area:.4g} kg/m^3 (mass {b.body_mass:.4g} kg/m): "
                        f"not less than the water's {scene.physics.density:g}, so the {b.shape}, free to heave, sinks")
         elif abs(placed - floating) > scene.spacing:
-            y = scene.water.depth - floating + 0.5 * Hb
+            y = scene.water.depth - floating + (b.center[1] - b.keel)
             out.append(f"bodies[{i}].center = {list(b.center)}: placed at a draft of {placed:.4g} m, its floating "
                        f"draft is {floating:.4g} m, so it starts by heaving; center y = {y:.4g} starts it at rest")
     return out

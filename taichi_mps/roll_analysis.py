@@ -52,7 +52,7 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
     if not 0.0 < d < height:
         return None
     gx, gy = spec.gravity_centre
-    bottom = spec.center[1] - 0.5 * height
+    bottom = spec.keel
     z_g = -d + (gy - bottom)                          # G above the still water, the keel at -d
     common = {"x_g": gx - spec.center[0], "z_g": z_g, "density": scene.physics.density,
               "gravity": scene.physics.gravity}
@@ -566,7 +566,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
 
 def _keel_height(spec, y_g):
     """Height of the upright body's keel for its centre of gravity at ``y_g`` (G keeps its height above it)."""
-    return y_g - (spec.gravity_centre[1] - (spec.center[1] - 0.5 * spec.extent[1]))
+    return y_g - (spec.gravity_centre[1] - spec.keel)
 
 
 def heave_decay(spec, scene, rec, hydro) -> dict:

@@ -189,3 +189,15 @@ def test_a_waterline_through_two_corners_gives_a_clean_wetted_contour():
     hull = wetted_hull(scene.bodies[0], scene)
     assert np.allclose(hull, [[0.15, 0.0], [0.1, -0.05], [-0.1, -0.05], [-0.15, 0.0]])
     assert body_theory(scene.bodies[0], scene) is not None
+
+
+def test_vertices_need_not_be_centred_on_the_reference_point():
+    """The same V given from its keel (center at the keel) and from its middle: the same hydrostatics."""
+    keel_first = [[0.0, 0.0], [0.12, 0.12], [-0.12, 0.12]]
+    a = _scene(VEE, center=(0.45, 0.2))
+    b = _scene(keel_first, center=(0.45, 0.14))
+    ha, hb = hydrostatics(a.bodies[0], a), hydrostatics(b.bodies[0], b)
+    for key in ("draft", "area", "KB", "BM", "GM", "KG", "waterline"):
+        assert ha[key] == pytest.approx(hb[key], abs=1e-12), key
+    assert a.bodies[0].keel == pytest.approx(b.bodies[0].keel) == pytest.approx(0.14)
+    assert np.allclose(wetted_hull(a.bodies[0], a)[:, 1], wetted_hull(b.bodies[0], b)[:, 1])
