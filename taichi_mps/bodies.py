@@ -407,12 +407,14 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
         d, draft_from = equilibrium_draft(body, scene), "equilibrium"
     kg = body.gravity_centre[1] - bottom           # centre of gravity above the keel
     waterline_centre = body.center[0]
+    x_b = body.center[0]                            # the centre of buoyancy's x, upright
     if body.shape == "circle":
         area, kb, half = circle_segment(body.radius, d)
         waterline = 2 * half
     elif body.shape == "polygon":
         area, centroid, ends = polygon_section(body, bottom + d)
         kb = float(centroid[1] - bottom) if area > 0 else 0.0
+        x_b = float(centroid[0]) if area > 0 else x_b
         waterline = float(ends[1] - ends[0]) if ends is not None else 0.0
         if ends is not None:
             waterline_centre = float(0.5 * (ends[0] + ends[1]))
@@ -423,7 +425,7 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
     gm = body.radius - kg if body.shape == "circle" and area > 0 else kb + bm - kg
     return {"draft": d, "placed_draft": placed, "draft_from": draft_from, "area": area, "buoyancy": rho * g * area,
             "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm, "waterline": waterline, "KG": kg,
-            "waterline_centre": waterline_centre}
+            "waterline_centre": waterline_centre, "x_B": x_b}
 
 
 def polygon_section(body: Body, level: float, theta: float = 0.0):

@@ -612,11 +612,19 @@ def scene_warnings(scene: Scene) -> list[str]:
 
 def _floating_body_warnings(scene: Scene) -> list[str]:
     """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
-    and one heavier than the water it can displace sinks."""
+    one heavier than the water it can displace sinks, and one free to roll, released upright, whose
+    centre of buoyancy is not under G heels at once."""
     from .bodies import hydrostatics, equilibrium_draft
 
     out = []
     for i, b in enumerate(scene.bodies):
+        if "roll" in b.free and b.motion is None and b.initial_roll_deg == 0.0:
+            h = hydrostatics(b, scene)
+            arm = h["x_B"] - b.gravity_centre[0] if h and h["area"] > 0 else 0.0
+            if abs(arm) > 0.1 * scene.spacing:
+                out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: upright, its centre of "
+                           f"buoyancy is {abs(arm) * 1000:.3g} mm to the {'right' if arm > 0 else 'left'} of G, so "
+                           f"it heels as soon as it is released (free to roll)")
         if "heave" not in b.free or b.motion is not None:
             continue
         Hb = b.extent[1]

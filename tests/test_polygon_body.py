@@ -201,3 +201,14 @@ def test_vertices_need_not_be_centred_on_the_reference_point():
         assert ha[key] == pytest.approx(hb[key], abs=1e-12), key
     assert a.bodies[0].keel == pytest.approx(b.bodies[0].keel) == pytest.approx(0.14)
     assert np.allclose(wetted_hull(a.bodies[0], a)[:, 1], wetted_hull(b.bodies[0], b)[:, 1])
+
+
+def test_an_unbalanced_section_released_upright_is_warned_of():
+    """A right-angled triangle, G at its centroid, roll free: upright, its buoyancy acts off G's line."""
+    from taichi_mps.config import scene_warnings
+
+    lopsided = [[-0.1, -0.05], [0.1, -0.05], [-0.1, 0.05]]
+    scene = _scene(lopsided, center=(0.45, 0.2), free=("roll",))
+    assert any("heels as soon as it is released" in w for w in scene_warnings(scene))
+    balanced = _scene(VEE, center=(0.45, 0.2), free=("roll",))
+    assert not any("heels" in w for w in scene_warnings(balanced))
