@@ -70,7 +70,7 @@ def _load(args):
 
 def cmd_check(args) -> int:
     from .operators import LatticeConstants
-    from .scene import build_particles, lattice_geometry
+    from .scene import build_particles, lattice_geometry, particle_fill_level
 
     scene = _load(args)
     particles = build_particles(scene)
@@ -82,6 +82,10 @@ def cmd_check(args) -> int:
     print(f"scene {scene.name}: valid")
     print(f"  particles        fluid {c['fluid']}, wall {c['wall']}, dummy {c['dummy']}, total {c['total']}")
     print(f"  spacing          {dp} m, cutoff radius {scene.cutoff_radius:.4g} m, n0 = {k.n0:.5g}")
+    fill = particle_fill_level(scene, particles)
+    if fill is not None and scene.bodies:
+        print(f"  still level      {fill['level']:.5g} m as the particles fill it ({fill['offset'] * 1000:+.3g} mm "
+              f"against water.depth: the sites cleared round the bodies and under a beach are whole ones)")
     if cell is not None:
         print(f"  lattice          hexagonal: {cell[0] * dp:.5g} m along a row, rows {cell[1] * dp:.5g} m apart "
               f"({cell[0] * cell[1]:.4f} dp^2 a particle)")

@@ -380,3 +380,41 @@ def build_particles(scene: Scene) -> ParticleSet:
         face_b=cat("face_b"),
         face_geometry=cat("face_geometry"),
     )
+
+
+def particle_fill_level(scene: Scene, particles: ParticleSet) -> Optional[dict]:
+    """The still level the fluid particles actually fill, against the scene's ``water.depth``.
+
+    Removing the fluid lattice's sites inside and next to a body (``BODY_CLEARANCE``) and under a beach
+    takes whole sites, so the water's volume is not exactly the nominal one: by up to half a row over a
+    body's flat face.  In a small tank that moves the level, and with it a floating body's buoyancy, by
+    per cent (measured in the README, Floating bodies).  Returns ``{"level", "offset", "volume",
+    "nominal_volume"}`` (m and m^2 per metre), the level from ``(V_particles - V_nominal) / free-surface
+    length``; None for water given as blocks."""
+    from . import polygon as pg
+    from .config import body_outline
+
+    depth = scene.water.depth
+    if depth is None:
+        return None
+    L = scene.tank.length
+    cell = lattice_geometry(scene)
+    per_particle = scene.spacing ** 2 * (cell[0] * cell[1] if cell is not None else 1.0)
+    volume = float(np.count_nonzero(particles.kind == FLUID)) * per_particle
+    water = np.array([[0.0, 0.0], [L, 0.0], [L, depth], [0.0, depth]])
+    surface = L
+    if scene.beach is not None:
+        b = scene.beach
+        water, _ = pg.clip(water, (b.slope, -1.0), b.slope * b.start)        # above the slope
+        surface = min(L, b.start + depth / b.slope)
+    nominal = pg.area_centroid(water)[0]
+    for body in scene.bodies:
+        outline = pg.counter_clockwise(np.array(body_outline(body, points=720)))
+        part, _ = pg.below(outline, depth)
+        if len(part):
+            nominal -= pg.area_centroid(part)[0]
+        ends = pg.chord(outline, depth)
+        if ends is not None:
+            surface -= ends[1] - ends[0]
+    offset = (volume - nominal) / surface if surface > 0 else 0.0
+    return {"level": float(depth + offset), "offset": float(offset), "volume": volume, "nominal_volume": float(nominal)}

@@ -218,3 +218,25 @@ def test_box_on_the_hexagonal_lattice_feels_the_hydrostatic_load(degrees):
     else:
         reference = -wall_sided_moment(scene.bodies[0], scene, math.radians(degrees))
         assert rows[:, 3].mean() == pytest.approx(reference, rel=0.05)
+
+
+@pytest.mark.parametrize("dy", [-0.004, 0.0, 0.002])
+def test_the_level_the_particles_fill_beside_a_box_is_reported(dy):
+    """Sites are cleared whole round a body, so the water's volume is not the nominal one: for a box
+    piercing the surface of a tank of length L, the particles fill the level h with
+    L h = N dp^2 + B keel (the box displacing B (h - keel)).  Aligned (dy = 0) the level is the depth."""
+    from taichi_mps.scene import particle_fill_level
+
+    s = load_scene({"name": "b", "discretisation": {"spacing": 0.01}, "time": {"dt": 1e-3, "end": 0.8},
+                    "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2},
+                    "bodies": [{"name": "box", "size": [0.3, 0.1], "center": [0.45, 0.2 + dy], "density": 500.0}]})
+    p = build_particles(s)
+    n = int(np.count_nonzero(p.kind == FLUID))
+    keel = 0.15 + dy
+    expected = (n * 1e-4 - 0.3 * keel) / (0.9 - 0.3)
+    fill = particle_fill_level(s, p)
+    assert fill["level"] == pytest.approx(expected, abs=1e-12)
+    if dy == 0.0:
+        assert fill["offset"] == pytest.approx(0.0, abs=1e-12)
+    else:
+        assert abs(fill["offset"]) > 5e-4                                # a millimetre or more here
