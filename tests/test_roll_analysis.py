@@ -229,3 +229,33 @@ def test_a_body_released_at_its_floating_draft_reports_no_heave_decay(tmp_path):
     assert h["released_at_equilibrium"] and not math.isfinite(h["period"])
     assert h["equilibrium_draft_measured"] == pytest.approx(0.05 + 2e-4, abs=1e-4)
     assert entry["decay"]["period"] == pytest.approx(1.03, rel=0.01)
+
+
+def test_analyze_gives_a_circle_heaving_in_waves_its_boundary_element_theory(tmp_path):
+    """``scenes/cylinder_in_waves.yaml`` with a synthetic heave of 1.2 wave amplitudes: the fit comes back,
+    and both theories (open water and this tank, by the boundary elements) report the heave and, in the
+    tank, the gauges' wave heights."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.wavemaker import PistonMotion
+
+    scene = load_scene("scenes/cylinder_in_waves.yaml")
+    w = scene.wavemaker
+    piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+    t = np.arange(0, 10, 0.01)
+    eta = np.array([piston.linear_elevation(1.0, s) for s in t])
+    heave = 0.4 + 1.2 * eta
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "cylinder", 1.0, heave[k], 0, 0, 0, 0, 0, 0, 0])
+    entry = analyze_bodies(tmp_path, scene)["cylinder"]
+    assert entry["waves_translation"]["heave"]["rao"] == pytest.approx(1.2, rel=0.01)
+    assert entry["potential_flow"]["heave_amplitude"] == pytest.approx(0.0112, abs=2e-4)
+    tank = entry["potential_flow_tank"]
+    assert tank["heave_amplitude"] == pytest.approx(0.0123, abs=2e-4)
+    assert set(tank["gauge_heights"]) == {"g050", "g160"}
