@@ -131,19 +131,6 @@ def perimeter(poly: np.ndarray) -> float:
     return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
-def along(poly: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Points at arc lengths ``s`` (from vertex 0, counter-clockwise, modulo the perimeter) and the index
-    of the edge each lies on."""
-    d = np.roll(poly, -1, axis=0) - poly
-    length = np.hypot(d[:, 0], d[:, 1])
-    ends = np.cumsum(length)
-    s = np.mod(s, ends[-1])
-    edge = np.minimum(np.searchsorted(ends, s, side="right"), len(poly) - 1)
-    start = ends[edge] - length[edge]
-    t = (s - start) / length[edge]
-    return poly[edge] + t[:, None] * d[edge], edge
-
-
 def signed_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     """Distance of ``points`` to the convex polygon's outline, negative inside."""
     n, _, c = edge_normals(poly)

@@ -93,6 +93,15 @@ def _sinh_ratio(k, x, top):
     return np.sign(x) * np.exp(k * (a - top)) * (1 - np.exp(-2 * k * a)) / (1 - np.exp(-2 * k * top))
 
 
+def paddle_profile(z: np.ndarray, depth: float, hinge: float | None) -> np.ndarray:
+    """A vertical paddle's horizontal velocity over the depth for a unit velocity at the still water
+    level: 1 for a piston (``hinge`` None), growing linearly from a flap's hinge ``hinge`` above the bottom."""
+    if hinge is None:
+        return np.ones_like(z)
+    s = z + depth - hinge
+    return np.where(s > 0, s / (depth - hinge), 0.0)
+
+
 @dataclass
 class BoxCoefficients:
     """Per metre of span at one frequency, in the order sway, heave, roll (about G): ``added_mass``
@@ -352,11 +361,7 @@ class FloatingBox:
         return complex(1j * coeff.omega / self.g * phi)
 
     def _paddle_profile(self, z: np.ndarray) -> np.ndarray:
-        """The paddle's horizontal velocity over the depth for a unit velocity at the still water level."""
-        if self.paddle_hinge is None:
-            return np.ones_like(z)
-        s = z + self.h - self.paddle_hinge
-        return np.where(s > 0, s / (self.h - self.paddle_hinge), 0.0)
+        return paddle_profile(z, self.h, self.paddle_hinge)
 
     def _paddle_profile_integral(self, f: np.ndarray, w: np.ndarray) -> complex:
         """Int_{-h}^0 U(z) f(z) dz on the full-depth quadrature."""
@@ -583,7 +588,7 @@ class FloatingSection:
         return tuple(np.concatenate(a) for a in (x1, z1, x2, z2)) + (np.concatenate(kind),)
 
     def _paddle_profile(self, z: np.ndarray) -> np.ndarray:
-        return FloatingBox._paddle_profile(self, z)
+        return paddle_profile(z, self.h, self.paddle_hinge)
 
     # ------------------------------------------------------------------ the solution
     def coefficients(self, omega: float) -> BoxCoefficients:
