@@ -366,7 +366,7 @@ def equilibrium_draft(body: Body, scene: Scene) -> float:
     volume ratio times the diameter where it is denser than the water)."""
     displaced = body.body_mass / scene.physics.density
     if body.shape == "polygon":
-        bottom = float(body.polygon()[:, 1].min())
+        bottom = body.keel
         Hb = body.extent[1]
         if displaced >= body.area:
             return Hb * displaced / body.area
@@ -450,9 +450,8 @@ def wetted_hull(body: Body, scene: Scene) -> Optional[np.ndarray]:
     h = hydrostatics(body, scene)
     if not h or not 0.0 < h["draft"] < body.extent[1]:
         return None
-    poly = body.polygon()
-    level = poly[:, 1].min() + h["draft"]
-    part, labels = pg.below(poly, level)
+    level = body.keel + h["draft"]
+    part, labels = pg.below(body.polygon(), level)
     if len(part) < 3:
         return None
     # counter-clockwise, the waterline edge (label -1) runs from the +x end to the -x end: start after it

@@ -141,6 +141,8 @@ class FloatingBox:
         if beam <= 0:
             raise ValueError(f"beam = {beam:g} m must be positive")
         self.b = 0.5 * beam
+        #: the waterline's middle, on the box's centre line (as FloatingSection's)
+        self.waterline_centre = 0.0
         self.d = draft
         self.h = depth
         self.h1 = depth - draft

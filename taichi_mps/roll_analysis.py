@@ -11,7 +11,7 @@
   (k a); and the same with the body's free roll (a damped sinusoid near its natural period) fitted
   beside it (:func:`response_with_free_transient`), which a record shorter than a few beat periods needs.
 * **Theory** for any surface-piercing box (``potential_flow``: eigenfunction matching, checked against the
-  BEM values of REFERENCE.md section 4) or circle (the hybrid boundary elements of
+  BEM values of REFERENCE.md section 4), circle or convex polygon (the hybrid boundary elements of
   ``potential_flow.FloatingSection``): the damped period and radiation-only decay, the forced-motion
   coefficients and the response of the free degrees of freedom in waves.
 """
@@ -106,7 +106,7 @@ def potential_flow_response(box, omega: float, free, mass: float, inertia: float
     M = np.diag([mass, mass, inertia])
     C = np.zeros((3, 3))
     C[1, 1], C[2, 2] = rgb, c44
-    C[1, 2] = C[2, 1] = -rgb * (box.x_g - getattr(box, "waterline_centre", 0.0))
+    C[1, 2] = C[2, 1] = -rgb * (box.x_g - box.waterline_centre)
     B = c.damping.copy()
     B[2, 2] += extra_roll_damping
     Z = -omega ** 2 * (M + c.added_mass) - 1j * omega * B + C
