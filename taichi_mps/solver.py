@@ -48,6 +48,8 @@ MAX_NEIGHBOURS = 48
 #: the paper-size tank has 20.9 a row (2,779,268 for 133,202 unknowns), 28 is the lattice's most
 #: (re = 3.1 dp); 48 per particle cost 192 B a particle more for room never used
 MATRIX_ENTRIES_PER_PARTICLE = 32
+#: running sums a PPE matrix row's product is split into (1 or 2; see MPSModel.matvec_row)
+MATVEC_PARTIAL_SUMS = 2
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
 CG_BLOCK = 8
 #: particle count from which kernels run their loops in parallel on a CPU (on a GPU they always do)
@@ -755,9 +757,26 @@ class MPSModel:
     # --- Jacobi-preconditioned conjugate gradients
     @ti.func
     def matvec_row(self, x: ti.template(), i):
+        """(A x)_i = diag_i x_i - sum over the row's entries of value x_column.  With
+        ``MATVEC_PARTIAL_SUMS = 2`` the entries go alternately into two sums, added at the end: one running
+        sum makes each multiply-add wait for the one before (no reassociation without fast-math), and at
+        ~20 entries a row that wait, not memory, is what a product that fits in the caches costs."""
+        start = self.row_start[i]
+        end = self.row_start[i + 1]
         y = self.diag[i] * x[i]
-        for m in range(self.row_start[i], self.row_start[i + 1]):
-            y -= self.matrix_val[m] * x[self.matrix_col[m]]
+        if ti.static(MATVEC_PARTIAL_SUMS == 2):
+            odd = 0.0
+            m = start
+            while m + 1 < end:
+                y -= self.matrix_val[m] * x[self.matrix_col[m]]
+                odd -= self.matrix_val[m + 1] * x[self.matrix_col[m + 1]]
+                m += 2
+            if m < end:
+                y -= self.matrix_val[m] * x[self.matrix_col[m]]
+            y += odd
+        else:
+            for m in range(start, end):
+                y -= self.matrix_val[m] * x[self.matrix_col[m]]
         return y
 
     # CG scalars live in ``self.cg_scalar``: 0 r.z, 1 r.r, 2 target r.r, 3 beta, 4 converged, 5 iterations

@@ -120,6 +120,18 @@ def test_pcg_matches_scipy_on_the_still_water_system():
     assert np.linalg.norm(x - ref) / np.linalg.norm(ref) < 1e-5
 
 
+def test_matrix_product_is_the_assembled_matrix_on_rows_of_either_parity():
+    """The CG's row product sums a row's entries alternately into two running sums (MPSModel.matvec_row):
+    it must still be the assembled matrix's product, on rows of odd and of even length alike."""
+    _, model, A, _, unknown = _still_water_system(run_until=0.05)
+    lengths = model.matrix_len.to_numpy()[unknown]
+    assert (lengths % 2 == 0).any() and (lengths % 2 == 1).any()
+    x = np.random.default_rng(7).standard_normal(model.n)
+    product = -model.laplacian(x)[unknown]
+    reference = A @ x[unknown]
+    assert np.abs(product - reference).max() <= 1e-12 * np.abs(reference).max()
+
+
 def test_projected_warm_start_is_the_a_norm_closest_combination():
     """solver.warm_start: projection starts CG from the combination of the last two pressures that is
     closest to the solution in the A-norm: checked against the 2 x 2 Galerkin system built with scipy on
