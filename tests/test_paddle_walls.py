@@ -20,8 +20,8 @@ CORNER = {"name": "piston_corner", "discretisation": {"spacing": 0.02}, "time": 
 
 
 def _closest_approach_at_the_piston(wall_collision_distance):
-    """The smallest distance, in spacings, from a fluid particle within four spacings of the piston to
-    any boundary particle, sampled every 0.02 s of a 2-s run."""
+    """(The smallest distance, in spacings, from a fluid particle within four spacings of the piston to
+    any boundary particle, sampled every 0.02 s of a 2-s run; the run's status; its diagnosis)."""
     data = {**CORNER, "discretisation": {**CORNER["discretisation"],
                                          "wall_collision_distance": wall_collision_distance}}
     sim = Simulation(load_scene(data))
@@ -40,16 +40,24 @@ def _closest_approach_at_the_piston(wall_collision_distance):
         closest.append(d.min() / dp)
 
     sim.add_callback(measure, interval=0.02)
-    assert sim.run() == "completed"
-    return min(closest)
+    status = sim.run()
+    return min(closest), status, sim.diagnosis
 
 
 def test_fluid_stays_out_of_the_piston_bottom_corner():
     """The wall collisions (``discretisation.wall_collision_distance`` 0.9) hold every fluid particle
-    at the piston outside 0.85 spacings of the boundary particles (measured 0.879); with them off the
-    corner particle is pushed to within half a spacing (measured 0.170, at 0.96 s), so this test can fail."""
-    assert _closest_approach_at_the_piston(0.9) > 0.85
-    assert _closest_approach_at_the_piston(0.0) < 0.5
+    at the piston outside 0.85 spacings of the boundary particles (measured 0.879), so this test can fail.
+    With them off the corner particle is pushed into the wall layers: to 0.170 spacings by 0.96 s
+    (measured before the PPE's row product was split into two sums), or, since that change rounds
+    differently, through the piston's layer: the corner particle (#0) at 0.045 spacings, and the escape
+    check stops the run at 0.98 s as that particle leaving the tank."""
+    closest, status, _ = _closest_approach_at_the_piston(0.9)
+    assert status == "completed" and closest > 0.85
+    closest, status, diagnosis = _closest_approach_at_the_piston(0.0)
+    if status == "diverged":
+        assert "left the tank" in diagnosis
+    else:
+        assert status == "completed" and closest < 0.5
 
 
 @pytest.mark.parametrize("paddle", [{"type": "piston"}, {"type": "flap", "hinge_height": 0.1}])
