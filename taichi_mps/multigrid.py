@@ -22,8 +22,10 @@ cells (no unknowns) have a zero diagonal and are skipped.
 Why Gauss-Seidel on the cells (bench/multigrid_smoother.py, paper-size still-water tank, the two
 smoothers interleaved in one process): 10.5 CG iterations a step instead of 14.5 and a step of 160 ms
 instead of 205.  A sweep updates in place, so it needs no second pass to copy the new values, and each
-update already sees its neighbours' new ones; the serial sweeps visit only the box of cells that can
-hold unknowns (``occupied``).  Where cell levels run in parallel (a GPU's large levels, below), the
+update already sees its neighbours' new ones; the serial sweeps visit, column by column, only the rows
+that can hold unknowns (``column_rows``: on the 20,000-particle dam break at 0.12 s, 5,162 cells of level 1
+instead of the occupied box's 19,190, the serial hierarchy 1.0 -> 0.6 ms a V-cycle and a step 11-14 %
+faster with the same answers to the bit).  Where cell levels run in parallel (a GPU's large levels, below), the
 sweep visits the four colours of a 2 x 2 colouring in turn (no two cells of a colour are stencil
 neighbours, so each colour is one parallel loop): a valid Gauss-Seidel, but in another order, and 1.6
 iterations a step weaker than the lexicographic one on a CPU.
@@ -105,6 +107,16 @@ class CellMultigrid:
         self.inverse_diagonal = ti.field(ti.f64, total)
         #: the finest level's cells holding unknowns lie in columns box[0]..box[1], rows box[2]..box[3]
         self.box = ti.field(ti.i32, 4)
+        #: per column of every level, the first and last row that can hold unknowns (column x of level l
+        #: at ``column_offsets[l] + x``; an empty column has first > last)
+        self.column_offsets = [0]
+        for nx, _ in self.shape:
+            self.column_offsets.append(self.column_offsets[-1] + nx)
+        self.column_first = ti.field(ti.i32, self.column_offsets[-1])
+        self.column_last = ti.field(ti.i32, self.column_offsets[-1])
+        self.level_column_offset = ti.field(ti.i32, self.levels + 1)
+        for l, off in enumerate(self.column_offsets):
+            self.level_column_offset[l] = off
         self.level_offset = ti.field(ti.i32, self.levels + 1)
         self.level_nx = ti.field(ti.i32, self.levels)
         self.level_ny = ti.field(ti.i32, self.levels)
@@ -129,7 +141,7 @@ class CellMultigrid:
         return self.first_serial_level == 0
 
     def field_bytes(self) -> int:
-        return self.total * (9 + 4) * 8 + self.model.n * 12
+        return self.total * (9 + 4) * 8 + self.model.n * 20 + self.column_offsets[-1] * 8
 
     # ------------------------------------------------------------------ level-generic cell operations
     @ti.func
@@ -251,23 +263,33 @@ class CellMultigrid:
     @ti.func
     def occupied(self, l):
         """Columns x0..x1 and rows y0..y1 of level l that can hold unknowns (the finest level's box, halved
-        per level): the serial Gauss-Seidel hierarchy visits only these; every cell outside has a zero row
-        and zero couplings, so its stale values are multiplied by zero."""
+        per level).  Every cell outside has a zero row and zero couplings, so its stale values are
+        multiplied by zero; within a column the serial hierarchy visits only rows
+        :meth:`column_rows` (a dam break's box is three-quarters empty: the floor's wall layer spans the
+        tank, the water column only part of it)."""
         return (self.box[0] >> l, self.box[1] >> l, self.box[2] >> l, self.box[3] >> l)
+
+    @ti.func
+    def column_rows(self, l, cx):
+        """The first and last row of column cx of level l that can hold unknowns (first > last if none)."""
+        k = self.level_column_offset[l] + cx
+        return self.column_first[k], self.column_last[k]
 
     @ti.func
     def gauss_seidel_serial(self, l, sweeps, backward: ti.template()):
         """Lexicographic Gauss-Seidel sweeps on the occupied cells of level l, backward (the adjoint of
         forward) if ``backward``."""
-        x0, x1, y0, y1 = self.occupied(l)
+        x0, x1, _, _ = self.occupied(l)
         ny = self.level_ny[l]
         for sweep in range(sweeps):
             for kx in range(x1 - x0 + 1):
+                cx = x1 - kx if ti.static(backward) else x0 + kx
+                y0, y1 = self.column_rows(l, cx)
                 for ky in range(y1 - y0 + 1):
                     if ti.static(backward):
-                        self.gauss_seidel_update(l, (x1 - kx) * ny + y1 - ky, 1)
+                        self.gauss_seidel_update(l, cx * ny + y1 - ky, 1)
                     else:
-                        self.gauss_seidel_update(l, (x0 + kx) * ny + y0 + ky, -1)
+                        self.gauss_seidel_update(l, cx * ny + y0 + ky, -1)
 
     @ti.func
     def cell_hierarchy_serial(self, first):
@@ -285,15 +307,17 @@ class CellMultigrid:
         L = self.levels - 1 - first
         for stage in range(2 * L + 1):
             l = first + (stage if stage <= L else 2 * L - stage)
-            x0, x1, y0, y1 = self.occupied(l)
+            x0, x1, _, _ = self.occupied(l)
             ny = self.level_ny[l]
             if stage <= L:
                 for cx in range(x0, x1 + 1):
+                    y0, y1 = self.column_rows(l, cx)
                     for cy in range(y0, y1 + 1):
                         self.zero_correction(l, cx * ny + cy)
                 if stage < L:
                     self.gauss_seidel_serial(l, SWEEPS, False)
                     for cx in range(x0, x1 + 1):
+                        y0, y1 = self.column_rows(l, cx)
                         for cy in range(y0, y1 + 1):
                             self.restrict_residual(l, cx * ny + cy)
                 else:
@@ -302,6 +326,7 @@ class CellMultigrid:
                         self.gauss_seidel_serial(l, 1, True)
             else:
                 for cx in range(x0, x1 + 1):
+                    y0, y1 = self.column_rows(l, cx)
                     for cy in range(y0, y1 + 1):
                         self.prolong_correction(l, cx * ny + cy)
                 self.gauss_seidel_serial(l, SWEEPS, True)
@@ -446,6 +471,10 @@ class CellMultigrid:
         self.box[2] = ny1
         self.box[3] = -1
         ti.loop_config(serialize=self.streaming_serial)
+        for x in range(nx1):
+            self.column_first[x] = ny1
+            self.column_last[x] = -1
+        ti.loop_config(serialize=self.streaming_serial)
         for g in range(self.offsets[0], self.offsets[-1]):
             d = self.A[g, CENTRE]
             self.inverse_diagonal[g] = 1.0 / d if d > 0.0 else 0.0
@@ -455,6 +484,22 @@ class CellMultigrid:
                 ti.atomic_max(self.box[1], c // ny1)
                 ti.atomic_min(self.box[2], c % ny1)
                 ti.atomic_max(self.box[3], c % ny1)
+                ti.atomic_min(self.column_first[c // ny1], c % ny1)
+                ti.atomic_max(self.column_last[c // ny1], c % ny1)
+        # a coarse column's rows: those its two child columns' rows fall in
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            for l in range(self.levels - 1):
+                below = self.level_column_offset[l]
+                above = self.level_column_offset[l + 1]
+                for x in range(self.level_nx[l + 1]):
+                    lo = self.column_first[below + 2 * x]
+                    hi = self.column_last[below + 2 * x]
+                    if 2 * x + 1 < self.level_nx[l]:
+                        lo = ti.min(lo, self.column_first[below + 2 * x + 1])
+                        hi = ti.max(hi, self.column_last[below + 2 * x + 1])
+                    self.column_first[above + x] = lo >> 1
+                    self.column_last[above + x] = hi >> 1
 
     # ------------------------------------------------------------------ the V-cycle
     @ti.func
@@ -464,6 +509,15 @@ class CellMultigrid:
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 self.fine_tmp[i] = r[i] - self.model.matvec_row(z, i)
+
+    @ti.func
+    def restrict_fine_residual(self, r: ti.template(), z: ti.template()):
+        """Level 1's residual: r - A z of the unknowns summed into their cells (in one pass)."""
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.model.n):
+            c = self.fine_cell[i]
+            if c >= 0:
+                ti.atomic_add(self.r[c], r[i] - self.model.matvec_row(z, i))
 
     @ti.func
     def vcycle(self, r: ti.template(), z: ti.template()):
@@ -476,12 +530,7 @@ class CellMultigrid:
         ti.loop_config(serialize=self.streaming_serial)
         for g in range(self.offsets[0], self.offsets[-1]):
             self.r[g] = 0.0
-        self.fine_residual(r, z)
-        ti.loop_config(serialize=self.streaming_serial)
-        for i in range(self.model.n):
-            c = self.fine_cell[i]
-            if c >= 0:
-                ti.atomic_add(self.r[c], self.fine_tmp[i])
+        self.restrict_fine_residual(r, z)
         self.cell_hierarchy()
         # back to the fine level: prolongation and post-smoothing
         ti.loop_config(serialize=self.streaming_serial)

@@ -76,6 +76,32 @@ def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
     assert x @ mx > 0 and y @ my > 0
 
 
+def test_the_serial_hierarchy_visits_every_occupied_cell_and_few_empty_ones():
+    """The serial V-cycle visits, per column of every level, only the rows ``column_first .. column_last``
+    (an unvisited cell keeps a stale correction, which is harmless only where its row and couplings are
+    zero).  On a collapsing dam break's matrix every cell holding unknowns must lie in its column's range
+    on every level, and the ranges must hold fewer cells than the occupied box (the floor's wall layer
+    spans the tank, the water only part of it).  Fails if a coarse column took its rows from one child
+    column only (both ends of a 2-column pair must count) or the rows were not halved per level."""
+    scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": "multigrid"})
+    model = _assembled(scene, steps=2)
+    mg = model.mg
+    mg.build()
+    inverse_diagonal = mg.inverse_diagonal.to_numpy()
+    first, last = mg.column_first.to_numpy(), mg.column_last.to_numpy()
+    box = mg.box.to_numpy()
+    for level, (nx, ny) in enumerate(mg.shape):
+        occupied = inverse_diagonal[mg.offsets[level]:mg.offsets[level] + nx * ny].reshape(nx, ny) != 0.0
+        rows = np.arange(ny)
+        lo = first[mg.column_offsets[level]:mg.column_offsets[level] + nx]
+        hi = last[mg.column_offsets[level]:mg.column_offsets[level] + nx]
+        inside = (rows[None, :] >= lo[:, None]) & (rows[None, :] <= hi[:, None])
+        assert not (occupied & ~inside).any(), f"level {level}: occupied cells outside their column's rows"
+        if level == 0:
+            boxed = (box[1] - box[0] + 1) * (box[3] - box[2] + 1)
+            assert inside.sum() < 0.8 * boxed, (inside.sum(), boxed)
+
+
 def test_multigrid_still_water_is_hydrostatic():
     scene = box_scene(0.01, length=0.8, height=0.6, depth=0.4, end=0.2, **{"solver.preconditioner": "multigrid"})
     sim = Simulation(scene)
