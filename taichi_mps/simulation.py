@@ -111,6 +111,9 @@ class Simulation:
         self._cg_iterations: list[int] = []
         self._cg_residual_max = 0.0
         self._wall_time = 0.0
+        #: the step count this process started from (non-zero after ``resume``); ``_wall_time`` and the
+        #: CG statistics cover the steps since then
+        self._steps_at_start = 0
         self._dt_taken: list[float] = []
         self._courant_warned = False
         self._log = None
@@ -301,6 +304,7 @@ class Simulation:
                                 + "; ".join(mismatch[:5]))])
         checkpoint.restore(self, state)
         self.resumed_from = self.time
+        self._steps_at_start = self.steps
         half = 0.5 * self.dt
         rows = truncate_csv(self.out_dir / "gauges.csv", self.time + half)
         truncate_csv(self.out_dir / "diagnostics.csv", self.time + half)
@@ -368,7 +372,7 @@ class Simulation:
             what = "frames" if self.frames else "snapshots (no frames rendered)"
             cost = "snapshot + render + PNG" if self.frames else "snapshot"
             self.log(f"{what}: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
-                     f"({cost}); steps: {self._wall_time / max(self.steps, 1) * 1e3:.2f} ms each")
+                     f"({cost}); steps: {self._wall_time / max(self.steps - self._steps_at_start, 1) * 1e3:.2f} ms each")
 
     def _finish_bodies(self):
         """Roll analyses and plots, and with waves the phase image, at the end of a run with bodies."""
@@ -427,6 +431,7 @@ class Simulation:
             "steps": self.steps,
             "t_end": self.time,
             "wall_time_s": self._wall_time,
+            "steps_run": self.steps - self._steps_at_start,
             "cg_iterations_mean": float(np.mean(its)) if its else 0.0,
             "cg_iterations_max": int(np.max(its)) if its else 0,
             "cg_residual_max": self._cg_residual_max,

@@ -86,6 +86,7 @@ def test_adaptive_resume_is_bit_identical(tmp_path):
     whole = Simulation(scene, out_dir=tmp_path / "whole", deterministic=True, frames=False)
     assert whole.run() == "completed"
     expected, expected_dt = whole.state(), list(whole._dt_taken)      # fields die with the next ti.init
+    assert whole.summary()["steps_run"] == whole.steps == len(expected_dt)
     part = Simulation(scene, out_dir=tmp_path / "part", deterministic=True, frames=False)
     assert part.run(until=0.12) == "completed"
     part.close()
@@ -95,6 +96,9 @@ def test_adaptive_resume_is_bit_identical(tmp_path):
     for name in ("position", "velocity", "pressure"):
         assert np.array_equal(resumed.state()[name], expected[name]), name
     assert resumed._dt_taken == expected_dt
+    # the resumed process's wall time and step count cover the steps after the checkpoint only
+    after_checkpoint = int(np.sum(np.cumsum(expected_dt) > 0.1 + 1e-9))
+    assert resumed.summary()["steps_run"] == after_checkpoint < resumed.steps
 
 
 @pytest.mark.parametrize("key, value", [("time.courant", 0.8), ("time.courant", 0.0), ("time.dt_min", 0.01)])
