@@ -22,7 +22,7 @@ import numpy as np
 import taichi as ti
 
 from . import __version__
-from . import checkpoint
+from . import checkpoint, frontend_cache
 from .config import ConfigError, Scene, load_scene
 from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
 from .scene import build_particles
@@ -36,7 +36,9 @@ _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
 
 
 def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
-    """(Re)initialise Taichi in float64 with the offline kernel cache on."""
+    """(Re)initialise Taichi in float64 with the offline kernel cache on, its frontend's source excerpts
+    memoised (:mod:`taichi_mps.frontend_cache`)."""
+    frontend_cache.install()
     kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN)
     if threads:
         kwargs["cpu_max_num_threads"] = int(threads)
