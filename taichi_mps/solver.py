@@ -52,6 +52,8 @@ MATRIX_ENTRIES_PER_PARTICLE = 32
 MATVEC_PARTIAL_SUMS = 2
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
 CG_BLOCK = 8
+#: (r.r, state, iterations) of the CG, returned as a tuple of scalars (see :meth:`MPSModel.cg_status`)
+CG_STATUS = (ti.f64, ti.f64, ti.f64)
 #: particle count from which kernels run their loops in parallel on a CPU (on a GPU they always do)
 PARALLEL_THRESHOLD = 30000
 #: on a CPU, run the CG's streaming loops (axpy, dot products, restriction, prolongation) serially even
@@ -307,6 +309,27 @@ class MPSModel:
     @ti.kernel
     def body_pressure_load(self, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
                            omega: ti.f64, ax: ti.f64, ay: ti.f64, alpha: ti.f64) -> ti.types.vector(3, ti.f64):
+        """(Fx, Fy, M about G) of the face pressures (:meth:`_body_pressure_load`)."""
+        return self._body_pressure_load(start, end, cx, cy, theta, omega, ax, ay, alpha)
+
+    @ti.kernel
+    def body_fluid_load(self, k: ti.i32, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
+                        omega: ti.f64, ax: ti.f64, ay: ti.f64, alpha: ti.f64,
+                        dt: ti.f64) -> (ti.f64, ti.f64, ti.f64):
+        """:meth:`body_load` in one launch: the face pressures' (Fx, Fy, M), plus body ``k``'s viscous
+        reaction and, with ``discretisation.collision_load`` and ``dt`` > 0, its collision impulse / dt,
+        summed in that order (as three launches did)."""
+        load = self._body_pressure_load(start, end, cx, cy, theta, omega, ax, ay, alpha)
+        for c in ti.static(range(3)):
+            load[c] += self.body_viscous[k, c]
+        if ti.static(self.collision_load):
+            if dt > 0.0:
+                for c in ti.static(range(3)):
+                    load[c] += self.body_collision[k, c] / dt
+        return load[0], load[1], load[2]
+
+    @ti.func
+    def _body_pressure_load(self, start, end, cx, cy, theta, omega, ax, ay, alpha):
         """(Fx, Fy, M about G) of the face pressures, ``-sum P n l`` over the ring's face segments of
         length ``l`` (``dp`` on the square lattice);
         ``(ax, ay, alpha)`` the body's acceleration, ``omega`` its roll rate (for the faces' own
@@ -363,12 +386,8 @@ class MPSModel:
         and a step ``dt`` the reaction of this step's pair collisions on its particles, impulse / dt."""
         x, y, th = body.state[:3]
         ax, ay, alpha = body.acceleration
-        load = np.array(self.body_pressure_load(body.start, body.end, x, y, th, body.state[5], ax, ay, alpha),
-                        dtype=float)
-        load += np.array(self.read_body_sums(self.body_viscous, body.index), dtype=float)
-        if self.collision_load and dt:
-            load += self.read_body_collision(body.index) / dt
-        return load
+        return np.array(self.body_fluid_load(body.index, body.start, body.end, x, y, th, body.state[5],
+                                             ax, ay, alpha, dt if dt else 0.0), dtype=float)
 
     def advance_bodies(self, dt: float):
         t1 = self.time + dt
@@ -933,15 +952,19 @@ class MPSModel:
             self.cg_jacobi_iteration()
 
     @ti.kernel
-    def cg_solve_serial(self, max_iterations: ti.i32):
+    def cg_solve_serial(self, max_iterations: ti.i32) -> CG_STATUS:
         """The whole Jacobi-PCG loop in one launch, for serial models: loops nested in a ``while`` run
-        serially, and a launch from Python costs more than a small model's iteration (~0.2 ms)."""
+        serially, and a launch from Python costs more than a small model's iteration (~0.2 ms).
+        Returns :meth:`cg_status`'s triple."""
         while self.cg_scalar[4] == 0.0 and self.cg_scalar[5] < max_iterations:
             self.cg_jacobi_iteration()
+        return self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]
 
     @ti.kernel
-    def cg_status(self) -> ti.types.vector(3, ti.f64):
-        return ti.Vector([self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]])
+    def cg_status(self) -> CG_STATUS:
+        """(r.r, state: 0 running / 1 converged / 2 breakdown, iterations), as a tuple of scalars: a
+        Taichi vector return costs ~0.1 ms more a launch from Python."""
+        return self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]
 
     @ti.func
     def mg_matrix_half(self):
@@ -992,7 +1015,7 @@ class MPSModel:
         self.mg_precondition_half()
 
     @ti.kernel
-    def mg_solve_serial(self, max_iterations: ti.i32):
+    def mg_solve_serial(self, max_iterations: ti.i32) -> CG_STATUS:
         """The whole multigrid-PCG loop in one launch, for serial models (see :meth:`cg_solve_serial`);
         the same iterations as :meth:`solve_pressure_multigrid`'s host loop."""
         # precondition, matrix half, precondition, ...: the V-cycle written once (it is most of the code)
@@ -1001,13 +1024,13 @@ class MPSModel:
             self.mg_precondition_half()       # the first: p = z = M^-1 r0 (cg_start left p = 0)
             self.mg_matrix_half()
             go = 1 if self.cg_scalar[4] == 0.0 and self.cg_scalar[5] < max_iterations else 0
+        return self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]
 
     def solve_pressure_multigrid(self, bnorm: float) -> tuple[int, float]:
         self.mg.build()
         max_it = self.scene.solver.max_iterations
         if self.serial:
-            self.mg_solve_serial(max_it)
-            return self._cg_result(self.cg_status(), bnorm)
+            return self._cg_result(self.mg_solve_serial(max_it), bnorm)
         self.mg_step_precondition()       # p = z = M^-1 r0 (cg_start left p = 0)
         while True:
             self.mg_step_matrix()
@@ -1022,25 +1045,25 @@ class MPSModel:
         rr, _, its = status
         return int(its), math.sqrt(max(rr, 0.0)) / bnorm
 
-    def solve_pressure(self, bnorm: Optional[float] = None) -> tuple[int, float]:
+    def solve_pressure(self, bnorm: Optional[float] = None, start: Optional[tuple] = None) -> tuple[int, float]:
         """Preconditioned CG on A P = b, warm-started from the previous pressure, to
         ``||r|| <= tolerance ||b||`` (relative to the right-hand side, not to the first residual, which a
         warm start makes small).  Jacobi, or the multigrid V-cycle of :mod:`taichi_mps.multigrid`.
         ``bnorm``: ``||b||`` from a ``cg_start`` already made (the step's fused kernels); without it CG is
-        started here.  Returns (iterations, relative residual)."""
+        started here; ``start``: :meth:`cg_status` right after that start, where the launch that made it
+        returned it.  Returns (iterations, relative residual)."""
         if bnorm is None:
             bnorm = self.cg_start(self.scene.solver.tolerance)
         if bnorm == 0.0:
             return 0, 0.0
         if self.mg is not None:
-            rr0, state0, _ = self.cg_status()
+            rr0, state0, _ = self.cg_status() if start is None else start
             if state0 != 0.0:
                 return 0, math.sqrt(max(rr0, 0.0)) / bnorm
             return self.solve_pressure_multigrid(bnorm)
         max_it = self.scene.solver.max_iterations
         if self.serial:
-            self.cg_solve_serial(max_it)
-            return self._cg_result(self.cg_status(), bnorm)
+            return self._cg_result(self.cg_solve_serial(max_it), bnorm)
         done = 0
         while True:
             self.cg_iterations(CG_BLOCK)
@@ -1264,8 +1287,9 @@ class MPSModel:
 
     @ti.kernel
     def _mark_escaped(self, mask: ti.types.ndarray(), left: ti.f64, right: ti.f64, bottom: ti.f64,
-                      paddle: ti.types.vector(5, ti.f64)):
+                      shift: ti.f64, angle: ti.f64, hinge: ti.f64, wall_x: ti.f64, top: ti.f64):
         """``mask[i]`` = 1 for the fluid particles :meth:`_count_escaped` counts (for the diagnosis)."""
+        paddle = ti.Vector([shift, angle, hinge, wall_x, top])
         for i in range(self.n):
             mask[i] = 0
             if self.kind[i] == FLUID and self._escaped(self.position[i], left, right, bottom, paddle):
@@ -1315,9 +1339,10 @@ class MPSModel:
         return self.row_start[self.n]
 
     @ti.kernel
-    def pressure_system_serial(self, dt: ti.f64, tolerance: ti.f64) -> ti.types.vector(2, ti.f64):
+    def pressure_system_serial(self, dt: ti.f64, tolerance: ti.f64) -> (ti.f64, ti.f64, ti.f64, ti.f64, ti.f64):
         """Serial models: fill the PPE, pin groups with no Dirichlet neighbour, start CG; returns
-        (||b||, pinned unknowns).  (The group propagation's ``while`` would serialise a parallel model.)"""
+        (||b||, pinned unknowns, then :meth:`cg_status`'s triple).  (The group propagation's ``while``
+        would serialise a parallel model.)"""
         self._fill_pressure_equation(dt)
         self._init_groups()
         changed = 1
@@ -1325,14 +1350,16 @@ class MPSModel:
             changed = self._propagate_groups()
         pinned = self._pin_floating_groups()
         bnorm = self._cg_start(tolerance)
-        return ti.Vector([bnorm, ti.cast(pinned, ti.f64)])
+        return bnorm, ti.cast(pinned, ti.f64), self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]
 
     @ti.kernel
-    def finish_step(self, dt: ti.f64, restitution: ti.f64, left: ti.f64, right: ti.f64,
-                    bottom: ti.f64, paddle: ti.types.vector(5, ti.f64)) -> ti.types.vector(4, ti.f64):
+    def finish_step(self, dt: ti.f64, restitution: ti.f64, left: ti.f64, right: ti.f64, bottom: ti.f64,
+                    shift: ti.f64, angle: ti.f64, hinge: ti.f64, wall_x: ti.f64,
+                    top: ti.f64) -> (ti.f64, ti.f64, ti.f64, ti.f64):
         """Dummy pressures, the pressure gradient, the correction, collisions (DESIGN 3.4 steps 6-7) and
         the checks; returns (max fluid speed after the correction, neighbour overflows, particles off the
-        grid, fluid particles through a wall)."""
+        grid, fluid particles through a wall).  The paddle frame (:meth:`paddle_frame`) comes as five
+        scalars: a vector argument costs ~0.1 ms more a launch from Python."""
         self._extrapolate_dummy_pressure()
         self._pressure_acceleration()
         speed = self._correct(dt)
@@ -1341,9 +1368,8 @@ class MPSModel:
             self._apply_collisions(dt)
             if ti.static(self.wall_collision_distance > 0.0):
                 self._wall_collisions(dt)
-        escaped = self._count_escaped(left, right, bottom, paddle)
-        return ti.Vector([speed, ti.cast(self.flags[0], ti.f64), ti.cast(self.flags[1], ti.f64),
-                          ti.cast(escaped, ti.f64)])
+        escaped = self._count_escaped(left, right, bottom, ti.Vector([shift, angle, hinge, wall_x, top]))
+        return speed, ti.cast(self.flags[0], ti.f64), ti.cast(self.flags[1], ti.f64), ti.cast(escaped, ti.f64)
 
     def step(self, dt: float):
         """Advance by ``dt`` in the order of DESIGN 3.4; raises :class:`DivergenceError`."""
@@ -1358,14 +1384,15 @@ class MPSModel:
         entries = self.predict(dt)
         self._check_matrix_capacity(entries)
         tolerance = self.scene.solver.tolerance
+        start = None
         if self.serial:
-            bnorm, pinned = self.pressure_system_serial(dt, tolerance)
+            bnorm, pinned, *start = self.pressure_system_serial(dt, tolerance)
             self.last_floating_groups = int(pinned)
         else:
             self.fill_pressure_equation(dt)
             self.last_floating_groups = self.handle_floating_groups()
             bnorm = self.cg_start(tolerance)
-        its, res = self.solve_pressure(bnorm)
+        its, res = self.solve_pressure(bnorm, start)
         self.last_cg_iterations, self.last_cg_residual = its, res
         speed, overflow, out_of_grid, escaped = self.finish_step(
             dt, self.collision_restitution, *self.escape_bounds(self.time + dt))
@@ -1377,10 +1404,10 @@ class MPSModel:
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
 
     def escape_bounds(self, time: Optional[float] = None):
-        """(left, right, bottom, paddle frame) of the escape check at ``time`` (default now): the
-        tank's wall layers (left at the piston's furthest retreat) and :meth:`paddle_frame`."""
+        """(left, right, bottom, then the five of :meth:`paddle_frame`) of the escape check at ``time``
+        (default now): the tank's wall layers (left at the piston's furthest retreat) and the paddle's."""
         return (self.escape_left, self.scene.tank.length + 0.5 * self.dp, -0.5 * self.dp,
-                ti.Vector(self.paddle_frame(time)))
+                *self.paddle_frame(time))
 
     def paddle_frame(self, time: Optional[float] = None) -> tuple[float, float, float, float, float]:
         """(shift, angle, hinge height, rest x of the wall layer, top) of the wave-maker at ``time``
