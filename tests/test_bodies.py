@@ -187,7 +187,10 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     the same changes give +10.4 % to +13.3 % (6 runs: mean +11.4 %, SD 1.1 %; damping 0.45-0.51).
     Since the fluid rows' divergence counts the body particles' velocities
     (``fluid_rows_see_boundary_velocity: bodies``): +1.1 %, damping 0.355 (+12.9 % and 0.528 before,
-    the same driver and day).
+    the same driver and day).  2026-12-20, after a change that moved only the rounding (fewer launches
+    a step): -1.1 %, damping 0.350, and over shorter windows from 1.6 s to 4 / 5 / 6 / 8 s +5.5 /
+    +7.2 / +7.1 / +3.9 % (damping 0.43 / 0.41 / 0.36 / 0.35): the estimate still wanders by several
+    per cent with the window, so the run stays 10 s.
 
     Measured over 1.6-6 s before that: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x), from the
     interval-mean moments of ``bodies.csv`` (0.1288, +11.9 %, with a 0.02-s interval of 10 steps;
