@@ -1,4 +1,4 @@
-"""Memoise the source excerpts Taichi's Python frontend formats for every AST node it transforms.
+"""Memoise what Taichi's Python frontend re-reads and re-formats each time it transforms a kernel.
 
 Taichi (1.7) turns each kernel's Python AST into its own IR every time a kernel is materialised: on the
 first call after every ``ti.init`` and for every new instance of a ``data_oriented`` class, offline
@@ -9,8 +9,11 @@ most of the cost of building a model when the kernel cache is warm (README, "Sta
 
 The excerpt depends only on the kernel's source text, where the kernel sits in its file and the node's
 position, so :func:`install` caches it under those keys and returns the very string Taichi would have
-built: error messages are unchanged. It patches one private method, and only where that method has the
-shape this module was written against (``TAICHI_MPS_FRONTEND_CACHE=0`` turns it off).
+built: error messages are unchanged. The frontend also re-reads each kernel's and ``ti.func``'s source
+(``inspect.getsourcelines``, which tokenises the file from the function's first line: another ~20 % of
+its time); that is cached by the function's code object, which fixes its source for the life of the
+process, and handed out as a fresh list each time. Both patches touch private names, and only where
+they have the shape this module was written against (``TAICHI_MPS_FRONTEND_CACHE=0`` turns both off).
 """
 from __future__ import annotations
 
@@ -60,4 +63,46 @@ def install() -> bool:
     get_pos_info.__wrapped__ = original
     get_pos_info.__doc__ = original.__doc__
     ASTTransformerContext.get_pos_info = get_pos_info
+    _memoise_source_reads()
     return True
+
+
+def _memoise_source_reads():
+    """Cache ``getsourcelines`` / ``getsourcefile`` as Taichi's kernel module calls them, by code object."""
+    try:
+        from taichi.lang import kernel_impl
+    except ImportError:
+        return
+    lines_of, file_of = getattr(kernel_impl, "getsourcelines", None), getattr(kernel_impl, "getsourcefile", None)
+    if lines_of is None or file_of is None or getattr(lines_of, "_taichi_mps_memoised", False):
+        return
+    lines_cache: dict = {}
+    file_cache: dict = {}
+
+    def _code(obj):
+        return getattr(obj, "__code__", None)
+
+    def getsourcelines(obj):
+        code = _code(obj)
+        if code is None:
+            return lines_of(obj)
+        hit = lines_cache.get(code)
+        if hit is None:
+            lines, start = lines_of(obj)
+            hit = lines_cache[code] = (tuple(lines), start)
+        return list(hit[0]), hit[1]
+
+    def getsourcefile(obj):
+        code = _code(obj)
+        if code is None:
+            return file_of(obj)
+        hit = file_cache.get(code)
+        if hit is None:
+            hit = file_cache[code] = file_of(obj)
+        return hit
+
+    for patched, original in ((getsourcelines, lines_of), (getsourcefile, file_of)):
+        patched._taichi_mps_memoised = True
+        patched.__wrapped__ = original
+    kernel_impl.getsourcelines = getsourcelines
+    kernel_impl.getsourcefile = getsourcefile

@@ -61,3 +61,19 @@ def test_a_kernel_error_still_quotes_the_offending_line():
     with pytest.raises(ti.TaichiCompilationError) as again:         # the same excerpt from the cache
         broken()
     assert str(again.value) == message
+
+
+def test_memoised_source_reads_equal_inspect_and_hand_out_fresh_lists():
+    import inspect
+
+    from taichi.lang import kernel_impl
+
+    assert frontend_cache.install()
+    read = kernel_impl.getsourcelines
+    assert getattr(read, "_taichi_mps_memoised", False)
+    first, start = read(_kernels)
+    assert (first, start) == inspect.getsourcelines(_kernels)
+    first.append("# a transform may edit its copy\n")
+    again, _ = read(_kernels)
+    assert again == inspect.getsourcelines(_kernels)[0]
+    assert kernel_impl.getsourcefile(_kernels) == inspect.getsourcefile(_kernels)
