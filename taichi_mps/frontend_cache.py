@@ -76,33 +76,26 @@ def _memoise_source_reads():
     lines_of, file_of = getattr(kernel_impl, "getsourcelines", None), getattr(kernel_impl, "getsourcefile", None)
     if lines_of is None or file_of is None or getattr(lines_of, "_taichi_mps_memoised", False):
         return
-    lines_cache: dict = {}
-    file_cache: dict = {}
-
-    def _code(obj):
-        return getattr(obj, "__code__", None)
-
-    def getsourcelines(obj):
-        code = _code(obj)
-        if code is None:
-            return lines_of(obj)
-        hit = lines_cache.get(code)
-        if hit is None:
-            lines, start = lines_of(obj)
-            hit = lines_cache[code] = (tuple(lines), start)
-        return list(hit[0]), hit[1]
-
-    def getsourcefile(obj):
-        code = _code(obj)
-        if code is None:
-            return file_of(obj)
-        hit = file_cache.get(code)
-        if hit is None:
-            hit = file_cache[code] = file_of(obj)
-        return hit
-
+    getsourcelines = _by_code_object(lines_of, lambda hit: (list(hit[0]), hit[1]))   # a fresh list
+    getsourcefile = _by_code_object(file_of, lambda hit: hit)
     for patched, original in ((getsourcelines, lines_of), (getsourcefile, file_of)):
         patched._taichi_mps_memoised = True
         patched.__wrapped__ = original
     kernel_impl.getsourcelines = getsourcelines
     kernel_impl.getsourcefile = getsourcefile
+
+
+def _by_code_object(read, hand_out):
+    """``read(obj)`` cached by ``obj.__code__`` (objects without one are read each time)."""
+    cache: dict = {}
+
+    def memoised(obj):
+        code = getattr(obj, "__code__", None)
+        if code is None:
+            return read(obj)
+        hit = cache.get(code)
+        if hit is None:
+            hit = cache[code] = read(obj)
+        return hand_out(hit)
+
+    return memoised
