@@ -2,7 +2,8 @@
 # (5.5 m x 1.5 m, 0.9 m deep, piston, 1:2 beach from 4.0 m, 1.0 m sponge; T = 0.8 s, H = 0.029 m)
 # with the 0.3 m x 0.1 m box at 1.05 m from the paddle's rest position, its centre of gravity fixed on
 # the still waterline, free to roll, I = 0.36 kg m^2.  dt = 0.0004 s, 10 s, dp = 0.004 (the paper's).
-# Potential flow predicts a steady roll amplitude of about 3.7 deg (M_B about 1.45 N m).
+# Potential flow predicts a steady roll amplitude of about 3.7 deg (M_B about 1.45 N m) in open water,
+# and 2.36 deg in this tank, where the paddle 1.05 m away reflects the body's waves (`taichi-mps check`).
 name: box_in_waves
 physics: {gravity: 9.8, density: 1000.0, viscosity: 1.01e-6}
 discretisation: {spacing: 0.004}
