@@ -307,12 +307,6 @@ class MPSModel:
         return out
 
     @ti.kernel
-    def body_pressure_load(self, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
-                           omega: ti.f64, ax: ti.f64, ay: ti.f64, alpha: ti.f64) -> ti.types.vector(3, ti.f64):
-        """(Fx, Fy, M about G) of the face pressures (:meth:`_body_pressure_load`)."""
-        return self._body_pressure_load(start, end, cx, cy, theta, omega, ax, ay, alpha)
-
-    @ti.kernel
     def body_fluid_load(self, k: ti.i32, start: ti.i32, end: ti.i32, cx: ti.f64, cy: ti.f64, theta: ti.f64,
                         omega: ti.f64, ax: ti.f64, ay: ti.f64, alpha: ti.f64,
                         dt: ti.f64) -> (ti.f64, ti.f64, ti.f64):
