@@ -26,7 +26,8 @@ _MAX_ENTRIES = 200_000
 
 
 def install() -> bool:
-    """Patch Taichi's ``get_pos_info`` with a memoising wrapper once; returns whether it is in place."""
+    """Patch Taichi's ``get_pos_info`` and its kernel module's source reads with memoising wrappers,
+    once; returns whether the excerpt memo is in place."""
     if os.environ.get("TAICHI_MPS_FRONTEND_CACHE", "1") == "0":
         return False
     try:

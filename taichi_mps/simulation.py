@@ -36,8 +36,8 @@ _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
 
 
 def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
-    """(Re)initialise Taichi in float64 with the offline kernel cache on, its frontend's source excerpts
-    memoised (:mod:`taichi_mps.frontend_cache`)."""
+    """(Re)initialise Taichi in float64 with the offline kernel cache on, its frontend's source reads
+    and excerpts memoised (:mod:`taichi_mps.frontend_cache`)."""
     frontend_cache.install()
     kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN)
     if threads:
