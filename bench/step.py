@@ -110,13 +110,11 @@ def timing(name, fn):
     return wrapped
 
 
-names = {"predict": "predict (explicit, neighbours, density, surface, row sizes)",
+names = {"predict": "predict (sponges, explicit, neighbours, density, surface, row sizes)",
          "fill_pressure_equation": "PPE fill", "handle_floating_groups": "singular groups",
          "cg_start": "CG start", "finish_step": "finish (gradient, correction, collisions, checks)"}
 if model.piston is not None:
     names.update({"move_piston": "wave-maker", "move_flap": "wave-maker"})
-if model.has_sponges:
-    names["update_sponges"] = "sponges"
 if model.has_bodies:
     names["advance_bodies"] = "bodies (loads, integration, moving the particles)"
 if model.mg is not None:

@@ -31,15 +31,12 @@ def capture(sim, state: dict = None) -> dict:
     copy of this step's particle state already taken, saves copying positions, velocities, pressure."""
     m = sim.model
     if state is None:
-        state = {"position": m.position.to_numpy(), "velocity": m.velocity.to_numpy(),
-                 "pressure": m.pressure.to_numpy()}
+        state = m.state()
     return {
         "position": state["position"],
         "velocity": state["velocity"],
         "pressure": state["pressure"],
-        "pressure_previous": m.pressure_previous.to_numpy(),
-        "neighbour": m.neighbour.to_numpy(),
-        "neighbour_count": m.neighbour_count.to_numpy(),
+        **m.restart_arrays(),
         "time": np.float64(m.time),
         "step": np.int64(m.step_count),
         "cg_iterations": np.asarray(sim._cg_iterations, dtype=np.int64),

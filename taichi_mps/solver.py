@@ -213,6 +213,10 @@ class MPSModel:
             self.piston = paddle_motion(scene)
         self.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
         self.has_sponges = any(strength > 0 for _, _, strength in self.sponges)
+        #: (side: 0 left / 1 right, length, strength) of each sponge layer, as the kernels read them (the
+        #: strengths may change between runs: ``Simulation.set_parameter``)
+        self.sponge_layer = ti.Vector.field(3, ti.f64, max(1, len(self.sponges)))
+        self._write_sponge_layers()
         self.escape_left = -0.5 * dp - (0.5 * self.piston.stroke if self.piston else 0.0)
         paddle_wall = (particles.boundary == PISTON) & (particles.kind == WALL)
         self.paddle_rest = ((float(particles.position[paddle_wall, 0].min()),
@@ -506,20 +510,35 @@ class MPSModel:
                 self.position[i] = r + ti.Vector([0.0, hinge])
                 self.velocity[i] = rate * ti.Vector([r[1], -r[0]])
 
-    @ti.kernel
-    def sponge_rates(self, side: ti.i32, length: ti.f64, strength: ti.f64, tank_length: ti.f64):
-        """Add phi(x) = strength |x - x0| / length inside a layer (eq. 21) to each fluid particle."""
+    def _write_sponge_layers(self):
+        layers = np.zeros((max(1, len(self.sponges)), 3))
+        for k, (side, length, strength) in enumerate(self.sponges):
+            layers[k] = (0.0 if side == "left" else 1.0, length, strength)
+        self.sponge_layer.from_numpy(layers)
+
+    @ti.func
+    def _sponge_rates(self):
+        """phi(x) of eq. 21 at each fluid particle, the sum over the sponge layers (in the scene's order)
+        of ``strength * depth / length`` inside each, ``depth`` the distance in from the layer's inner
+        edge; zero elsewhere and on boundary particles."""
+        tank_length = self.scene.tank.length
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
+            rate = 0.0
             if self.kind[i] == FLUID:
                 x = self.position[i][0]
-                depth_in = 0.0
-                if side == 0:
+                for k in ti.static(range(len(self.sponges))):
+                    side, length, strength = self.sponge_layer[k][0], self.sponge_layer[k][1], self.sponge_layer[k][2]
                     depth_in = length - x
-                else:
-                    depth_in = x - (tank_length - length)
-                if depth_in > 0.0:
-                    self.sponge_rate[i] += strength * ti.min(depth_in, length) / length
+                    if side != 0.0:
+                        depth_in = x - (tank_length - length)
+                    if strength > 0.0 and depth_in > 0.0:
+                        rate += strength * ti.min(depth_in, length) / length
+            self.sponge_rate[i] = rate
+
+    @ti.kernel
+    def sponge_rates(self):
+        self._sponge_rates()
 
     # ------------------------------------------------------------------ explicit stage (eqs. 13-14)
     @ti.kernel
@@ -1308,10 +1327,10 @@ class MPSModel:
 
     # ------------------------------------------------------------------ one step
     def update_sponges(self):
-        self.sponge_rate.fill(0.0)
-        for side, length, strength in self.sponges:
-            if strength > 0:
-                self.sponge_rates(0 if side == "left" else 1, length, strength, self.scene.tank.length)
+        """Re-read the sponge layers (after a change of strength) and set phi at the current positions
+        (a step does the latter itself, in :meth:`predict`)."""
+        self._write_sponge_layers()
+        self.sponge_rates()
 
     # ------------------------------------------------------------------ one step, in few launches
     # A launch from Python costs ~0.2 ms here, more than most of a small model's loops, so a step runs as
@@ -1319,10 +1338,12 @@ class MPSModel:
     # parallel or serial setting, so the arithmetic is that of the stages launched one by one).
     @ti.kernel
     def predict(self, dt: ti.f64) -> ti.i32:
-        """Explicit stage, neighbour lists at r*, number density, free surface and the PPE's row sizes
-        (DESIGN 3.4 steps 2-4); returns the number of off-diagonal matrix entries."""
+        """Sponge rates, explicit stage, neighbour lists at r*, number density, free surface and the PPE's
+        row sizes (DESIGN 3.4 steps 2-4); returns the number of off-diagonal matrix entries."""
         self.flags[0] = 0
         self.flags[1] = 0
+        if ti.static(len(self.sponges) > 0):
+            self._sponge_rates()
         self._viscous_and_body_forces()
         self._advance_explicit(dt)
         self._count_cells()
@@ -1373,8 +1394,6 @@ class MPSModel:
                 self.move_flap(self.piston.angle(t1), self.piston.angular_velocity(t1), self.piston.hinge_height)
             else:
                 self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
-        if self.has_sponges:
-            self.update_sponges()
         entries = self.predict(dt)
         self._check_matrix_capacity(entries)
         tolerance = self.scene.solver.tolerance
@@ -1515,13 +1534,49 @@ class MPSModel:
         return self.pressure.to_numpy(), its, res
 
     # ------------------------------------------------------------------ state access (numpy copies)
+    # ``Field.to_numpy`` is a kernel launch per field (~0.3 ms each here, whatever the size of a small
+    # model), so the copies an output or a checkpoint takes are made by one launch each.
+    @ti.kernel
+    def _copy_state_out(self, position: ti.types.ndarray(), velocity: ti.types.ndarray(),
+                        pressure: ti.types.ndarray(), number_density: ti.types.ndarray(),
+                        surface: ti.types.ndarray()):
+        ti.loop_config(serialize=self.streaming_serial)
+        for i in range(self.n):
+            for d in ti.static(range(2)):
+                position[i, d] = self.position[i][d]
+                velocity[i, d] = self.velocity[i][d]
+            pressure[i] = self.pressure[i]
+            number_density[i] = self.number_density[i]
+            surface[i] = self.is_surface[i]
+
+    @ti.kernel
+    def _copy_restart_out(self, pressure_previous: ti.types.ndarray(), neighbour_count: ti.types.ndarray(),
+                          neighbour: ti.types.ndarray()):
+        ti.loop_config(serialize=self.streaming_serial)
+        for i in range(self.n):
+            pressure_previous[i] = self.pressure_previous[i]
+            count = self.neighbour_count[i]
+            neighbour_count[i] = count
+            for k in range(count):
+                neighbour[i, k] = self.neighbour[i, k]
+
+    def restart_arrays(self) -> dict:
+        """Numpy copies of what a restart needs beyond :meth:`state`'s positions, velocities and pressure:
+        the warm start's older pressure and the last step's neighbour lists (slots past a particle's
+        count, which nothing reads, are zero)."""
+        out = {"pressure_previous": np.empty(self.n), "neighbour_count": np.empty(self.n, dtype=np.int32),
+               "neighbour": np.zeros((self.n, MAX_NEIGHBOURS), dtype=np.int32)}
+        self._copy_restart_out(out["pressure_previous"], out["neighbour_count"], out["neighbour"])
+        return out
+
     def state(self) -> dict:
+        copies = {"position": np.empty((self.n, 2)), "velocity": np.empty((self.n, 2)),
+                  "pressure": np.empty(self.n), "number_density": np.empty(self.n),
+                  "surface": np.empty(self.n, dtype=np.int32)}
+        self._copy_state_out(copies["position"], copies["velocity"], copies["pressure"], copies["number_density"],
+                             copies["surface"])
         return {
-            "position": self.position.to_numpy(),
-            "velocity": self.velocity.to_numpy(),
-            "pressure": self.pressure.to_numpy(),
-            "number_density": self.number_density.to_numpy(),
-            "surface": self.is_surface.to_numpy(),
+            **copies,
             "kind": self.particles.kind,
             "material": self._material,
             "bodies": np.array([b.state[:3] for b in self.bodies]).reshape(-1, 3),

@@ -154,3 +154,32 @@ def test_a_checkpoint_from_before_a_new_key_still_matches_its_scene():
     assert scene_mismatch(SimpleNamespace(scene=scene), {"parameters": json.dumps(written)}) == [
         "discretisation.lattice: checkpoint None, scene 'square'",
         "discretisation.retired_key: checkpoint 1.0, scene None"]
+
+
+def test_state_and_restart_copies_are_the_fields_themselves():
+    """MPSModel.state and restart_arrays copy the fields in one launch each: the same values, shapes
+    and types as Field.to_numpy, and each particle's neighbour list up to its count (the checkpoint's
+    slots past the count are zero and never read)."""
+    import numpy as np
+
+    import taichi_mps.solver as solver
+    from helpers import box_scene, model_for
+
+    scene = box_scene(0.02, length=0.6, depth=0.3)
+    model, _ = model_for(scene)
+    for _ in range(3):
+        model.step(scene.time.dt)
+    state, restart = model.state(), model.restart_arrays()
+    for key, field in (("position", model.position), ("velocity", model.velocity), ("pressure", model.pressure),
+                       ("number_density", model.number_density), ("surface", model.is_surface)):
+        expected = field.to_numpy()
+        assert state[key].dtype == expected.dtype and state[key].shape == expected.shape
+        assert np.array_equal(state[key], expected), key
+    assert np.array_equal(restart["pressure_previous"], model.pressure_previous.to_numpy())
+    count = model.neighbour_count.to_numpy()
+    assert np.array_equal(restart["neighbour_count"], count) and count.max() > 0
+    lists = model.neighbour.to_numpy()
+    assert restart["neighbour"].shape == (model.n, solver.MAX_NEIGHBOURS)
+    used = np.arange(solver.MAX_NEIGHBOURS)[None, :] < count[:, None]
+    assert np.array_equal(restart["neighbour"][used], lists[used])
+    assert not restart["neighbour"][~used].any()
