@@ -12,6 +12,7 @@ physics.  Use it from scripts::
 from __future__ import annotations
 
 import math
+import os
 import subprocess
 import sys
 import time as _time
@@ -37,9 +38,17 @@ _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
 
 def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
     """(Re)initialise Taichi in float64 with the offline kernel cache on, its frontend's source reads
-    and excerpts memoised (:mod:`taichi_mps.frontend_cache`)."""
+    and excerpts memoised (:mod:`taichi_mps.frontend_cache`), and Taichi's own control-flow-graph
+    optimisation of its IR off (``cfg_optimization``: store forwarding and dead-store elimination
+    across the kernel, which LLVM does again after it).  Measured 2026-12-20 (2-core Intel Xeon, one
+    process per configuration, interleaved): the cold compile of the forced-roll scene's model and
+    first step 17.0-18.3 s with it, 10.9-11.2 s without; a step of that scene (5,448 particles), of
+    the 23,018-particle dam break and of the paper-size tank (parallel loops) equal within the host's
+    spread (e.g. 454-473 against 457-460 ms at the paper's size), and the same positions to the last
+    digit printed.  ``TAICHI_MPS_CFG_OPTIMIZATION=1`` turns it back on."""
     frontend_cache.install()
-    kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN)
+    kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN,
+                  cfg_optimization=os.environ.get("TAICHI_MPS_CFG_OPTIMIZATION", "0") == "1")
     if threads:
         kwargs["cpu_max_num_threads"] = int(threads)
     ti.init(**kwargs)
