@@ -249,6 +249,8 @@ class Gauge(_Section):
     x: Optional[float] = None
     point: Optional[tuple[float, float]] = None
     radius: Optional[float] = Field(None, gt=0)
+    direction: Optional[Literal["right", "left"]] = Field(
+        None, description="front gauges: the way the front runs (default right, +x)")
 
 
 class Frames(_Section):
@@ -430,6 +432,8 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append((f"gauges[{i}].x", None, f"required for a {g.type} gauge"))
             elif not 0.0 <= g.x <= L:
                 problems.append((f"gauges[{i}].x", g.x, f"must lie inside the tank, 0 <= x <= {L}"))
+        if g.direction is not None and g.type != "front":
+            problems.append((f"gauges[{i}].direction", g.direction, f"only a front gauge has a direction, not a {g.type} gauge"))
         if g.type == "pressure":
             if g.point is None:
                 problems.append((f"gauges[{i}].point", None, "required for a pressure gauge"))

@@ -9,7 +9,9 @@ Gauges are evaluated in numpy on the state copied at output intervals (never per
   :func:`~taichi_mps.scene.lattice_geometry`), so a still surface at ``depth`` reads exactly ``depth``.
   ``elevation`` reports it minus the still-water depth; ``column_height`` reports it as is.
 * ``front``: fluid particles within two spacings of the floor, sorted by ``x`` and walked from the
-  leftmost with the same gap rule; the front is the last centre plus ``dp/2``.
+  leftmost with the same gap rule; the front is the last centre plus ``dp/2``.  With
+  ``direction: left`` (water released from the right wall) the walk starts from the rightmost and the
+  front is the last centre minus ``dp/2``.
 * ``pressure``: mean pressure of fluid particles within ``radius`` (default two spacings) of ``point``.
 A gauge with no particle to read reports NaN.
 """
@@ -42,10 +44,11 @@ def surface_height(fluid_pos: np.ndarray, x: float, dp: float, half_row: Optiona
     return np.nan if top is None else top + (0.5 * dp if half_row is None else half_row)
 
 
-def front_position(fluid_pos: np.ndarray, dp: float) -> float:
+def front_position(fluid_pos: np.ndarray, dp: float, direction: str = "right") -> float:
     floor = fluid_pos[:, 1] < 2.0 * dp
-    right = _walk(fluid_pos[floor, 0], dp)
-    return np.nan if right is None else right + 0.5 * dp
+    sign = 1.0 if direction == "right" else -1.0
+    lead = _walk(sign * fluid_pos[floor, 0], dp)
+    return np.nan if lead is None else sign * (lead + 0.5 * dp)
 
 
 def mean_pressure(fluid_pos: np.ndarray, fluid_p: np.ndarray, point, radius: float) -> float:
@@ -70,7 +73,7 @@ def evaluate_gauges(scene, state: dict) -> dict:
         elif g.type == "column_height":
             out[g.name] = surface_height(pos, g.x, dp, half_row)
         elif g.type == "front":
-            out[g.name] = front_position(pos, dp)
+            out[g.name] = front_position(pos, dp, g.direction or "right")
         elif g.type == "pressure":
             out[g.name] = mean_pressure(pos, state["pressure"][fluid], g.point, g.radius or 2.0 * dp)
     return out

@@ -55,6 +55,15 @@ def test_every_problem_reported_at_once():
     assert "gauges[0].x" in keys and "gauges[1].name" in keys and "gauges[1].point" in keys
 
 
+def test_gauge_direction_only_on_a_front_and_only_left_or_right():
+    for gauge in ({"name": "g", "type": "elevation", "x": 0.5, "direction": "left"},
+                  {"name": "f", "type": "front", "direction": "up"}):
+        with pytest.raises(ConfigError) as exc:
+            load_scene(dict(BASE, gauges=[gauge]))
+        assert "gauges[0].direction" in _keys(exc.value)
+    assert load_scene(dict(BASE, gauges=[{"name": "f", "type": "front", "direction": "left"}])).gauges[0].direction == "left"
+
+
 def test_missing_required_and_depth_or_blocks():
     with pytest.raises(ConfigError) as exc:
         load_scene({k: v for k, v in BASE.items() if k != "time"})

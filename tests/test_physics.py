@@ -165,6 +165,38 @@ def test_projected_warm_start_is_the_a_norm_closest_combination():
         assert a_norm(x0 - exact) < 0.999 * a_norm(other - exact)
 
 
+def test_a_dam_break_released_leftward_mirrors_the_rightward_one():
+    """The same column against the right wall with ``direction: left`` on the front gauge: front,
+    wall height and every particle mirror the usual dam break's up to the impact (the solver has no
+    preferred side; the probe walks from the other end).  Measured: fronts within 1e-14 m, heights
+    1e-13 m, particles 1.3e-12 m after 300 steps; 1e-6 m leaves room for rounding to grow."""
+    from taichi_mps.config import load_scene
+
+    def run(x0, x1, sign):
+        L = 0.4
+        scene = load_scene({"name": "mirror", "discretisation": {"spacing": 0.01}, "time": {"dt": 5e-4, "end": 0.15},
+                            "tank": {"length": L, "height": 0.3}, "water": {"blocks": [{"x": [x0, x1], "y": [0.0, 0.2]}]},
+                            "gauges": [{"name": "front", "type": "front", "direction": "right" if sign > 0 else "left"},
+                                       {"name": "wall", "type": "column_height", "x": 0.005 if sign > 0 else L - 0.005}],
+                            "output": {"interval": 0.01}})
+        sim = Simulation(scene)
+        assert sim.run() == "completed", sim.diagnosis
+        h, st = sim.histories(), sim.state()
+        pos = st["position"][st["kind"] == FLUID]
+        if sign < 0:
+            pos[:, 0] = L - pos[:, 0]
+        return (h["front"] if sign > 0 else L - h["front"]), h["wall"], pos
+
+    front_r, wall_r, pos_r = run(0.0, 0.1, +1)
+    front_l, wall_l, pos_l = run(0.3, 0.4, -1)
+    assert front_r[0] == pytest.approx(0.1, abs=1e-12) and front_l[0] == pytest.approx(0.1, abs=1e-12)
+    assert front_r[-1] > 0.25                                       # it ran most of the way
+    assert np.abs(front_r - front_l).max() < 1e-6
+    assert np.abs(wall_r - wall_l).max() < 1e-6
+    from scipy.spatial import cKDTree
+    assert pos_r.shape == pos_l.shape and cKDTree(pos_l).query(pos_r)[0].max() < 1e-6
+
+
 def test_dam_break_front_advances_monotonically():
     """Column 0.1 m x 0.2 m at dp = 0.005 through the impact on the far wall (0.4 m) to t = 0.6 s.
     The front gauge resolves one particle spacing, so 'monotonic' allows one spacing back."""
