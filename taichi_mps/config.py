@@ -611,6 +611,32 @@ def scene_warnings(scene: Scene) -> list[str]:
         if courant > 0.5:
             out.append(f"time.dt = {scene.time.dt}: long-wave Courant number {courant:.3g} above 0.5")
         out.extend(_floating_body_warnings(scene))
+        out.extend(_gauge_placement_warnings(scene))
+    return out
+
+
+def _gauge_placement_warnings(scene: Scene) -> list[str]:
+    """An elevation or column-height gauge that reads no free surface at the start: one over a body
+    (it reads the water under the hull) or over a beach that rises above the still water (dry)."""
+    out = []
+    depth = scene.water.depth
+    for i, g in enumerate(scene.gauges):
+        if g.type not in ("elevation", "column_height") or g.x is None:
+            continue
+        for b in scene.bodies:
+            poly = b.polygon()
+            if poly is not None:
+                left, right = float(poly[:, 0].min()), float(poly[:, 0].max())
+            else:
+                left, right = b.center[0] - 0.5 * b.extent[0], b.center[0] + 0.5 * b.extent[0]
+            if left <= g.x <= right:
+                out.append(f"gauges[{i}].x = {g.x}: under body '{b.name}' (x {left:.4g} to {right:.4g} m at the "
+                           "start), where the gauge reads the water under the hull, not a free surface")
+        beach = scene.beach
+        if beach is not None and (g.x - beach.start) * beach.slope >= depth:
+            shore = beach.start + depth / beach.slope
+            out.append(f"gauges[{i}].x = {g.x}: beyond the still shoreline at x = {shore:.4g} m (the beach is "
+                       "above the still water there), so it reads NaN where the beach is dry")
     return out
 
 

@@ -160,3 +160,20 @@ def test_every_shipped_scene_loads_and_is_named_after_its_file():
     for path in scenes:
         scene = load_scene(path)
         assert scene.name == path.stem, path
+
+
+def test_a_gauge_over_a_body_or_a_dry_beach_warns():
+    """Under the box (0.45-0.75 m) at 0.6 m, beside it at 0.8 m; over the 1:2 beach from 1.5 m, which
+    meets the still water at 1.5 + 0.4 / 0.5 = 2.3 m: under water at 1.8 m, dry at 2.4 m."""
+    from taichi_mps.config import scene_warnings
+
+    scene = load_scene(dict(WAVES, wavemaker={"period": 1.0, "height": 0.05}, tank={"length": 2.5, "height": 0.8}, beach={"start": 1.5, "slope": 0.5},
+                            bodies=[{"name": "box", "size": [0.3, 0.1], "center": [0.6, 0.4], "density": 500}],
+                            gauges=[{"name": "a", "type": "elevation", "x": 0.6},
+                                    {"name": "b", "type": "elevation", "x": 0.8},
+                                    {"name": "c", "type": "column_height", "x": 1.8},
+                                    {"name": "d", "type": "elevation", "x": 2.4}]))
+    placed = [w for w in scene_warnings(scene) if w.startswith("gauges[")]
+    assert len(placed) == 2, placed
+    assert placed[0].startswith("gauges[0].x = 0.6: under body 'box'")
+    assert placed[1].startswith("gauges[3].x = 2.4: beyond the still shoreline at x = 2.3 m")
