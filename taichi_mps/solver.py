@@ -1468,7 +1468,11 @@ class MPSModel:
         else:
             idx = fl[np.argsort(-np.nan_to_num(speed, nan=np.inf))[:5]]
         where = ", ".join(f"#{i} at ({pos[i, 0]:.4g}, {pos[i, 1]:.4g}) speed {np.linalg.norm(vel[i]):.3g}" for i in idx)
-        return f"step {self.step_count}, t = {self.time:.5g} s: {what}; particles {where}"
+        hint = ""
+        if out.any() and not bad.any() and np.any(pos[idx, 1] > self.scene.tank.height):
+            hint = (f" (over the top of a wall: tank.height = {self.scene.tank.height:g} m is too low for this "
+                    "splash; a taller tank keeps it in)")
+        return f"step {self.step_count}, t = {self.time:.5g} s: {what}; particles {where}{hint}"
 
     # ------------------------------------------------------------------ operator access (tests, tools)
     @ti.kernel

@@ -183,3 +183,28 @@ def test_state_and_restart_copies_are_the_fields_themselves():
     used = np.arange(solver.MAX_NEIGHBOURS)[None, :] < count[:, None]
     assert np.array_equal(restart["neighbour"][used], lists[used])
     assert not restart["neighbour"][~used].any()
+
+
+def test_a_splash_over_the_wall_top_is_diagnosed_as_such():
+    """A fluid particle put above the tank's top and past the right wall stops the step with the
+    escape diagnosis, which then names the wall height; one through the floor does not."""
+    import numpy as np
+    from taichi_mps.config import load_scene
+    from taichi_mps.scene import FLUID
+    from taichi_mps.simulation import Simulation
+    from taichi_mps.solver import DivergenceError
+
+    data = {**SCENE, "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
+            "tank": {"length": 0.4, "height": 0.3}}
+    for where, named in (((0.45, 0.35), True), ((0.2, -0.1), False)):
+        sim = Simulation(load_scene(data))
+        model = sim.model
+        pos = model.position.to_numpy()
+        fluid = np.flatnonzero(sim.particles.kind == FLUID)
+        top = fluid[np.argmax(pos[fluid, 0] + pos[fluid, 1])]
+        pos[top] = where
+        model.position.from_numpy(pos)
+        model.position_n.from_numpy(pos)
+        with pytest.raises(DivergenceError, match=f"left the tank; particles #{top} ") as err:
+            model.step(0.002)
+        assert ("over the top of a wall: tank.height = 0.3 m" in str(err.value)) == named, str(err.value)
