@@ -199,7 +199,7 @@ def _bodies_against_measured_waves(result, scene, piston):
         if "waves" not in entry:
             continue
         upstream = [(name, g) for name, g in result["gauges"].items()
-                    if g["x"] < spec.gravity_centre[0] - 0.5 * spec.size[0] and g.get("waves")]
+                    if g["x"] < spec.x_range[0] and g.get("waves")]
         if not upstream:
             continue
         name, g = max(upstream, key=lambda item: item[1]["x"])

@@ -195,6 +195,15 @@ class Body(_Section):
         return tuple(self.size) if self.size is not None else (0.0, 0.0)
 
     @property
+    def x_range(self) -> tuple[float, float]:
+        """Leftmost and rightmost x of the upright outline."""
+        poly = self.polygon()
+        if poly is not None:
+            return float(poly[:, 0].min()), float(poly[:, 0].max())
+        half = 0.5 * self.extent[0]
+        return self.center[0] - half, self.center[0] + half
+
+    @property
     def keel(self) -> float:
         """Height of the upright outline's lowest point."""
         if self.shape == "polygon" and self.polygon() is not None:
@@ -624,11 +633,7 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
         if g.type not in ("elevation", "column_height") or g.x is None:
             continue
         for b in scene.bodies:
-            poly = b.polygon()
-            if poly is not None:
-                left, right = float(poly[:, 0].min()), float(poly[:, 0].max())
-            else:
-                left, right = b.center[0] - 0.5 * b.extent[0], b.center[0] + 0.5 * b.extent[0]
+            left, right = b.x_range
             if left <= g.x <= right:
                 out.append(f"gauges[{i}].x = {g.x}: under body '{b.name}' (x {left:.4g} to {right:.4g} m at the "
                            "start), where the gauge reads the water under the hull, not a free surface")

@@ -259,3 +259,36 @@ def test_analyze_gives_a_circle_heaving_in_waves_its_boundary_element_theory(tmp
     tank = entry["potential_flow_tank"]
     assert tank["heave_amplitude"] == pytest.approx(0.0123, abs=2e-4)
     assert set(tank["gauge_heights"]) == {"g050", "g160"}
+
+
+@pytest.mark.parametrize("body", [
+    {"shape": "circle", "radius": 0.1, "center": [1.0, 0.4]},
+    {"shape": "polygon", "vertices": [[-0.15, 0.0], [0.0, -0.1], [0.15, 0.0], [0.0, 0.05]], "center": [1.0, 0.4]},
+    {"size": [0.3, 0.1], "center": [1.0, 0.4]},
+])
+def test_the_measured_wave_rao_takes_the_nearest_gauge_upstream_of_any_section(body):
+    """analyze's roll RAO on the measured wave: the gauge nearest the paddle side of the outline's
+    leftmost point (0.9 m for the circle, 0.85 m for the others), for circles and polygons as for boxes."""
+    from taichi_mps.analysis import _bodies_against_measured_waves
+    from taichi_mps.config import load_scene
+    from taichi_mps.wavemaker import paddle_motion
+
+    scene = load_scene({"name": "rao", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 10.0},
+                        "tank": {"length": 3.0, "height": 0.8}, "water": {"depth": 0.4},
+                        "wavemaker": {"type": "piston", "period": 1.0, "height": 0.04},
+                        "sponges": [{"side": "right", "length": 1.0, "strength": 10.0}],
+                        "bodies": [{"name": "hull", "density": 500.0, "free": ["roll"], **body}]})
+    result = {"gauges": {"g050": {"x": 0.5, "waves": 5, "height": 0.030},
+                         "g088": {"x": 0.88, "waves": 5, "height": 0.035},
+                         "g160": {"x": 1.6, "waves": 5, "height": 0.020}},
+              "bodies": {"hull": {"waves": {"amplitude_deg": 2.0}, "potential_flow": {"amplitude_deg": 2.5}}}}
+    piston = paddle_motion(scene)
+    _bodies_against_measured_waves(result, scene, piston)
+    waves = result["bodies"]["hull"]["waves"]
+    left = scene.bodies[0].x_range[0]
+    expected = "g088" if left > 0.88 else "g050"
+    assert left == pytest.approx(0.9 if body.get("shape") == "circle" else 0.85)
+    assert waves["incident_gauge"] == expected
+    height = result["gauges"][expected]["height"]
+    assert waves["rao_measured_wave"] == pytest.approx(math.radians(2.0) / (piston.k * 0.5 * height))
+    assert result["bodies"]["hull"]["potential_flow"]["amplitude_deg_at_measured_wave"] == pytest.approx(2.5 * height / 0.04)
