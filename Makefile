@@ -37,9 +37,9 @@ docs-images: demo
 demo-dam-break: $(VENV)/.installed
 	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break
 
-# two pytest workers, one test file each at a time (module fixtures stay in one process)
+# two pytest workers, a test each at a time; a file sharing a module fixture runs whole on one (tests/conftest.py)
 test: $(VENV)/.installed-test
-	$(BIN)/python -m pytest -q -n 2 --dist loadfile
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py

@@ -1,10 +1,15 @@
-"""Test ordering for the two xdist workers of ``make test`` (``-n 2 --dist loadfile``).
+"""Test distribution for the two xdist workers of ``make test`` (``-n 2 --dist loadgroup``).
 
-A worker takes the next whole file when it is free, in collection order. Alphabetical order put the
-wave-tank file, one of the longest, last: one worker ran it alone while the other sat idle. The
-longest files now go first; every other file follows in its usual order. A file missing from the
-list only changes where it runs, never whether it runs.
+Each test goes to whichever worker is free, in collection order, except those that share a module-
+scoped fixture (a run several tests read): every test of a file using one carries an ``xdist_group``
+mark named after the file, so that file runs whole on one worker and its fixture is built once.  Per
+test, the two workers end within a test of each other; per file (``--dist loadfile``, before
+2026-12-21), one worker went on alone with the last long file.
+
+The longest files go first; every other file follows in its usual order.  A file missing from the list
+only changes where it runs, never whether it runs.
 """
+import pytest
 
 #: the files holding the slowest tests of a serial ``pytest --durations=25`` run (2026-12-18; 664 s in
 #: all), the file with the most of them first
@@ -19,7 +24,22 @@ LONGEST_FIRST = [
     "test_regression.py",
 ]
 
+_SHARED_SCOPES = ("module", "package", "session")
+
+
+def _uses_a_shared_fixture(item) -> bool:
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return False
+    return any(defs and defs[-1].scope in _SHARED_SCOPES and defs[-1].argname not in ("tmp_path_factory",)
+               and not defs[-1].func.__module__.startswith(("_pytest", "pytest"))
+               for defs in info.name2fixturedefs.values())
+
 
 def pytest_collection_modifyitems(session, config, items):
     rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))     # stable: keeps order within a file
+    grouped = {item.path.name for item in items if _uses_a_shared_fixture(item)}
+    for item in items:
+        if item.path.name in grouped:
+            item.add_marker(pytest.mark.xdist_group(item.path.name))

@@ -178,30 +178,27 @@ def test_body_input_errors_name_the_key():
 
 def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02,
-    fitted over 1.6-10 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping above the
+    fitted over 1.6-6 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping above the
     radiation value (eddies shed at the sharp corners, which potential flow has not).
 
-    Why 10 s: a particle run is chaotic, and changes at the level of the CG tolerance (the tolerance
-    at 2e-8 / 1e-8 / 5e-9 / 3e-9 / 1e-9, either warm start) moved the estimate fitted over 1.6-6 s
-    between +8.4 % and +15.2 % (11 runs: mean +11.8 %, SD 2.2 %; damping 0.48-0.55).  Over 1.6-10 s
-    the same changes give +10.4 % to +13.3 % (6 runs: mean +11.4 %, SD 1.1 %; damping 0.45-0.51).
-    Since the fluid rows' divergence counts the body particles' velocities
-    (``fluid_rows_see_boundary_velocity: bodies``): +1.1 %, damping 0.355 (+12.9 % and 0.528 before,
-    the same driver and day).  2026-12-20, after a change that moved only the rounding (fewer launches
-    a step): -1.1 %, damping 0.350, and over shorter windows from 1.6 s to 4 / 5 / 6 / 8 s +5.5 /
-    +7.2 / +7.1 / +3.9 % (damping 0.43 / 0.41 / 0.36 / 0.35): the estimate still wanders by several
-    per cent with the window, so the run stays 10 s.
+    The window: a particle run is chaotic, and changes at the level of the CG tolerance move the
+    estimate by a few per cent.  Before the fluid rows' divergence counted the body particles' velocities
+    (``fluid_rows_see_boundary_velocity: bodies``), the tolerance at 2e-8 / 1e-8 / 5e-9 / 3e-9 / 1e-9,
+    either warm start, moved the estimate fitted over 1.6-6 s between +8.4 % and +15.2 % (11 runs: mean
+    +11.8 %, SD 2.2 %) and over 1.6-10 s between +10.4 % and +13.3 % (6 runs).  Since that change
+    (2026-12-20), windows from 1.6 s to 4 / 5 / 6 / 8 / 10 s give +5.5 / +7.2 / +7.1 / +3.9 / -1.1 %
+    (damping 0.43 / 0.41 / 0.36 / 0.35 / 0.35 against the radiation value's 0.2): every window is well
+    inside the bound, so the run stops at 6 s (10 s until 2026-12-21: 77-90 s of the suite's time).
 
-    Measured over 1.6-6 s before that: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x), from the
-    interval-mean moments of ``bodies.csv`` (0.1288, +11.9 %, with a 0.02-s interval of 10 steps;
-    0.1272 and 0.52 from the last step's moment, as written before 2026-12-18).  Before the face pressure was carried to the
+    Measured over 1.6-6 s before the divergence change: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x),
+    from the interval-mean moments of ``bodies.csv``.  Before the face pressure was carried to the
     face with the face's acceleration (``solver.face_pressure``) it was 0.1504 (+30.6 %): the carry
     without ``a_n`` adds ``rho (dp/2) B^3/12`` = 0.0225 kg m^2 at this spacing.  At dp = 0.01 over 20
     periods: 0.1282 (+11.3 %)."""
     from taichi_mps.roll_analysis import analyze_bodies
 
     period = 0.8
-    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 10.0},
+    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 6.0},
                         "tank": {"length": 2.1, "height": 1.2}, "water": {"depth": 0.9},
                         "sponges": [{"side": "left", "length": 0.5, "strength": 10},
                                     {"side": "right", "length": 0.5, "strength": 10}],
