@@ -181,7 +181,9 @@ def runup_statistics(t, edge, t0=None, t1=None) -> dict:
 def _analyze_runup(result, scene, t, rows, piston, cg, start, t_end):
     """The runup gauges' statistics after the wave's arrival at the still shoreline plus a period, and
     Keller & Keller's amplitude for the incident wave: the one the two-gauge separation measured where
-    there is one, else the wave-maker's target."""
+    there is one, else the wave-maker's target.  Nothing without a runup gauge (which needs a beach)."""
+    if not any(g.type == "runup" for g in scene.gauges):
+        return
     b, w, h = scene.beach, scene.wavemaker, scene.water.depth
     shore = b.start + h / b.slope
     ratio = runup_amplification(piston.omega, h, b.slope, scene.physics.gravity)

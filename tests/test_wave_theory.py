@@ -209,3 +209,29 @@ def test_runup_without_a_wavemaker_reports_the_highest_edge(tmp_path):
     assert r["highest"] == pytest.approx(0.02, rel=1e-9) and r["time_of_highest"] == pytest.approx(0.42)
     r = analyze_run(tmp_path, scene, start=0.6)["runup"]["edge"]
     assert r["time_of_highest"] == pytest.approx(0.6)
+
+
+def test_analyze_a_wave_tank_without_a_beach(tmp_path):
+    """A piston tank ending in a sponge (no beach, so no runup gauge): the gauges' waves and the
+    two-gauge reflection, from a record of the linear theory's own progressive wave (it crashed on the
+    missing beach until 2026-12-21)."""
+    from taichi_mps.analysis import analyze_run
+    from taichi_mps.config import load_scene
+    from taichi_mps.wavemaker import paddle_motion
+
+    scene = load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 8.0},
+                        "tank": {"length": 4.0, "height": 0.6}, "water": {"depth": 0.3},
+                        "wavemaker": {"type": "piston", "period": 1.2, "height": 0.03, "ramp_periods": 1.0},
+                        "sponges": [{"side": "right", "length": 1.0, "strength": 10}],
+                        "gauges": [{"name": "a", "type": "elevation", "x": 1.0},
+                                   {"name": "b", "type": "elevation", "x": 1.5}]})
+    piston = paddle_motion(scene)
+    t = np.arange(0.0, 8.0001, 0.01)
+    rows = [f"{s},{piston.linear_elevation(1.0, s)},{piston.linear_elevation(1.5, s)}" for s in t]
+    (tmp_path / "gauges.csv").write_text("t,a,b\n" + "\n".join(rows) + "\n")
+    r = analyze_run(tmp_path, scene)
+    assert "runup" not in r
+    for name in ("a", "b"):
+        assert abs(r["gauges"][name]["height_error"]) < 0.01 and abs(r["gauges"][name]["phase_lag_periods"]) < 0.01
+    assert r["reflection"]["reflection_coefficient"] < 0.01
+    assert r["reflection"]["incident_amplitude"] == pytest.approx(0.015, rel=0.01)
