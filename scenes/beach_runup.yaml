@@ -2,9 +2,10 @@
 # 0.25 m of water, the beach from 2.5 m (the still shoreline at 3.33 m), a piston making T = 2 s,
 # H = 24 mm (kh = 0.52), no sponge.  `taichi-mps check` prints the linear shallow-water runup of Keller
 # & Keller (R/a = 4.91 here) and the breaking parameter (0.66); `taichi-mps analyze` gives each swash's
-# runup and rundown against it, and the beach's reflection from the two gauges.  Measured (2026-12-21,
-# dp = 0.008 and 0.012): swash amplitude 24.5-26 mm, R/a 2.2-2.7, reflection 0.12-0.32: the
-# staircase beach takes most of the wave's energy, so the model's runup is about half the theory's.
+# runup and rundown against it, and the beach's reflection from the two gauges.  The beach is built
+# from layers parallel to the slope (`surface: plane`).  Measured (2026-12-21, dp = 0.008): swash
+# amplitude 31.1 mm, R/a 4.34, reflection 0.86; the default staircase (`surface: steps`) took most of
+# the wave's energy: 26.0 mm, R/a 2.2-2.7, reflection 0.12-0.32.
 name: beach_runup
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.008}
@@ -13,7 +14,7 @@ time: {dt: 0.0008, end: 12.0}
 tank: {length: 3.8, height: 0.5}
 water: {depth: 0.25}
 wavemaker: {type: piston, period: 2.0, height: 0.024, ramp_periods: 1.0}
-beach: {start: 2.5, slope: 0.3}
+beach: {start: 2.5, slope: 0.3, surface: plane}
 gauges:
   - {name: g100, type: elevation, x: 1.0}
   - {name: g170, type: elevation, x: 1.7}

@@ -129,8 +129,14 @@ class Wavemaker(_Section):
 
 
 class Beach(_Section):
+    """A plane slope from the bottom at ``start`` up to the right wall.  ``surface``: ``steps`` builds it
+    from the lattice's own sites under the line, a staircase one row high; ``plane`` from layers parallel
+    to the slope, ``(k + 1/2) dp`` below it (the fluid the lattice's sites above the line either way).  ``steps`` is the default the stored results were made with; ``plane`` reflects a
+    wave the way a plane slope does (README, "Runup on the beach")."""
     start: float = Field(gt=0, description="x where the slope leaves the bottom, m")
     slope: float = Field(gt=0, description="rise over run")
+    surface: Literal["steps", "plane"] = Field("steps", description="the lattice's sites under the line "
+                                                "(a staircase) or layers parallel to the slope")
 
 
 class Sponge(_Section):
@@ -608,6 +614,10 @@ def scene_warnings(scene: Scene) -> list[str]:
     """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
     out = []
     dp = scene.spacing
+    if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
+        out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
+                   "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "
+                   "beach.surface: plane builds the slope from layers parallel to it")
     if scene.wavemaker is not None and scene.water.depth is not None:
         from .wavemaker import wavenumber
 

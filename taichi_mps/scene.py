@@ -265,11 +265,55 @@ def _hexagonal_beach(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return pos, kind
 
 
+def _plane_beach(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`beach_particles` as layers parallel to the slope: layer ``k`` on the line moved
+    ``(k + 1/2) dp`` below it, a particle every ``dp`` along it (the slope's toe halfway between two),
+    layer 0 WALL, the others DUMMY.  A particle inside the tank's bottom or right wall (below ``y = 0``,
+    beyond ``x = L``) or nearer than ``0.75 dp`` to one of their particles is left out: the walls own
+    the corners.
+
+    The fluid keeps the lattice sites above the line, as on the staircase, so a fluid particle starts
+    between 0.5 and 1.5 spacings from the wall layer (about one on average).  Measured in still water
+    (``scenes/beach_runup.yaml`` without its wave-maker, dp = 0.012, 3 s), the mean kinetic energy per
+    metre over 0.5-1.5 and 1.5-3 s: 0.78 / 0.88e-2 J/m against the staircase's 0.05 / 0.19e-2 (the
+    irregular gaps start a slow slosh), the most in the first 0.5 s 0.031 J/m against 0.017; keeping
+    the fluid a quarter spacing clear of the line instead, a body's rule, gave 1.7 / 1.2e-2 J/m and
+    0.28 J/m at the start (half a spacing: 4.1 / 2.4e-2, 0.97)."""
+    dp = scene.spacing
+    b = scene.beach
+    L, H = scene.tank.length, scene.tank.height
+    nl = boundary_layers(scene.discretisation.re_ratio)
+    c, s = 1.0 / math.hypot(1.0, b.slope), b.slope / math.hypot(1.0, b.slope)
+    tangent, normal = np.array([c, s]), np.array([-s, c])
+    top = min(H, b.slope * (L - b.start))
+    length = math.hypot(top / b.slope, top)
+    along = (np.arange(-nl - 1, int(math.ceil(length / dp)) + nl + 1) + 0.5) * dp
+    pos, kind = [], []
+    for k in range(nl):
+        layer = np.array([b.start, 0.0]) + along[:, None] * tangent - (k + 0.5) * dp * normal
+        pos.append(layer)
+        kind.append(np.full(len(layer), WALL if k == 0 else DUMMY, np.int32))
+    pos, kind = np.concatenate(pos), np.concatenate(kind)
+    inside = (pos[:, 1] > 0.0) & (pos[:, 0] < L) & (pos[:, 1] < H)
+    pos, kind = pos[inside], kind[inside]
+    walls, _, _ = tank_walls(scene)
+    walls = walls[(walls[:, 0] > b.start - 2 * nl * dp) & ((walls[:, 1] < 0) | (walls[:, 0] > L))]
+    keep = np.ones(len(pos), bool)
+    for start in range(0, len(pos), 2048):
+        chunk = pos[start:start + 2048]
+        d2 = ((chunk[:, None, :] - walls[None, :, :]) ** 2).sum(axis=2).min(axis=1) if len(walls) else np.inf
+        keep[start:start + 2048] = d2 >= (0.75 * dp) ** 2
+    return pos[keep], kind[keep]
+
+
 def beach_particles(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """A slope y = slope (x - start) from the bottom to the right wall: lattice sites below the line,
-    the first layer (a fluid-side lattice neighbour) WALL, the next ones DUMMY, deeper ones dropped."""
+    the first layer (a fluid-side lattice neighbour) WALL, the next ones DUMMY, deeper ones dropped;
+    with ``surface: plane``, :func:`_plane_beach`."""
     if scene.beach is None:
         return np.zeros((0, 2)), np.zeros(0, np.int32)
+    if scene.beach.surface == "plane":
+        return _plane_beach(scene)
     if lattice_geometry(scene) is not None:
         return _hexagonal_beach(scene)
     dp = scene.spacing
