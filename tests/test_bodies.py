@@ -189,6 +189,9 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     (2026-12-20), windows from 1.6 s to 4 / 5 / 6 / 8 / 10 s give +5.5 / +7.2 / +7.1 / +3.9 / -1.1 %
     (damping 0.43 / 0.41 / 0.36 / 0.35 / 0.35 against the radiation value's 0.2): every window is well
     inside the bound, so the run stops at 6 s (10 s until 2026-12-21: 77-90 s of the suite's time).
+    Over 1.6-6 s with the tolerance at 2e-8 / 1e-8 / 5e-9 / 3e-9 (projected warm start) and 1e-8 /
+    5e-9 (the previous pressure), 2026-12-21: +5.9 / +7.1 / +7.0 / +6.2 / +5.7 / +7.4 % (damping
+    0.36-0.39).
 
     Measured over 1.6-6 s before the divergence change: 0.1281 kg m^2 (+11.3 %), damping 0.518 (2.6x),
     from the interval-mean moments of ``bodies.csv``.  Before the face pressure was carried to the
