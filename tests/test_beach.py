@@ -54,37 +54,35 @@ def test_a_misspelt_beach_surface_names_the_key():
     assert any(k == "beach.surface" for k, _, _ in err.value.problems)
 
 
-def test_a_plane_beach_reflects_a_long_wave_the_staircase_takes():
-    """A piston wave (T = 2 s, H = 40 mm, kh = 0.46) in 0.2 m of water on a 1:2 beach, dp = 0.02, 8 s:
-    the slope does not break it (breaking parameter 0.24), so linear theory reflects it whole.  The
+def test_a_plane_beach_reflects_a_long_wave():
+    """A piston wave (T = 2 s, H = 40 mm, kh = 0.46) in 0.2 m of water on a 1:2 plane beach, dp = 0.02,
+    8 s: the slope does not break it (breaking parameter 0.24), so linear theory reflects it whole.  The
     two-gauge reflection over ``analyze``'s window (5.1-8 s, the piston's re-reflection inside it),
     measured 2026-12-21 with the CG tolerance at 1e-8 / 5e-9 / 2e-8 (round-off moves a particle run):
-    plane 0.590 / 0.582 / 0.570, staircase 0.454 / 0.516 / 0.503, and 0.717 for the same tank ending in
-    a vertical wall at the still shoreline.  A 1:2 staircase of 0.02-m rows is a mild one: at dp = 0.012
-    on the 1:3.3 beach of ``scenes/beach_runup.yaml`` the gap is wide (plane 0.652, staircase 0.196,
-    vertical wall 0.665; README, "Runup on the beach"), but a run there takes minutes."""
+    0.590 / 0.582 / 0.570, and 0.717 for the same tank ending in a vertical wall at the still
+    shoreline; bound 0.5.  The staircase (``surface: steps``) gave 0.454 / 0.516 / 0.503 here, too near
+    to test against: a 1:2 staircase of 0.02-m rows is a mild one.  At dp = 0.012 on the 1:3.3 beach of
+    ``scenes/beach_runup.yaml`` the gap is wide (plane 0.652, staircase 0.196, vertical wall 0.665;
+    README, "Runup on the beach"), but a run there takes minutes."""
     import tempfile
 
     from taichi_mps.analysis import analyze_run
     from taichi_mps.simulation import Simulation
 
-    reflection = {}
-    for surface in ("plane", "steps"):
-        scene = load_scene({"name": "reflect", "discretisation": {"spacing": 0.02},
-                            "solver": {"preconditioner": "multigrid"}, "time": {"dt": 0.002, "end": 8.0},
-                            "tank": {"length": 2.6, "height": 0.5}, "water": {"depth": 0.2},
-                            "wavemaker": {"type": "piston", "period": 2.0, "height": 0.04, "ramp_periods": 1.0},
-                            "beach": {"start": 2.0, "slope": 0.5, "surface": surface},
-                            "gauges": [{"name": "g080", "type": "elevation", "x": 0.8},
-                                       {"name": "g140", "type": "elevation", "x": 1.4}],
-                            "output": {"interval": 0.02}})
-        with tempfile.TemporaryDirectory() as tmp:
-            sim = Simulation(scene, out_dir=tmp, frames=False)
-            assert sim.run() == "completed", sim.diagnosis
-            sim.close()
-            reflection[surface] = analyze_run(tmp, scene)["reflection"]["reflection_coefficient"]
-    assert reflection["plane"] > 0.5
-    assert reflection["plane"] > reflection["steps"] + 0.03, reflection
+    scene = load_scene({"name": "reflect", "discretisation": {"spacing": 0.02},
+                        "solver": {"preconditioner": "multigrid"}, "time": {"dt": 0.002, "end": 8.0},
+                        "tank": {"length": 2.6, "height": 0.5}, "water": {"depth": 0.2},
+                        "wavemaker": {"type": "piston", "period": 2.0, "height": 0.04, "ramp_periods": 1.0},
+                        "beach": {"start": 2.0, "slope": 0.5, "surface": "plane"},
+                        "gauges": [{"name": "g080", "type": "elevation", "x": 0.8},
+                                   {"name": "g140", "type": "elevation", "x": 1.4}],
+                        "output": {"interval": 0.02}})
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = Simulation(scene, out_dir=tmp, frames=False)
+        assert sim.run() == "completed", sim.diagnosis
+        sim.close()
+        reflection = analyze_run(tmp, scene)["reflection"]["reflection_coefficient"]
+    assert reflection > 0.5
 
 
 def test_check_warns_of_a_staircase_beach_under_a_runup_gauge():
