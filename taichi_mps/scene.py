@@ -299,10 +299,10 @@ def _plane_beach(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     walls, _, _ = tank_walls(scene)
     walls = walls[(walls[:, 0] > b.start - 2 * nl * dp) & ((walls[:, 1] < 0) | (walls[:, 0] > L))]
     keep = np.ones(len(pos), bool)
-    for start in range(0, len(pos), 2048):
-        chunk = pos[start:start + 2048]
+    for start in range(0, len(pos), 256):                   # 256 x the walls' count of distances at a time
+        chunk = pos[start:start + 256]
         d2 = ((chunk[:, None, :] - walls[None, :, :]) ** 2).sum(axis=2).min(axis=1) if len(walls) else np.inf
-        keep[start:start + 2048] = d2 >= (0.75 * dp) ** 2
+        keep[start:start + 256] = d2 >= (0.75 * dp) ** 2
     return pos[keep], kind[keep]
 
 
