@@ -4,8 +4,9 @@
 # & Keller (R/a = 4.91 here) and the breaking parameter (0.66); `taichi-mps analyze` gives each swash's
 # runup and rundown against it, and the beach's reflection from the two gauges.  The beach is built
 # from layers parallel to the slope (`surface: plane`).  Measured (2026-12-21, dp = 0.008): swash
-# amplitude 31.1 mm, R/a 4.34, reflection 0.86; the default staircase (`surface: steps`) took most of
-# the wave's energy: 26.0 mm, R/a 2.2-2.7, reflection 0.12-0.32.
+# amplitude 31.1 mm, reflection 0.86, R/a 4.34 on the two-gauge incident amplitude (2.59 on the
+# target's 12 mm: the piston re-reflects, so neither is a clean incident wave); the default
+# staircase (`surface: steps`) took most of the wave's energy: 26.0 mm, reflection 0.12-0.32.
 name: beach_runup
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.008}
