@@ -181,9 +181,7 @@ def runup_statistics(t, edge, t0=None, t1=None) -> dict:
 def _analyze_runup(result, scene, t, rows, piston, cg, start, t_end):
     """The runup gauges' statistics after the wave's arrival at the still shoreline plus a period, and
     Keller & Keller's amplitude for the incident wave: the one the two-gauge separation measured where
-    there is one, else the wave-maker's target.  Nothing without a runup gauge (which needs a beach)."""
-    if not any(g.type == "runup" for g in scene.gauges):
-        return
+    there is one, else the wave-maker's target.  Called only where there is a runup gauge (and so a beach)."""
     b, w, h = scene.beach, scene.wavemaker, scene.water.depth
     shore = b.start + h / b.slope
     ratio = runup_amplification(piston.omega, h, b.slope, scene.physics.gravity)
@@ -270,7 +268,8 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         except (ValueError, np.linalg.LinAlgError) as exc:
             result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
     _bodies_against_measured_waves(result, scene, piston)
-    _analyze_runup(result, scene, t, rows, piston, cg, start, t_end)
+    if runup:
+        _analyze_runup(result, scene, t, rows, piston, cg, start, t_end)
     result["theory"] = {"period": w.period, "height": w.height, "k": piston.k, "kh": piston.kh,
                         "stroke": piston.stroke, "group_velocity": cg}
     write_json_atomic(run_dir / "analysis.json", result)

@@ -131,8 +131,9 @@ class Wavemaker(_Section):
 class Beach(_Section):
     """A plane slope from the bottom at ``start`` up to the right wall.  ``surface``: ``steps`` builds it
     from the lattice's own sites under the line, a staircase one row high; ``plane`` from layers parallel
-    to the slope, ``(k + 1/2) dp`` below it (the fluid the lattice's sites above the line either way).  ``steps`` is the default the stored results were made with; ``plane`` reflects a
-    wave the way a plane slope does (README, "Runup on the beach")."""
+    to the slope, ``(k + 1/2) dp`` below it (the fluid is the lattice's sites above the line either
+    way).  ``steps`` is the default the stored results were made with; ``plane`` reflects a wave the
+    way a plane slope does (README, "Runup on the beach")."""
     start: float = Field(gt=0, description="x where the slope leaves the bottom, m")
     slope: float = Field(gt=0, description="rise over run")
     surface: Literal["steps", "plane"] = Field("steps", description="the lattice's sites under the line "

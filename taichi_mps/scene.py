@@ -298,11 +298,10 @@ def _plane_beach(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     pos, kind = pos[inside], kind[inside]
     walls, _, _ = tank_walls(scene)
     walls = walls[(walls[:, 0] > b.start - 2 * nl * dp) & ((walls[:, 1] < 0) | (walls[:, 0] > L))]
-    keep = np.ones(len(pos), bool)
-    for start in range(0, len(pos), 256):                   # 256 x the walls' count of distances at a time
-        chunk = pos[start:start + 256]
-        d2 = ((chunk[:, None, :] - walls[None, :, :]) ** 2).sum(axis=2).min(axis=1) if len(walls) else np.inf
-        keep[start:start + 256] = d2 >= (0.75 * dp) ** 2
+    if len(walls) == 0:
+        return pos, kind
+    _, d2 = _nearest(pos, walls)
+    keep = d2 >= (0.75 * dp) ** 2
     return pos[keep], kind[keep]
 
 
@@ -363,12 +362,21 @@ def nearest_wall(position: np.ndarray, kind: np.ndarray, boundary: np.ndarray) -
             continue
         if walls.size == 0:
             raise ValueError(f"boundary {b} has dummy particles but no wall layer")
-        wp = position[walls]
-        for start in range(0, dummies.size, 2048):
-            chunk = dummies[start:start + 2048]
-            d2 = ((position[chunk, None, :] - wp[None, :, :]) ** 2).sum(axis=2)
-            out[chunk] = walls[np.argmin(d2, axis=1)]
+        nearest, _ = _nearest(position[dummies], position[walls])
+        out[dummies] = walls[nearest]
     return out
+
+
+def _nearest(points: np.ndarray, others: np.ndarray, chunk: int = 512) -> tuple[np.ndarray, np.ndarray]:
+    """For each point, the index of the nearest of ``others`` and the squared distance to it (numpy,
+    ``chunk`` points at a time so that memory stays at ``chunk x len(others)`` distances)."""
+    index = np.empty(len(points), np.int64)
+    d2 = np.empty(len(points))
+    for start in range(0, len(points), chunk):
+        block = ((points[start:start + chunk, None, :] - others[None, :, :]) ** 2).sum(axis=2)
+        index[start:start + chunk] = np.argmin(block, axis=1)
+        d2[start:start + chunk] = block[np.arange(len(block)), index[start:start + chunk]]
+    return index, d2
 
 
 def build_particles(scene: Scene) -> ParticleSet:

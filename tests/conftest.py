@@ -31,7 +31,7 @@ def _uses_a_shared_fixture(item) -> bool:
     info = getattr(item, "_fixtureinfo", None)
     if info is None:
         return False
-    return any(defs and defs[-1].scope in _SHARED_SCOPES and defs[-1].argname not in ("tmp_path_factory",)
+    return any(defs and defs[-1].scope in _SHARED_SCOPES                  # pytest's own (tmp_path_factory) aside
                and not defs[-1].func.__module__.startswith(("_pytest", "pytest"))
                for defs in info.name2fixturedefs.values())
 
