@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo docs-images demo-dam-break test bench bench-peer clean
+.PHONY: demo docs-images demo-dam-break test test-lower-bounds bench bench-peer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -41,6 +41,15 @@ demo-dam-break: $(VENV)/.installed
 test: $(VENV)/.installed-test
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
+# the suite with every dependency at its pyproject.toml lower bound (tools/lower_bounds.py), in a venv of its
+# own: a bound below an API the code uses fails here, not in a user's install (about 12 min on 2 cores)
+LOWER := .venv-lower
+test-lower-bounds:
+	test -x $(LOWER)/bin/python || $(PYTHON) -m venv $(LOWER)
+	$(PYTHON) tools/lower_bounds.py > $(LOWER)/constraints.txt
+	$(LOWER)/bin/python -m pip install --quiet -c $(LOWER)/constraints.txt -e ".[test]"
+	$(LOWER)/bin/python -m pytest -q -n 2 --dist loadgroup -p no:cacheprovider
+
 bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py
 	$(BIN)/python bench/step.py
@@ -58,4 +67,4 @@ bench-peer: $(VENV)/.installed-test $(PEER)/.installed
 	$(BIN)/python bench/dam_break.py --courant 0.4 --peer $(PEER)/bin/python
 
 clean:
-	rm -rf $(VENV) $(PEER) renders/*/ .pytest_cache
+	rm -rf $(VENV) $(PEER) $(LOWER) renders/*/ .pytest_cache
