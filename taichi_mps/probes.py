@@ -182,22 +182,34 @@ def _fmt(v):
 
 
 def write_json_atomic(path: Path, data: dict):
-    """Write then rename, so readers never see a half-written file."""
+    """Write then rename, so readers never see a half-written file.  A number that is not finite (an
+    analysis with no waves in its window, say) is written as ``null``: ``NaN`` and ``Infinity`` are not
+    JSON (RFC 8259), and JavaScript's, Go's and Rust's parsers refuse a file that holds them."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w") as f:
-        json.dump(data, f, indent=2, default=_json_default)
+        json.dump(json_safe(data), f, indent=2, allow_nan=False)
         f.write("\n")
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
 
 
-def _json_default(o):
-    if isinstance(o, (np.floating,)):
-        return float(o)
-    if isinstance(o, (np.integer,)):
-        return int(o)
+def json_safe(o):
+    """``o`` with numpy scalars and arrays made Python numbers and lists, tuples lists, non-finite floats
+    ``None``, and anything else that JSON cannot hold its ``str``."""
+    if isinstance(o, dict):
+        return {str(k): json_safe(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [json_safe(v) for v in o]
     if isinstance(o, np.ndarray):
-        return o.tolist()
+        return json_safe(o.tolist())
+    if isinstance(o, (bool, np.bool_)):
+        return bool(o)
+    if isinstance(o, (int, np.integer)):
+        return int(o)
+    if isinstance(o, (float, np.floating)):
+        return float(o) if np.isfinite(o) else None
+    if o is None or isinstance(o, str):
+        return o
     return str(o)

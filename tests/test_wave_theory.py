@@ -235,3 +235,34 @@ def test_analyze_a_wave_tank_without_a_beach(tmp_path):
         assert abs(r["gauges"][name]["height_error"]) < 0.01 and abs(r["gauges"][name]["phase_lag_periods"]) < 0.01
     assert r["reflection"]["reflection_coefficient"] < 0.01
     assert r["reflection"]["incident_amplitude"] == pytest.approx(0.015, rel=0.01)
+
+
+def test_analysis_json_is_strict_json_when_a_record_has_no_waves(tmp_path):
+    """A record too short for the analysis window gives NaN heights and periods in Python; the file
+    must still be JSON that strict parsers read (JavaScript's, Go's, Rust's refuse NaN), with null
+    where there is no number."""
+    import json
+
+    from taichi_mps.analysis import analyze_run
+    from taichi_mps.config import load_scene
+    from taichi_mps.probes import write_json_atomic
+
+    scene = load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 1.0},
+                        "tank": {"length": 4.0, "height": 0.6}, "water": {"depth": 0.3},
+                        "wavemaker": {"type": "piston", "period": 1.2, "height": 0.03},
+                        "gauges": [{"name": "a", "type": "elevation", "x": 1.0}]})
+    t = np.arange(0.0, 1.0001, 0.01)
+    (tmp_path / "gauges.csv").write_text("t,a\n" + "\n".join(f"{s},0.0" for s in t) + "\n")
+    r = analyze_run(tmp_path, scene)
+    assert math.isnan(r["gauges"]["a"]["height"])
+
+    def refuse(name):
+        raise ValueError(f"{name} in analysis.json")
+
+    on_disk = json.loads((tmp_path / "analysis.json").read_text(), parse_constant=refuse)
+    assert on_disk["gauges"]["a"]["height"] is None and on_disk["gauges"]["a"]["waves"] == 0
+
+    write_json_atomic(tmp_path / "x.json", {"a": np.float64("inf"), "b": [np.nan, np.int64(3), np.bool_(True)],
+                                            "c": np.arange(2.0), "d": (1.5, None)})
+    assert json.loads((tmp_path / "x.json").read_text(), parse_constant=refuse) == \
+        {"a": None, "b": [None, 3, True], "c": [0.0, 1.0], "d": [1.5, None]}
