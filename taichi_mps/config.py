@@ -556,6 +556,7 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
     L, H = scene.tank.length, scene.tank.height
     dp = scene.spacing
     names = set()
+    outlines = {}                                   # the bodies whose outline is well defined
     for i, b in enumerate(scene.bodies):
         key = f"bodies[{i}]"
         if b.name in names:
@@ -590,6 +591,7 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
         if b.shape != "polygon" and b.vertices is not None:
             problems.append((f"{key}.vertices", b.vertices, f"a {b.shape} has no vertices (or shape: polygon)"))
         corners = body_outline(b)
+        outlines[i] = corners
         if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
             problems.append((f"{key}.center", list(b.center), f"the {b.shape} (initial pose) leaves the tank [0, {L}] x [0, {H}]"))
         if len(set(b.free)) != len(b.free):
@@ -608,13 +610,64 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
             xs = [x for x, _ in corners]
             if max(xs) > lo and min(xs) < hi and sp.strength > 0:
                 problems.append((f"{key}.center", list(b.center), f"the {b.shape} overlaps sponges[{j}] ({lo:g} to {hi:g} m)"))
+    for j, i, gap in body_gaps(scene, outlines):
+        if gap < 0.0:
+            b = scene.bodies[j]
+            problems.append((f"bodies[{j}].center", list(b.center),
+                             f"the {b.shape} (initial pose) overlaps bodies[{i}] ('{scene.bodies[i].name}')"))
+    for i, gap in beach_gaps(scene, outlines):
+        if gap < 0.0:
+            b = scene.bodies[i]
+            problems.append((f"bodies[{i}].center", list(b.center),
+                             f"the {b.shape} (initial pose) reaches into the beach (beach.start = {scene.beach.start:g} m, "
+                             f"slope {scene.beach.slope:g})"))
     return problems
+
+
+def beach_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, float]]:
+    """``(i, gap)`` for each body: the distance from its initial outline to the beach (the wedge under
+    ``y = slope (x - start)`` in the tank), negative where it reaches into it; none without a beach."""
+    from .polygon import convex_gap, counter_clockwise
+
+    beach = scene.beach
+    if beach is None or beach.start >= scene.tank.length:
+        return []
+    L, H = scene.tank.length, scene.tank.height
+    top = beach.slope * (L - beach.start)
+    wedge = ([(beach.start, 0.0), (L, 0.0), (L, top)] if top <= H else
+             [(beach.start, 0.0), (L, 0.0), (L, H), (beach.start + H / beach.slope, H)])
+    wedge = counter_clockwise(np.asarray(wedge, dtype=float))
+    if outlines is None:
+        outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
+    return [(i, convex_gap(counter_clockwise(np.asarray(o, dtype=float)), wedge)) for i, o in sorted(outlines.items())]
+
+
+def body_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, int, float]]:
+    """``(j, i, gap)`` for each pair of bodies ``i < j``: the distance between their initial outlines
+    (:func:`body_outline`; a circle's is its inscribed 64-gon), negative where they overlap
+    (:func:`polygon.convex_gap`)."""
+    from .polygon import convex_gap, counter_clockwise
+
+    if outlines is None:
+        outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
+    polys = {i: counter_clockwise(np.asarray(o, dtype=float)) for i, o in outlines.items()}
+    keys = sorted(polys)
+    return [(j, i, convex_gap(polys[i], polys[j])) for a, i in enumerate(keys) for j in keys[a + 1:]]
 
 
 def scene_warnings(scene: Scene) -> list[str]:
     """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
     out = []
     dp = scene.spacing
+    for j, i, gap in body_gaps(scene):
+        if 0.0 <= gap < dp:
+            out.append(f"bodies[{j}].center = {list(scene.bodies[j].center)}: {gap:.3g} m from bodies[{i}] "
+                       f"('{scene.bodies[i].name}'), under one spacing, so no fluid particle fits between them; "
+                       "bodies do not collide with each other here, so free ones that meet pass through")
+    for i, gap in beach_gaps(scene):
+        if 0.0 <= gap < dp:
+            out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the beach, under one "
+                       "spacing, so no fluid particle fits between them")
     if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
                    "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "

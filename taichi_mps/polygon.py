@@ -143,6 +143,20 @@ def signed_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     return np.where(inside_depth <= 0.0, -nearest, nearest)
 
 
+def convex_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """The distance between two counter-clockwise convex polygons where they are apart; where they
+    overlap, a negative number, minus the overlap along the best separating axis.  By the separating-axis
+    theorem two convex polygons are apart exactly when all of one lies outside the line of some edge of
+    either; apart, the nearest points are a vertex of one and an edge of the other."""
+    separation = -math.inf
+    for p, q in ((a, b), (b, a)):
+        n, _, c = edge_normals(p)
+        separation = max(separation, float((q @ n.T - c[None, :]).min(axis=0).max()))
+    if separation < 0.0:
+        return separation
+    return float(min(signed_distance(a, b).min(), signed_distance(b, a).min()))
+
+
 def rotate(poly: np.ndarray, theta: float, about) -> np.ndarray:
     c, s = math.cos(theta), math.sin(theta)
     about = np.asarray(about, dtype=float)

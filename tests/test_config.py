@@ -259,3 +259,41 @@ def test_every_scene_file_loads_and_its_gauges_read_the_start():
         assert all(np.isfinite(v) for v in values.values()), (path.name, values)
         if "edge" in values:
             assert abs(values["edge"]) <= 0.02, path.name
+
+
+def test_convex_gap_is_the_distance_apart_and_negative_overlapping():
+    import numpy as np
+
+    from taichi_mps.polygon import convex_gap
+
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    assert convex_gap(square, square + [1.5, 0.0]) == pytest.approx(0.5)
+    assert convex_gap(square, square + [1.5, 2.0]) == pytest.approx(np.hypot(0.5, 1.0))     # corner to corner
+    assert convex_gap(square, square + [0.75, 0.5]) == pytest.approx(-0.25)                 # overlap 0.25 in x
+    cross = np.array([[-2.0, -0.1], [2.0, -0.1], [2.0, 0.1], [-2.0, 0.1]])                 # no vertex inside the other
+    assert convex_gap(cross, cross[:, ::-1][[0, 3, 2, 1]]) < 0
+    diamond = np.array([[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]]) + [3.0, 0.5]
+    assert convex_gap(square, diamond) == pytest.approx(1.0)                                # vertex (2, 0.5) to x = 1
+
+
+TWO_BODIES = dict(BASE, tank={"length": 2.0, "height": 0.8}, discretisation={"spacing": 0.01},
+                  bodies=[{"name": "cyl", "shape": "circle", "radius": 0.1, "center": [0.6, 0.4], "density": 500},
+                          {"name": "box", "size": [0.3, 0.1], "center": [1.2, 0.4], "density": 500}])
+
+
+def test_bodies_that_overlap_each_other_or_the_beach_are_refused_and_near_ones_warned():
+    from taichi_mps.config import scene_warnings
+
+    assert not [w for w in scene_warnings(load_scene(TWO_BODIES)) if w.startswith("bodies[")]
+    with pytest.raises(ConfigError) as exc:                    # the box's left face 0.85 m, the circle's right 0.7
+        load_scene(TWO_BODIES, {"bodies[1].center": "[0.8, 0.4]"})
+    assert _keys(exc.value) == ["bodies[1].center"] and "overlaps bodies[0] ('cyl')" in str(exc.value)
+    near = scene_warnings(load_scene(TWO_BODIES, {"bodies[1].center": "[0.855, 0.4]"}))
+    assert [w for w in near if w.startswith("bodies[1].center") and "0.005 m from bodies[0]" in w]
+
+    beach = dict(TWO_BODIES, beach={"start": 1.0, "slope": 0.5})  # under y = 0.5 (x - 1): 0.175 at the box's right end
+    with pytest.raises(ConfigError) as exc:
+        load_scene(beach, {"bodies[1].center": "[1.2, 0.2]"})
+    assert _keys(exc.value) == ["bodies[1].center"] and "reaches into the beach" in str(exc.value)
+    near = scene_warnings(load_scene(beach, {"bodies[1].center": "[1.2, 0.2301]"}))
+    assert [w for w in near if w.startswith("bodies[1].center") and "from the beach, under one spacing" in w]
