@@ -615,6 +615,12 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
             b = scene.bodies[j]
             problems.append((f"bodies[{j}].center", list(b.center),
                              f"the {b.shape} (initial pose) overlaps bodies[{i}] ('{scene.bodies[i].name}')"))
+    for i, gap, reach in paddle_gaps(scene, outlines):
+        if gap < 0.0:
+            b = scene.bodies[i]
+            problems.append((f"bodies[{i}].center", list(b.center),
+                             f"the {b.shape} (initial pose) is within the wave-maker's reach: the {scene.wavemaker.type} "
+                             f"moves {1000 * reach:.3g} mm out from x = 0 at full stroke"))
     for i, gap in beach_gaps(scene, outlines):
         if gap < 0.0:
             b = scene.bodies[i]
@@ -622,6 +628,35 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                              f"the {b.shape} (initial pose) reaches into the beach (beach.start = {scene.beach.start:g} m, "
                              f"slope {scene.beach.slope:g})"))
     return problems
+
+
+def paddle_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, float, float]]:
+    """``(i, gap, reach)`` for each body: how far its initial outline stays clear of the wave-maker at
+    full stroke (negative: the paddle would sweep through it), ``reach`` the paddle's largest excursion
+    from x = 0 at the body's nearest vertex.  A piston moves ``S/2`` at every height; a flap's face,
+    turned about its hinge ``l`` by ``atan(S / 2 / (h - l))``, reaches ``(y - l) S / 2 / (h - l)`` at
+    height ``y`` (nothing below the hinge).  None without a wave-maker or where its stroke is undefined."""
+    w = scene.wavemaker
+    if w is None or scene.water.depth is None:
+        return []
+    try:
+        from .wavemaker import paddle_motion
+
+        half = 0.5 * paddle_motion(scene).stroke
+    except (ValueError, ArithmeticError):
+        return []
+    h, l = scene.water.depth, w.hinge_height
+
+    def reach(y):
+        return half if w.type == "piston" else half * max(0.0, y - l) / (h - l)
+
+    if outlines is None:
+        outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
+    out = []
+    for i, o in sorted(outlines.items()):
+        x, y = min(o, key=lambda p: p[0] - reach(p[1]))
+        out.append((i, x - reach(y), reach(y)))
+    return out
 
 
 def beach_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, float]]:
@@ -664,6 +699,10 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"bodies[{j}].center = {list(scene.bodies[j].center)}: {gap:.3g} m from bodies[{i}] "
                        f"('{scene.bodies[i].name}'), under one spacing, so no fluid particle fits between them; "
                        "bodies do not collide with each other here, so free ones that meet pass through")
+    for i, gap, _ in paddle_gaps(scene):
+        if 0.0 <= gap < dp:
+            out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the wave-maker at full "
+                       "stroke, under one spacing, so no fluid particle fits between them")
     for i, gap in beach_gaps(scene):
         if 0.0 <= gap < dp:
             out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the beach, under one "

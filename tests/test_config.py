@@ -297,3 +297,32 @@ def test_bodies_that_overlap_each_other_or_the_beach_are_refused_and_near_ones_w
     assert _keys(exc.value) == ["bodies[1].center"] and "reaches into the beach" in str(exc.value)
     near = scene_warnings(load_scene(beach, {"bodies[1].center": "[1.2, 0.2301]"}))
     assert [w for w in near if w.startswith("bodies[1].center") and "from the beach, under one spacing" in w]
+
+
+def test_a_body_in_the_wave_makers_reach_is_refused_and_a_near_one_warned():
+    """The piston's full stroke sweeps S/2 at every height; a flap's face reaches (y - l) S / 2 / (h - l)
+    at height y, nothing below its hinge l."""
+    from taichi_mps.config import paddle_gaps, scene_warnings
+    from taichi_mps.wavemaker import paddle_motion
+
+    waves = dict(TWO_BODIES, wavemaker={"type": "piston", "period": 1.0, "height": 0.05})
+    half = 0.5 * paddle_motion(load_scene(waves)).stroke
+    assert 0.01 < half < 0.05
+    edge = lambda x: f"[{x + 0.1}, 0.4]"                               # noqa: E731  (the circle's left edge at x)
+    with pytest.raises(ConfigError) as exc:
+        load_scene(waves, {"bodies[0].center": edge(half - 0.002)})
+    assert _keys(exc.value) == ["bodies[0].center"] and "within the wave-maker's reach" in str(exc.value)
+    near = scene_warnings(load_scene(waves, {"bodies[0].center": edge(half + 0.005)}))
+    assert [w for w in near if w.startswith("bodies[0].center") and "from the wave-maker at full stroke" in w]
+
+    flap = dict(waves, wavemaker={"type": "flap", "period": 1.0, "height": 0.05, "hinge_height": 0.1},
+                bodies=[{"name": "box", "size": [0.1, 0.1], "center": [0.06, 0.4], "density": 500}])
+    half = 0.5 * paddle_motion(load_scene(dict(flap, bodies=[]))).stroke
+    low = load_scene(flap, {"bodies[0].size": "[0.05, 0.05]", "bodies[0].center": "[0.03, 0.045]"})
+    (i, gap, reach), = paddle_gaps(low)                                          # below the hinge: no reach
+    assert i == 0 and gap == pytest.approx(0.005) and reach == 0.0
+    top = 0.45                                                                   # the box's top face
+    reach = half * (top - 0.1) / (0.4 - 0.1)
+    with pytest.raises(ConfigError):
+        load_scene(flap, {"bodies[0].center": f"[{0.05 + reach - 0.002}, 0.4]"})
+    load_scene(flap, {"bodies[0].center": f"[{0.05 + reach + 0.012}, 0.4]"})
