@@ -775,6 +775,9 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
             out.append(f"gauges[{i}].x = {g.x}: beyond the still shoreline at x = {shore:.4g} m (the beach is "
                        "above the still water there), so it reads NaN where the beach is dry")
     for i, g in enumerate(scene.gauges):
+        if g.type == "pressure" and g.point is not None:
+            out.extend(_pressure_gauge_inside_a_solid(scene, i, g))
+    for i, g in enumerate(scene.gauges):
         if g.type == "front":
             bed = _front_band_bed(scene, g.level or 0.0, g.direction or "right")
             if bed is not None:
@@ -782,6 +785,29 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
                            "above the floor) holds water from the start to the far wall (a wet bed, or water over the "
                            f"whole floor), so it reads the tank's end; gauges[{i}].level above {bed:.4g} m reads the "
                            "front of the water deeper than that")
+    return out
+
+
+def _pressure_gauge_inside_a_solid(scene: Scene, i: int, g: Gauge) -> list[str]:
+    """A pressure gauge whose whole disc (``point``, ``radius``: probes.mean_pressure) lies inside a body's
+    initial outline or under the beach's surface holds no fluid particle, so it reads NaN."""
+    from .polygon import counter_clockwise, signed_distance
+
+    radius = g.radius or 2.0 * scene.spacing
+    point = np.asarray([g.point], dtype=float)
+    out = []
+    for b in scene.bodies:
+        outline = counter_clockwise(np.asarray(body_outline(b), dtype=float))
+        if signed_distance(point, outline)[0] <= -radius:
+            out.append(f"gauges[{i}].point = {list(g.point)}: inside body '{b.name}' (its disc of radius {radius:g} m "
+                       "within the hull at the start), where no fluid particle is, so it reads NaN")
+    beach = scene.beach
+    if beach is not None:
+        x, y = g.point
+        depth_below = (beach.slope * (x - beach.start) - y) / math.hypot(1.0, beach.slope)
+        if x - radius >= beach.start and depth_below >= radius:
+            out.append(f"gauges[{i}].point = {list(g.point)}: under the beach's surface (its disc of radius {radius:g} m "
+                       "inside the slope), where no fluid particle is, so it reads NaN")
     return out
 
 

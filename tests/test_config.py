@@ -326,3 +326,18 @@ def test_a_body_in_the_wave_makers_reach_is_refused_and_a_near_one_warned():
     with pytest.raises(ConfigError):
         load_scene(flap, {"bodies[0].center": f"[{0.05 + reach - 0.002}, 0.4]"})
     load_scene(flap, {"bodies[0].center": f"[{0.05 + reach + 0.012}, 0.4]"})
+
+
+def test_a_pressure_gauge_inside_a_body_or_under_the_beach_warns():
+    from taichi_mps.config import scene_warnings
+
+    scene = load_scene(dict(TWO_BODIES, beach={"start": 1.5, "slope": 0.5},
+                            gauges=[{"name": "in_box", "type": "pressure", "point": [1.2, 0.4], "radius": 0.03},
+                                    {"name": "on_face", "type": "pressure", "point": [1.2, 0.36], "radius": 0.03},
+                                    {"name": "in_slope", "type": "pressure", "point": [1.9, 0.05]},
+                                    {"name": "on_slope", "type": "pressure", "point": [1.7, 0.09]},
+                                    {"name": "air", "type": "pressure", "point": [0.2, 0.7]}]))
+    warned = [w.split(":")[0] for w in scene_warnings(scene) if w.startswith("gauges[")]
+    # the box spans y 0.35-0.45: 0.36 is 0.01 inside, under the radius; the slope at x = 1.9 is 0.2 high
+    # (0.05 is 0.13 m below it), at x = 1.7 0.1 (0.09 is 0.009 m below it, under two spacings)
+    assert warned == ["gauges[0].point = [1.2, 0.4]", "gauges[2].point = [1.9, 0.05]"]
