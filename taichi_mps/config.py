@@ -699,6 +699,15 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"bodies[{j}].center = {list(scene.bodies[j].center)}: {gap:.3g} m from bodies[{i}] "
                        f"('{scene.bodies[i].name}'), under one spacing, so no fluid particle fits between them; "
                        "bodies do not collide with each other here, so free ones that meet pass through")
+    for i, b in enumerate(scene.bodies):
+        xs, ys = zip(*body_outline(b))
+        walls = {"the floor": min(ys), "the right wall": scene.tank.length - max(xs)}
+        if scene.wavemaker is None:                  # with one, paddle_gaps measures from its full stroke
+            walls["the left wall"] = min(xs)
+        for wall, gap in walls.items():
+            if 0.0 <= gap < dp:
+                out.append(f"bodies[{i}].center = {list(b.center)}: {gap:.3g} m from {wall}, under one spacing, so "
+                           "no fluid particle fits between them")
     for i, gap, _ in paddle_gaps(scene):
         if 0.0 <= gap < dp:
             out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the wave-maker at full "

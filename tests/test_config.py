@@ -341,3 +341,15 @@ def test_a_pressure_gauge_inside_a_body_or_under_the_beach_warns():
     # the box spans y 0.35-0.45: 0.36 is 0.01 inside, under the radius; the slope at x = 1.9 is 0.2 high
     # (0.05 is 0.13 m below it), at x = 1.7 0.1 (0.09 is 0.009 m below it, under two spacings)
     assert warned == ["gauges[0].point = [1.2, 0.4]", "gauges[2].point = [1.9, 0.05]"]
+
+
+def test_a_body_within_a_spacing_of_a_tank_wall_warns():
+    from taichi_mps.config import scene_warnings
+
+    def near(**overrides):
+        return [w for w in scene_warnings(load_scene(TWO_BODIES, overrides)) if w.startswith("bodies[")]
+
+    assert near() == []
+    assert ["the floor" in w for w in near(**{"bodies[1].center": "[1.2, 0.055]"})] == [True]      # 5 mm up
+    assert ["the right wall" in w for w in near(**{"bodies[1].center": "[1.845, 0.4]"})] == [True]
+    assert ["the left wall" in w for w in near(**{"bodies[0].center": "[0.105, 0.4]"})] == [True]
