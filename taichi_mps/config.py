@@ -650,11 +650,9 @@ def paddle_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int
     def reach(y):
         return half if w.type == "piston" else half * max(0.0, y - l) / (h - l)
 
-    if outlines is None:
-        outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
     out = []
-    for i, o in sorted(outlines.items()):
-        x, y = min(o, key=lambda p: p[0] - reach(p[1]))
+    for i, poly in _outline_polygons(scene, outlines).items():
+        x, y = min(poly, key=lambda p: p[0] - reach(p[1]))
         out.append((i, x - reach(y), reach(y)))
     return out
 
@@ -672,50 +670,50 @@ def beach_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int,
     wedge = ([(beach.start, 0.0), (L, 0.0), (L, top)] if top <= H else
              [(beach.start, 0.0), (L, 0.0), (L, H), (beach.start + H / beach.slope, H)])
     wedge = counter_clockwise(np.asarray(wedge, dtype=float))
-    if outlines is None:
-        outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
-    return [(i, convex_gap(counter_clockwise(np.asarray(o, dtype=float)), wedge)) for i, o in sorted(outlines.items())]
+    return [(i, convex_gap(poly, wedge)) for i, poly in _outline_polygons(scene, outlines).items()]
 
 
 def body_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, int, float]]:
     """``(j, i, gap)`` for each pair of bodies ``i < j``: the distance between their initial outlines
     (:func:`body_outline`; a circle's is its inscribed 64-gon), negative where they overlap
     (:func:`polygon.convex_gap`)."""
-    from .polygon import convex_gap, counter_clockwise
+    from .polygon import convex_gap
+
+    polys = _outline_polygons(scene, outlines)
+    keys = sorted(polys)
+    return [(j, i, convex_gap(polys[i], polys[j])) for a, i in enumerate(keys) for j in keys[a + 1:]]
+
+
+def _outline_polygons(scene: Scene, outlines: Optional[dict] = None) -> dict[int, np.ndarray]:
+    """Each body's initial outline (``outlines``, else :func:`body_outline`) as a counter-clockwise array."""
+    from .polygon import counter_clockwise
 
     if outlines is None:
         outlines = {i: body_outline(b) for i, b in enumerate(scene.bodies)}
-    polys = {i: counter_clockwise(np.asarray(o, dtype=float)) for i, o in outlines.items()}
-    keys = sorted(polys)
-    return [(j, i, convex_gap(polys[i], polys[j])) for a, i in enumerate(keys) for j in keys[a + 1:]]
+    return {i: counter_clockwise(np.asarray(o, dtype=float)) for i, o in sorted(outlines.items())}
+
+
+def _clearance_warnings(scene: Scene) -> list[str]:
+    """A body less than one spacing clear of another body, the floor, a side wall, the wave-maker at full
+    stroke or the beach (the overlaps are errors, :func:`_check_bodies`)."""
+    near = [(j, f"bodies[{i}] ('{scene.bodies[i].name}')", gap,
+             "; bodies do not collide with each other here, so free ones that meet pass through")
+            for j, i, gap in body_gaps(scene)]
+    for i, poly in _outline_polygons(scene).items():
+        near += [(i, "the floor", poly[:, 1].min(), ""), (i, "the right wall", scene.tank.length - poly[:, 0].max(), "")]
+        if scene.wavemaker is None:                  # with one, paddle_gaps measures from its full stroke
+            near.append((i, "the left wall", poly[:, 0].min(), ""))
+    near += [(i, "the wave-maker at full stroke", gap, "") for i, gap, _ in paddle_gaps(scene)]
+    near += [(i, "the beach", gap, "") for i, gap in beach_gaps(scene)]
+    return [f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from {what}, under one spacing, so "
+            f"no fluid particle fits between them{extra}" for i, what, gap, extra in near if 0.0 <= gap < scene.spacing]
 
 
 def scene_warnings(scene: Scene) -> list[str]:
     """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
     out = []
     dp = scene.spacing
-    for j, i, gap in body_gaps(scene):
-        if 0.0 <= gap < dp:
-            out.append(f"bodies[{j}].center = {list(scene.bodies[j].center)}: {gap:.3g} m from bodies[{i}] "
-                       f"('{scene.bodies[i].name}'), under one spacing, so no fluid particle fits between them; "
-                       "bodies do not collide with each other here, so free ones that meet pass through")
-    for i, b in enumerate(scene.bodies):
-        xs, ys = zip(*body_outline(b))
-        walls = {"the floor": min(ys), "the right wall": scene.tank.length - max(xs)}
-        if scene.wavemaker is None:                  # with one, paddle_gaps measures from its full stroke
-            walls["the left wall"] = min(xs)
-        for wall, gap in walls.items():
-            if 0.0 <= gap < dp:
-                out.append(f"bodies[{i}].center = {list(b.center)}: {gap:.3g} m from {wall}, under one spacing, so "
-                           "no fluid particle fits between them")
-    for i, gap, _ in paddle_gaps(scene):
-        if 0.0 <= gap < dp:
-            out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the wave-maker at full "
-                       "stroke, under one spacing, so no fluid particle fits between them")
-    for i, gap in beach_gaps(scene):
-        if 0.0 <= gap < dp:
-            out.append(f"bodies[{i}].center = {list(scene.bodies[i].center)}: {gap:.3g} m from the beach, under one "
-                       "spacing, so no fluid particle fits between them")
+    out.extend(_clearance_warnings(scene))
     if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
                    "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "
@@ -800,13 +798,13 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
 def _pressure_gauge_inside_a_solid(scene: Scene, i: int, g: Gauge) -> list[str]:
     """A pressure gauge whose whole disc (``point``, ``radius``: probes.mean_pressure) lies inside a body's
     initial outline or under the beach's surface holds no fluid particle, so it reads NaN."""
-    from .polygon import counter_clockwise, signed_distance
+    from .polygon import signed_distance
 
     radius = g.radius or 2.0 * scene.spacing
     point = np.asarray([g.point], dtype=float)
     out = []
-    for b in scene.bodies:
-        outline = counter_clockwise(np.asarray(body_outline(b), dtype=float))
+    for i_body, outline in _outline_polygons(scene).items():
+        b = scene.bodies[i_body]
         if signed_distance(point, outline)[0] <= -radius:
             out.append(f"gauges[{i}].point = {list(g.point)}: inside body '{b.name}' (its disc of radius {radius:g} m "
                        "within the hull at the start), where no fluid particle is, so it reads NaN")
