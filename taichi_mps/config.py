@@ -658,19 +658,29 @@ def paddle_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int
 
 
 def beach_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, float]]:
-    """``(i, gap)`` for each body: the distance from its initial outline to the beach (the wedge under
-    ``y = slope (x - start)`` in the tank), negative where it reaches into it; none without a beach."""
-    from .polygon import convex_gap, counter_clockwise
+    """``(i, gap)`` for each body: the distance from its initial outline to the beach
+    (:func:`_beach_wedge`), negative where it reaches into it; none without a beach."""
+    from .polygon import convex_gap
+
+    wedge = _beach_wedge(scene)
+    if wedge is None:
+        return []
+    return [(i, convex_gap(poly, wedge)) for i, poly in _outline_polygons(scene, outlines).items()]
+
+
+def _beach_wedge(scene: Scene) -> Optional[np.ndarray]:
+    """The beach's solid as a counter-clockwise polygon: the wedge under ``y = slope (x - start)`` in the
+    tank; None without a beach."""
+    from .polygon import counter_clockwise
 
     beach = scene.beach
     if beach is None or beach.start >= scene.tank.length:
-        return []
+        return None
     L, H = scene.tank.length, scene.tank.height
     top = beach.slope * (L - beach.start)
     wedge = ([(beach.start, 0.0), (L, 0.0), (L, top)] if top <= H else
              [(beach.start, 0.0), (L, 0.0), (L, H), (beach.start + H / beach.slope, H)])
-    wedge = counter_clockwise(np.asarray(wedge, dtype=float))
-    return [(i, convex_gap(poly, wedge)) for i, poly in _outline_polygons(scene, outlines).items()]
+    return counter_clockwise(np.asarray(wedge, dtype=float))
 
 
 def body_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, int, float]]:
@@ -781,9 +791,14 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
             shore = beach.start + depth / beach.slope
             out.append(f"gauges[{i}].x = {g.x}: beyond the still shoreline at x = {shore:.4g} m (the beach is "
                        "above the still water there), so it reads NaN where the beach is dry")
+    solids = [(f"inside body '{scene.bodies[k].name}'", poly, "within the hull at the start")
+              for k, poly in _outline_polygons(scene).items()]
+    wedge = _beach_wedge(scene)
+    if wedge is not None:
+        solids.append(("under the beach's surface", wedge, "inside the slope"))
     for i, g in enumerate(scene.gauges):
         if g.type == "pressure" and g.point is not None:
-            out.extend(_pressure_gauge_inside_a_solid(scene, i, g))
+            out.extend(_pressure_gauge_inside_a_solid(scene, i, g, solids))
     for i, g in enumerate(scene.gauges):
         if g.type == "front":
             bed = _front_band_bed(scene, g.level or 0.0, g.direction or "right")
@@ -795,27 +810,16 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
     return out
 
 
-def _pressure_gauge_inside_a_solid(scene: Scene, i: int, g: Gauge) -> list[str]:
-    """A pressure gauge whose whole disc (``point``, ``radius``: probes.mean_pressure) lies inside a body's
-    initial outline or under the beach's surface holds no fluid particle, so it reads NaN."""
+def _pressure_gauge_inside_a_solid(scene: Scene, i: int, g: Gauge, solids) -> list[str]:
+    """A pressure gauge whose whole disc (``point``, ``radius``: probes.mean_pressure) lies inside one of
+    ``solids`` (``(where, polygon, how)``: the bodies' initial outlines, the beach's wedge) holds no fluid
+    particle, so it reads NaN."""
     from .polygon import signed_distance
 
     radius = g.radius or 2.0 * scene.spacing
     point = np.asarray([g.point], dtype=float)
-    out = []
-    for i_body, outline in _outline_polygons(scene).items():
-        b = scene.bodies[i_body]
-        if signed_distance(point, outline)[0] <= -radius:
-            out.append(f"gauges[{i}].point = {list(g.point)}: inside body '{b.name}' (its disc of radius {radius:g} m "
-                       "within the hull at the start), where no fluid particle is, so it reads NaN")
-    beach = scene.beach
-    if beach is not None:
-        x, y = g.point
-        depth_below = (beach.slope * (x - beach.start) - y) / math.hypot(1.0, beach.slope)
-        if x - radius >= beach.start and depth_below >= radius:
-            out.append(f"gauges[{i}].point = {list(g.point)}: under the beach's surface (its disc of radius {radius:g} m "
-                       "inside the slope), where no fluid particle is, so it reads NaN")
-    return out
+    return [f"gauges[{i}].point = {list(g.point)}: {where} (its disc of radius {radius:g} m {how}), where no fluid "
+            "particle is, so it reads NaN" for where, poly, how in solids if signed_distance(point, poly)[0] <= -radius]
 
 
 def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[float]:
