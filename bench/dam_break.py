@@ -10,13 +10,17 @@ the same threads after our runs, and the ratios are printed last. DFSPH's step i
 `cflFactor * 0.4 * diameter / |v + a dt|` with cflFactor 1 (its example's), a Courant number of 0.4 in our
 units (its diameter is our dp), so `--courant 0.4` is the like-for-like adaptive run (`make bench-peer`).
 
+The tank is 3a high: the run-up on the far wall leaves it over the top at about t = 0.75 s, so a run
+with --end past that stops there as diverging, with that diagnosis (printed).  --tolerance sets the PPE's
+(the scenes' 1e-8 of ||b|| by default).
+
 With --step both (the default) the run is made twice in the same process: with the fixed step, then
 with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
 so the two are compared on the same machine state.
 
 Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
        [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2] [--spacing 0.005]
-       [--peer PYTHON]
+       [--tolerance 1e-8] [--peer PYTHON]
 """
 import argparse
 import json
@@ -37,6 +41,8 @@ ap.add_argument("--dt-max", type=float, default=2e-3, help="the adaptive step's 
 ap.add_argument("--step", choices=["fixed", "adaptive", "both"], default="both")
 ap.add_argument("--courant", type=float, default=0.2, help="the adaptive step's Courant number")
 ap.add_argument("--spacing", type=float, default=0.005, help="particle spacing (0.005: 20,000 fluid particles)")
+ap.add_argument("--tolerance", type=float, default=None,
+                help="the PPE's CG tolerance (relative to ||b||; default the scenes' 1e-8)")
 ap.add_argument("--peer", metavar="PYTHON", help="a Python with pysplishsplash: run bench/dfsph.py with it too")
 args = ap.parse_args()
 
@@ -53,7 +59,8 @@ def run(adaptive: bool):
                         "time": {"dt": dt, "end": args.end, "adaptive": adaptive, "courant": args.courant},
                         "tank": {"length": 4 * a, "height": 3 * a},
                         "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
-                        "solver": {"preconditioner": args.preconditioner},
+                        "solver": {"preconditioner": args.preconditioner,
+                                   **({} if args.tolerance is None else {"tolerance": args.tolerance})},
                         "gauges": [{"name": "front", "type": "front"}], "output": {"interval": 0.01}})
     sim = Simulation(scene, threads=args.threads, frames=False)
     courant = []
@@ -70,13 +77,16 @@ def run(adaptive: bool):
     steps = sim.model.step_count - 1
     its = sim._cg_iterations[1:]
     label = f"adaptive {args.courant}" if adaptive else "fixed"
-    print(f"{label:12s}: particles {sim.particles.count['fluid']} fluid; {args.preconditioner}, {args.threads} threads; "
+    print(f"{label:12s}: particles {sim.particles.count['fluid']} fluid; {args.preconditioner}, "
+          f"tolerance {scene.solver.tolerance:.0e}, {args.threads} threads; "
           f"status {status}; first step (compile) {compile_s:.1f} s")
     print(f"{label:12s}: {simulated:.3f} s of flow in {wall:.1f} s: {wall / simulated:.0f} s of wall time per simulated "
           f"second; {steps} steps, {wall / steps * 1e3:.1f} ms a step, {sum(its) / len(its):.1f} CG iterations; "
           f"front at x/a = {h['front'][-1] / a:.2f}; Courant number after a step: median {np.median(courant):.3f}, "
           f"largest {max(courant):.3f}"
           + (f"; dt {min(sim._dt_taken):.3g}-{max(sim._dt_taken):.3g} s" if adaptive else ""))
+    if status != "completed":
+        print(f"{label:12s}: {status}: {sim.diagnosis}")
     fronts = {round(t_, 3): f / a for t_, f in zip(h["t"], h["front"])}
     print(f"{label:12s}: front x/a at t = 0.1, 0.2, 0.3, 0.4, 0.5 s: "
           + ", ".join(f"{fronts.get(t_, float('nan')):.3f}" for t_ in (0.1, 0.2, 0.3, 0.4, 0.5)))
