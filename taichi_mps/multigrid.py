@@ -15,7 +15,9 @@ Gauss-Seidel sweeps before the coarse correction and as many after, in the oppos
 forward down the V, backward up it), the correction scaled by ``overcorrection`` (unsmoothed aggregation
 under-corrects smooth errors; a factor 1.8 restores the convergence rate), and ``COARSEST_GS_PAIRS``
 forward + backward pairs on the coarsest level.  A backward sweep is the adjoint of a forward one, so
-the V-cycle is symmetric and preconditions CG.  (``smoother="jacobi"`` keeps the previous cell smoother,
+the V-cycle is symmetric and preconditions CG.  The second sweep's residual is not a second product
+with A: each particle's row of A P (nine cell sums, stored by :meth:`CellMultigrid.build`) gives the
+coarse correction's share of it (:meth:`CellMultigrid.vcycle`).  (``smoother="jacobi"`` keeps the previous cell smoother,
 ``SWEEPS`` damped-Jacobi sweeps and ``COARSEST_SWEEPS`` on the coarsest level, for comparison.)  Empty
 cells (no unknowns) have a zero diagonal and are skipped.
 
@@ -93,6 +95,9 @@ class CellMultigrid:
                 break
             nx, ny = (nx + 1) // 2, (ny + 1) // 2
         self.levels = len(self.shape)
+        if max(self.shape[0]) >= 32768:
+            raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at most "
+                             "32,767 a side (16-bit cell coordinates): use a coarser spacing or solver.preconditioner: jacobi")
         #: the zero margin at each end of the flat fields (see the module docstring)
         self.margin = self.shape[0][1] + 2
         self.offsets = [self.margin]
@@ -126,8 +131,18 @@ class CellMultigrid:
         for l, off in enumerate(self.offsets):
             self.level_offset[l] = off
         self.fine_cell = ti.field(ti.i32, model.n)
-        self.fine_cell_xy = ti.Vector.field(2, ti.i32, model.n)
-        self.fine_tmp = ti.field(ti.f64, model.n)
+        #: the V-cycle's fine scratch r - A z: the model's A p, free between a CG iteration's two halves
+        #: (the matrix half computes and uses it before the V-cycle, and the next one overwrites it)
+        self.fine_tmp = model.cg_Ap
+        #: each unknown's cell of level 1 as (column, row), for the Galerkin setup (16-bit: a level-1 grid
+        #: has far fewer than 32,768 columns or rows)
+        self.fine_cell_column_row = ti.Vector.field(2, ti.i16, model.n)
+        #: each unknown's row of A P, its couplings summed per cell of level 1, 3 x 3 around its own (a
+        #: pair farther apart lumped into its own cell, as in :meth:`build`): the V-cycle's second sweep
+        #: takes its coarse term from it instead of a second product with A (see :meth:`vcycle`)
+        self.coupling = ti.field(ti.f64, (model.n, 9))
+        #: 1 where an unknown's row has a pair more than a cell apart (its coupling lumps that pair)
+        self.has_far_pair = ti.field(ti.i8, model.n)
         self.serial = model.serial
         self.streaming_serial = model.streaming_serial
         self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
@@ -141,7 +156,7 @@ class CellMultigrid:
         return self.first_serial_level == 0
 
     def field_bytes(self) -> int:
-        return self.total * (9 + 4) * 8 + self.model.n * 20 + self.column_offsets[-1] * 8
+        return self.total * (9 + 4) * 8 + self.model.n * (4 + 4 + 1 + 9 * 8) + self.column_offsets[-1] * 8
 
     # ------------------------------------------------------------------ level-generic cell operations
     @ti.func
@@ -433,25 +448,30 @@ class CellMultigrid:
                 cx = ti.max(0, ti.min(nx1 - 1, int(ti.floor((p[0] - self.x0) / self.h1))))
                 cy = ti.max(0, ti.min(ny1 - 1, int(ti.floor((p[1] - self.y0) / self.h1))))
                 self.fine_cell[i] = self.offsets[0] + cx * ny1 + cy
-                self.fine_cell_xy[i] = ti.Vector([cx, cy])
+                self.fine_cell_column_row[i] = ti.Vector([cx, cy], ti.i16)
             else:
                 self.fine_cell[i] = -1
         ti.loop_config(serialize=self.serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                me = self.fine_cell_xy[i]
+                me = ti.cast(self.fine_cell_column_row[i], ti.i32)
                 row = ti.Vector([0.0] * 9)
                 row[CENTRE] = self.model.diag[i]
+                far = 0
                 for q in range(self.model.row_start[i], self.model.row_start[i + 1]):
-                    other = self.fine_cell_xy[self.model.matrix_col[q]]
+                    other = ti.cast(self.fine_cell_column_row[self.model.matrix_col[q]], ti.i32)
                     ox = other[0] - me[0]
                     oy = other[1] - me[1]
                     k = CENTRE       # lumped into the diagonal unless a neighbour cell: see the module docstring
                     if -1 <= ox <= 1 and -1 <= oy <= 1:
                         k = (ox + 1) * 3 + oy + 1
+                    else:
+                        far = 1
                     row[k] -= self.model.matrix_val[q]
+                self.has_far_pair[i] = ti.cast(far, ti.i8)
                 for k in ti.static(range(9)):
+                    self.coupling[i, k] = row[k]
                     if row[k] != 0.0:
                         ti.atomic_add(self.A[c, k], row[k])
         first = ti.static(min(self.first_serial_level, self.levels - 1))
@@ -503,46 +523,81 @@ class CellMultigrid:
 
     # ------------------------------------------------------------------ the V-cycle
     @ti.func
-    def fine_residual(self, r: ti.template(), z: ti.template()):
-        """fine_tmp = r - A z on the unknowns."""
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.model.n):
-            if self.model.is_unknown[i] == 1:
-                self.fine_tmp[i] = r[i] - self.model.matvec_row(z, i)
+    def cell_offset(self, k):
+        """Flat offset on level 1 of the k-th cell of the 3 x 3 block around a cell (k = CENTRE: itself)."""
+        return (k // 3 - 1) * self.shape[0][1] + k % 3 - 1
 
     @ti.func
-    def restrict_fine_residual(self, r: ti.template(), z: ti.template()):
-        """Level 1's residual: r - A z of the unknowns summed into their cells (in one pass)."""
+    def zero_cell_residuals(self):
+        """r = 0 on every level's cells that can hold unknowns (on a CPU, the rows of
+        :meth:`column_rows` of the occupied columns: no other cell's r is read), or on every cell."""
+        if ti.static(self.hierarchy_serial):
+            ti.loop_config(serialize=True)
+            for _ in range(1):
+                for l in range(self.levels):
+                    x0, x1, y0_, y1_ = self.occupied(l)
+                    ny = self.level_ny[l]
+                    for cx in range(x0, x1 + 1):
+                        y0, y1 = self.column_rows(l, cx)
+                        for cy in range(y0, y1 + 1):
+                            self.r[self.level_offset[l] + cx * ny + cy] = 0.0
+        else:
+            ti.loop_config(serialize=self.streaming_serial)
+            for g in range(self.offsets[0], self.offsets[-1]):
+                self.r[g] = 0.0
+
+    @ti.func
+    def smooth_and_restrict(self, r: ti.template(), z: ti.template()):
+        """With z = omega r / diag: fine_tmp = r - A z on the unknowns, and level 1's residual, those
+        summed into their cells, in the same pass."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                ti.atomic_add(self.r[c], r[i] - self.model.matvec_row(z, i))
+                s = r[i] - self.model.matvec_row(z, i)
+                self.fine_tmp[i] = s
+                ti.atomic_add(self.r[c], s)
+
+    @ti.func
+    def prolonged_product(self, i, c):
+        """(A P e)_i for unknown i in cell c of level 1: its nine cell sums times e, or, for a row with a
+        pair more than a cell apart (which :attr:`coupling` lumps), the row itself."""
+        y = 0.0
+        if self.has_far_pair[i] == 0:
+            for k in ti.static(range(9)):
+                y += self.coupling[i, k] * self.e[c + self.cell_offset(k)]
+        else:
+            y = self.model.diag[i] * self.e[c]
+            for m in range(self.model.row_start[i], self.model.row_start[i + 1]):
+                y -= self.model.matrix_val[m] * self.e[self.fine_cell[self.model.matrix_col[m]]]
+        return y
 
     @ti.func
     def vcycle(self, r: ti.template(), z: ti.template()):
-        """z = M^{-1} r (r, z: fine fields over the particles); returns r.z (summed in the last pass)."""
-        # fine pre-smoothing from zero, residual, restriction to level 1
+        """z = M^{-1} r (r, z: fine fields over the particles); returns r.z (summed in the last pass).
+
+        On the particles: z1 = omega D^-1 r, s = r - A z1, the cells' correction e from level 1's
+        residual ``P^T s``, then ``z = z1 + g P e + omega D^-1 (s - g A P e)`` (g the overcorrection):
+        the second sweep's residual ``r - A (z1 + g P e)`` without a second product with A, as ``A P e``
+        is nine products a particle (:meth:`prolonged_product`).  So ``M^-1 = S + g R^T V R`` with the
+        symmetric two-sweep Jacobi ``S = 2 omega D^-1 - omega^2 D^-1 A D^-1``,
+        ``R = P^T (I - omega A D^-1)`` and V the cell hierarchy: symmetric, as CG needs."""
         ti.loop_config(serialize=self.streaming_serial)
         for i in range(self.model.n):
             if self.model.is_unknown[i] == 1:
                 z[i] = self.fine_omega * r[i] / self.model.diag[i]
-        ti.loop_config(serialize=self.streaming_serial)
-        for g in range(self.offsets[0], self.offsets[-1]):
-            self.r[g] = 0.0
-        self.restrict_fine_residual(r, z)
+        self.zero_cell_residuals()
+        self.smooth_and_restrict(r, z)
         self.cell_hierarchy()
-        # back to the fine level: prolongation and post-smoothing
-        ti.loop_config(serialize=self.streaming_serial)
+        # back to the fine level: prolongation and post-smoothing, in one pass (no neighbour's z needed)
+        rz = 0.0
+        ti.loop_config(serialize=self.serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                z[i] += OVERCORRECTION * self.e[c]
-        self.fine_residual(r, z)
-        rz = 0.0
-        ti.loop_config(serialize=self.streaming_serial)
-        for i in range(self.model.n):
-            if self.model.is_unknown[i] == 1:
-                z[i] += self.fine_omega * self.fine_tmp[i] / self.model.diag[i]
-                rz += r[i] * z[i]
+                coarse = self.prolonged_product(i, c)
+                zi = z[i] + OVERCORRECTION * self.e[c] \
+                    + self.fine_omega * (self.fine_tmp[i] - OVERCORRECTION * coarse) / self.model.diag[i]
+                z[i] = zi
+                rz += r[i] * zi
         return rz

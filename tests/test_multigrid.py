@@ -76,6 +76,50 @@ def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
     assert x @ mx > 0 and y @ my > 0
 
 
+def test_the_second_sweeps_coarse_term_is_the_prolonged_correction_times_a():
+    """The V-cycle's second sweep takes ``A P e`` from each row's nine cell sums (``coupling``), or from
+    the row itself where a pair lies more than a cell apart (which the nine sums lump): checked against
+    the exported matrix times the prolonged ``e`` on particles moved off the lattice by up to 0.4 dp,
+    so that both kinds of row occur.  Fails if such a row took the lumped sums (the far pair's term
+    moved to the own cell) or a cell offset were wrong."""
+    import taichi as ti
+
+    scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3, **{"solver.preconditioner": "multigrid"})
+    model, _ = model_for(scene)
+    fluid = model.kind.to_numpy() == 0
+    x = model.position.to_numpy()
+    rng = np.random.default_rng(5)
+    x[fluid] += rng.uniform(-0.4, 0.4, (fluid.sum(), 2)) * scene.spacing
+    model.position.from_numpy(x)
+    model.update_neighbours()
+    model.detect_surface()
+    model.assemble_pressure_equation(scene.time.dt)
+    mg = model.mg
+    mg.build()
+    A, _, unknown = model.export_matrix()
+    far = mg.has_far_pair.to_numpy()[unknown] == 1
+    assert 0 < far.sum() < far.size
+    cell = mg.fine_cell.to_numpy()
+    e = np.zeros(mg.total)
+    e[mg.offsets[0]:mg.offsets[1]] = rng.standard_normal(mg.offsets[1] - mg.offsets[0])
+    mg.e.from_numpy(e)
+    out = ti.field(ti.f64, model.n)
+
+    @ti.kernel
+    def apply():
+        for i in range(model.n):
+            c = mg.fine_cell[i]
+            if c >= 0:
+                out[i] = mg.prolonged_product(i, c)
+
+    apply()
+    reference = A @ e[cell[unknown]]
+    got = out.to_numpy()[unknown]
+    scale = np.abs(reference).max()
+    assert np.abs(got - reference)[~far].max() < 1e-12 * scale
+    assert np.abs(got - reference)[far].max() < 1e-12 * scale
+
+
 def test_the_serial_hierarchy_visits_every_occupied_cell_and_few_empty_ones():
     """The serial V-cycle visits, per column of every level, only the rows ``column_first .. column_last``
     (an unvisited cell keeps a stale correction, which is harmless only where its row and couplings are
