@@ -11,8 +11,8 @@ the same threads after our runs, and the ratios are printed last. DFSPH's step i
 units (its diameter is our dp), so `--courant 0.4` is the like-for-like adaptive run (`make bench-peer`).
 
 The tank is 3a high: the run-up on the far wall leaves it over the top at about t = 0.75 s, so a run
-with --end past that stops there as diverging, with that diagnosis (printed).  --tolerance sets the PPE's
-(the scenes' 1e-8 of ||b|| by default).
+with --end past that stops there as diverging, with that diagnosis (printed).  --tolerance sets the PPE's CG
+tolerance (the scenes' 1e-8 of ||b|| by default).
 
 With --step both (the default) the run is made twice in the same process: with the fixed step, then
 with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
