@@ -87,7 +87,13 @@ def restore(sim, state: dict):
     # the projected warm start's second vector (older checkpoints: the pressure itself, so the first
     # step's start is the best multiple of it)
     m.pressure_previous.from_numpy(state.get("pressure_previous", state["pressure"]))
-    m.neighbour.from_numpy(state["neighbour"])
+    lists = state["neighbour"]
+    slots = m.neighbour.shape[1]
+    if lists.shape[1] != slots:     # written with another list capacity (the counts never exceed either)
+        resized = np.zeros((m.n, slots), dtype=lists.dtype)
+        resized[:, :min(slots, lists.shape[1])] = lists[:, :slots]
+        lists = resized
+    m.neighbour.from_numpy(lists)
     m.neighbour_count.from_numpy(state["neighbour_count"])
     saved = state.get("bodies", np.zeros((0, BODY_ROW)))
     if len(saved) != len(m.bodies):

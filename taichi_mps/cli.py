@@ -141,8 +141,10 @@ def cmd_check(args) -> int:
             for line in _potential_flow_preview(b, scene, h):
                 print(f"                   {line}")
     from .config import scene_warnings
+    from .operators import lattice_offsets
+    from .scene import lattice_geometry
     from .solver import field_bytes_per_particle
-    per = field_bytes_per_particle()
+    per = field_bytes_per_particle(len(lattice_offsets(scene.discretisation.re_ratio, cell=lattice_geometry(scene))))
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
     per_step = estimated_step_seconds(c["total"], scene.solver.preconditioner)
     print(f"  run time (rough) {per_step:.3g} s a step, {per_step * steps / 3600:.3g} h in all on 2 cores "

@@ -118,6 +118,7 @@ class LatticeConstants:
     laplacian_scale: float    # L0 (normalised) or 1/n0 (paper form)
     surface_asymmetry0: float # |F|0, eq. 18, for a particle on a flat free surface
     gradient_norm_inverse_distance: float  # N = sum_j W(r_j) r_j, normaliser of the W/r gradient
+    neighbours: int = 0       # a lattice particle's neighbours within re
 
     @classmethod
     def compute(cls, spacing: float, re_ratio: float, laplacian: str = "normalised", cell=None):
@@ -136,4 +137,4 @@ class LatticeConstants:
         rh = np.hypot(half[:, 0], half[:, 1])
         F = DIM / n0 * ((-half) / rh[:, None] * kernel_weight_np(rh, re)[:, None]).sum(axis=0)
         return cls(n0=n0, lam=lam, laplacian_scale=scale, surface_asymmetry0=float(np.hypot(*F)),
-                   gradient_norm_inverse_distance=float((w * r).sum()))
+                   gradient_norm_inverse_distance=float((w * r).sum()), neighbours=int(len(off)))

@@ -43,11 +43,15 @@ from .operators import (DIM, LatticeConstants, kernel_weight, kernel_weight_from
 from .scene import (DUMMY, FIRST_BODY, FLUID, PISTON, WALL, ParticleSet, boundary_layers, lattice_geometry,
                     piston_reach)
 
+#: neighbour-list slots a particle (scaled by :func:`list_capacities` for lattices with more neighbours)
 MAX_NEIGHBOURS = 48
 #: capacity of the packed PPE matrix, in off-diagonal entries per particle on average (not per row):
 #: the paper-size tank has 20.9 a row (2,779,268 for 133,202 unknowns), 28 is the lattice's most
 #: (re = 3.1 dp); 48 per particle cost 192 B a particle more for room never used
 MATRIX_ENTRIES_PER_PARTICLE = 32
+#: the square lattice's neighbours within re = 2.3 dp (the default), for which the two capacities above are
+#: sized; a lattice with more (a larger ``re_ratio``: 44 at 4.0 dp, 68 at 4.5) gets both in proportion
+REFERENCE_LATTICE_NEIGHBOURS = 20
 #: running sums a PPE matrix row's product is split into (1 or 2; see MPSModel.matvec_row)
 MATVEC_PARTIAL_SUMS = 2
 #: CG iterations per kernel launch (Taichi's launch overhead is ~0.1 ms on CPU)
@@ -68,15 +72,26 @@ SERIAL_STREAMING_LOOPS_ON_CPU = True
 WALL_COLLISION_SWEEPS = 6
 
 
-def field_bytes_per_particle() -> int:
-    """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted)."""
+def list_capacities(lattice_neighbours: int = REFERENCE_LATTICE_NEIGHBOURS) -> tuple[int, int]:
+    """(neighbour-list slots a particle, packed PPE matrix entries a particle on average) for a lattice
+    whose particles have ``lattice_neighbours`` neighbours within re: MAX_NEIGHBOURS and
+    MATRIX_ENTRIES_PER_PARTICLE, scaled by ``lattice_neighbours / REFERENCE_LATTICE_NEIGHBOURS`` where
+    that exceeds 1.  With the fixed 48 slots, ``re_ratio`` 4.2-4.5 (allowed) overflowed the lists at the
+    first step, in still water, and the run stopped with "particles are clustering"."""
+    scale = max(1.0, lattice_neighbours / REFERENCE_LATTICE_NEIGHBOURS)
+    return math.ceil(MAX_NEIGHBOURS * scale), math.ceil(MATRIX_ENTRIES_PER_PARTICLE * scale)
+
+
+def field_bytes_per_particle(lattice_neighbours: int = REFERENCE_LATTICE_NEIGHBOURS) -> int:
+    """Bytes of Taichi fields allocated per particle by :class:`MPSModel` (its layout, counted) for a
+    lattice with ``lattice_neighbours`` neighbours within re (:func:`list_capacities`)."""
+    slots, entries = list_capacities(lattice_neighbours)
     neighbour_slot = 4                        # neighbour index
     matrix_slot = 4 + 8                       # matrix column, matrix value
     vectors = 5 * 2 * 8                       # position, position_n, velocity, acceleration, rest position
     scalars_f64 = 10 * 8                      # density, pressure, rhs, diag, dirichlet weight, sponge, 4 CG vectors
     scalars_i32 = 12 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, rows, groups
-    return (MAX_NEIGHBOURS * neighbour_slot + MATRIX_ENTRIES_PER_PARTICLE * matrix_slot + vectors + scalars_f64
-            + scalars_i32)
+    return slots * neighbour_slot + entries * matrix_slot + vectors + scalars_f64 + scalars_i32
 
 
 class DivergenceError(RuntimeError):
@@ -170,13 +185,15 @@ class MPSModel:
         self.cell_start = ti.field(ti.i32, ncell + 1)
         self.cell_of = ti.field(ti.i32, n)
         self.cell_sorted = ti.field(ti.i32, n)
-        self.neighbour = ti.field(ti.i32, (n, MAX_NEIGHBOURS))
+        #: neighbour-list slots and packed matrix entries a particle, from the lattice's neighbour count
+        self.max_neighbours, self.matrix_entries_per_particle = list_capacities(self.constants.neighbours)
+        self.neighbour = ti.field(ti.i32, (n, self.max_neighbours))
         self.neighbour_count = ti.field(ti.i32, n)
         # the PPE matrix in packed CSR rows (row_start from a prefix sum of matrix_len): rows of ~21
         # entries stored back to back stream through the cache, unlike (n, MAX_NEIGHBOURS) slots
         self.matrix_len = ti.field(ti.i32, n)
         self.row_start = ti.field(ti.i32, n + 1)
-        self.matrix_capacity = n * MATRIX_ENTRIES_PER_PARTICLE
+        self.matrix_capacity = n * self.matrix_entries_per_particle
         self.matrix_col = ti.field(ti.i32, self.matrix_capacity)
         self.matrix_val = ti.field(ti.f64, self.matrix_capacity)
 
@@ -472,7 +489,7 @@ class MPSModel:
                             if j != i and d.norm_sqr() < re_sq_slack:
                                 r = d.norm()
                                 if r < re:
-                                    if count < MAX_NEIGHBOURS:
+                                    if count < ti.static(self.max_neighbours):
                                         self.neighbour[i, count] = j
                                         count += 1
                                         density += kernel_weight(r, re)
@@ -658,7 +675,7 @@ class MPSModel:
         if entries > self.matrix_capacity:
             raise DivergenceError(
                 f"step {self.step_count}, t = {self.time:.5g} s: the pressure equation has {entries} off-diagonal "
-                f"entries, more than its capacity {self.matrix_capacity} ({MATRIX_ENTRIES_PER_PARTICLE} a particle): "
+                f"entries, more than its capacity {self.matrix_capacity} ({self.matrix_entries_per_particle} a particle): "
                 "particles are clustering")
 
     @ti.kernel
@@ -1447,7 +1464,7 @@ class MPSModel:
             raise DivergenceError(self._locate_bad(f"Courant number {courant:.3g} > 1 (max speed {speed:.3g} m/s)"))
         if overflow > 0:
             raise DivergenceError(f"step {self.step_count}, t = {self.time:.5g} s: {overflow} neighbours beyond "
-                                  f"the list capacity {MAX_NEIGHBOURS}: particles are clustering")
+                                  f"the list capacity {self.max_neighbours}: particles are clustering")
         if escaped > 0 or out_of_grid > 0:
             raise DivergenceError(self._locate_bad(f"{max(escaped, out_of_grid)} fluid particle(s) left the tank"))
 
@@ -1569,7 +1586,7 @@ class MPSModel:
         the warm start's older pressure and the last step's neighbour lists (slots past a particle's
         count, which nothing reads, are zero)."""
         out = {"pressure_previous": np.empty(self.n), "neighbour_count": np.empty(self.n, dtype=np.int32),
-               "neighbour": np.zeros((self.n, MAX_NEIGHBOURS), dtype=np.int32)}
+               "neighbour": np.zeros((self.n, self.max_neighbours), dtype=np.int32)}
         self._copy_restart_out(out["pressure_previous"], out["neighbour_count"], out["neighbour"])
         return out
 

@@ -134,6 +134,51 @@ def test_a_pressure_matrix_beyond_its_capacity_stops_with_a_diagnosis(monkeypatc
         model.step(scene.time.dt)
 
 
+def test_a_large_cutoff_radius_gets_lists_long_enough():
+    """``re_ratio`` up to 4.5 is allowed, where a lattice particle has 68 neighbours: the neighbour lists
+    and the packed matrix are sized from the lattice's count (solver.list_capacities), so still water
+    there runs instead of stopping at its first step with "particles are clustering" (as it did with 48
+    fixed slots); the default lattice keeps the constants."""
+    import taichi_mps.solver as solver
+    from helpers import box_scene, model_for
+
+    assert solver.list_capacities() == (solver.MAX_NEIGHBOURS, solver.MATRIX_ENTRIES_PER_PARTICLE)
+    scene = box_scene(0.02, length=0.6, depth=0.3, **{"discretisation.re_ratio": 4.5})
+    model, _ = model_for(scene)
+    assert model.constants.neighbours == 68 > solver.MAX_NEIGHBOURS
+    assert model.max_neighbours >= 2 * model.constants.neighbours
+    for _ in range(20):
+        model.step(scene.time.dt)
+    assert model.neighbour_count.to_numpy().max() <= model.max_neighbours
+    assert solver.field_bytes_per_particle(68) > solver.field_bytes_per_particle()
+
+
+def test_a_checkpoints_neighbour_lists_load_into_another_capacity(tmp_path):
+    """A checkpoint written with another list capacity (before the capacity followed the lattice) still
+    restores: its lists are padded or cut to the model's slots, each list kept up to its count."""
+    import numpy as np
+
+    from taichi_mps import checkpoint
+    from taichi_mps.config import load_scene
+    from taichi_mps.simulation import Simulation
+
+    scene = load_scene(json.loads(json.dumps(SCENE)), {"time.end": 0.01})
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    assert sim.run() == "completed"
+    state = checkpoint.capture(sim)
+    count = state["neighbour_count"]
+    lists = state["neighbour"]
+    for width in (int(count.max()), lists.shape[1] + 16):
+        other = dict(state)
+        other["neighbour"] = np.zeros((lists.shape[0], width), dtype=lists.dtype)
+        k = min(width, lists.shape[1])
+        other["neighbour"][:, :k] = lists[:, :k]
+        checkpoint.restore(sim, other)
+        restored = sim.model.neighbour.to_numpy()
+        used = np.arange(restored.shape[1])[None, :] < count[:, None]
+        assert np.array_equal(restored[used], lists[:, :restored.shape[1]][used])
+
+
 def test_a_checkpoint_from_before_a_new_key_still_matches_its_scene():
     """A key the schema gained since the checkpoint was written counts as its default there; a changed
     value, or a key the schema no longer has, is still reported."""
