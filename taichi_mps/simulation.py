@@ -34,6 +34,8 @@ DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "pot
                       "surface_count", "cg_iterations", "cg_residual", "courant", "dt"]
 
 _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
+#: warnings that can recur every step are logged this many times each, then counted (Simulation._warn_each_step)
+REPEATED_WARNINGS_SHOWN = 5
 
 
 def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
@@ -139,6 +141,8 @@ class Simulation:
         self._steps_at_start = 0
         self._dt_taken: list[float] = []
         self._courant_warned = False
+        #: per kind of warning that can recur every step: its count and first and last step
+        self._repeated_warnings: dict[str, dict[str, int]] = {}
         self._log = None
         self._gauge_writer = None
         self._diag_writer = None
@@ -460,7 +464,7 @@ class Simulation:
             "cg_iterations_mean": float(np.mean(its)) if its else 0.0,
             "cg_iterations_max": int(np.max(its)) if its else 0,
             "cg_residual_max": self._cg_residual_max,
-            "warnings": self.warnings,
+            "warnings": self.warnings + self._repeated_warning_lines(),
             "resumed_from": self.resumed_from,
             "frames": {"count": self.frame_count, "ms_per_frame": self.frame_time_s / self.frame_count * 1e3
                        if self.frame_count else None},
@@ -512,6 +516,24 @@ class Simulation:
         self.warnings.append(message)
         self.log("warning: " + message)
 
+    def _warn_each_step(self, kind: str, message: str):
+        """A warning that can recur every step (``kind`` names it): the first REPEATED_WARNINGS_SHOWN
+        are logged and kept as they come, the rest only counted, and :meth:`summary` adds one line
+        with the count and the steps of the first and last (so a run of 25,000 such steps writes a
+        summary of a few lines, not 25,000)."""
+        seen = self._repeated_warnings.setdefault(kind, {"count": 0, "first": self.steps, "last": self.steps})
+        seen["count"] += 1
+        seen["last"] = self.steps
+        if seen["count"] <= REPEATED_WARNINGS_SHOWN:
+            self._warn(message)
+        if seen["count"] == REPEATED_WARNINGS_SHOWN:
+            self.log(f"warning: {kind}: {REPEATED_WARNINGS_SHOWN} steps so far; further ones are counted in the summary")
+
+    def _repeated_warning_lines(self) -> list[str]:
+        return [f"{kind}: {seen['count']} steps in all, steps {seen['first']} to {seen['last']} (the first "
+                f"{REPEATED_WARNINGS_SHOWN} listed above)"
+                for kind, seen in self._repeated_warnings.items() if seen["count"] > REPEATED_WARNINGS_SHOWN]
+
     def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
         """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
         (``completed``, ``diverged`` or ``interrupted``).  May be called again to continue."""
@@ -539,13 +561,13 @@ class Simulation:
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
                 if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
-                    self._warn(f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
+                    self._warn_each_step("CG short of the tolerance", f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
                                f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
                 if self.model.last_courant > courant_warning and not self._courant_warned:
                     self._courant_warned = True
                     self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above {courant_warning:.3g}")
                 if self.model.last_floating_groups:
-                    self._warn(f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
+                    self._warn_each_step("pinned PPE groups", f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
                                "free-surface neighbour were pinned")
                 output_due = self._outputs.due(self.steps, self.time)
                 if output_due:
@@ -578,6 +600,8 @@ class Simulation:
             self._restore_signal_handlers(previous_handlers)
             self._stop_requested = None
             self._wall_time += _time.perf_counter() - start
+            for line in self._repeated_warning_lines():
+                self.log("warning: " + line)
             self.write_summary()
         return self.status
 

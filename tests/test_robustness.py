@@ -179,6 +179,24 @@ def test_a_checkpoints_neighbour_lists_load_into_another_capacity(tmp_path):
         assert np.array_equal(restored[used], lists[:, :restored.shape[1]][used])
 
 
+def test_a_warning_that_recurs_every_step_is_listed_a_few_times_then_counted(tmp_path):
+    """CG stopped short of its tolerance at every step (``solver.max_iterations: 1``): the summary
+    and the log list the first REPEATED_WARNINGS_SHOWN steps and then one line with the count and the
+    first and last step, instead of a line a step (25,000 on the paper's box in waves)."""
+    from taichi_mps.config import load_scene
+    from taichi_mps.simulation import REPEATED_WARNINGS_SHOWN, Simulation
+
+    scene = load_scene(json.loads(json.dumps(SCENE)), {"time.end": 0.01, "solver.max_iterations": 1})
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    assert sim.run() == "completed"
+    warnings = json.loads((tmp_path / "run" / "summary.json").read_text())["warnings"]
+    stopped = [w for w in warnings if "CG stopped" in w]
+    assert len(stopped) == REPEATED_WARNINGS_SHOWN and stopped[0].startswith("step 1:")
+    assert f"CG short of the tolerance: {sim.steps} steps in all, steps 1 to {sim.steps}" in warnings[-1]
+    log = (tmp_path / "run" / "run.log").read_text()
+    assert log.count("CG stopped") == REPEATED_WARNINGS_SHOWN and f"{sim.steps} steps in all" in log
+
+
 def test_a_checkpoint_from_before_a_new_key_still_matches_its_scene():
     """A key the schema gained since the checkpoint was written counts as its default there; a changed
     value, or a key the schema no longer has, is still reported."""
