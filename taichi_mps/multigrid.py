@@ -17,8 +17,9 @@ under-corrects smooth errors; a factor 1.8 restores the convergence rate), and `
 forward + backward pairs on the coarsest level.  A backward sweep is the adjoint of a forward one, so
 the V-cycle is symmetric and preconditions CG.  The second sweep's residual is not a second product
 with A: each particle's row of A P (nine cell sums, stored by :meth:`CellMultigrid.build`) gives the
-coarse correction's share of it (:meth:`CellMultigrid.vcycle`).  (``smoother="jacobi"`` keeps the previous cell smoother,
-``SWEEPS`` damped-Jacobi sweeps and ``COARSEST_SWEEPS`` on the coarsest level, for comparison.)  Empty
+coarse correction's share of it (:meth:`CellMultigrid.vcycle`).  (``smoother="jacobi"`` keeps the
+previous cell smoother, ``SWEEPS`` damped-Jacobi sweeps and ``COARSEST_SWEEPS`` on the coarsest level,
+for comparison.)  Empty
 cells (no unknowns) have a zero diagonal and are skipped.
 
 Why Gauss-Seidel on the cells (bench/multigrid_smoother.py, paper-size still-water tank, the two
@@ -96,8 +97,9 @@ class CellMultigrid:
             nx, ny = (nx + 1) // 2, (ny + 1) // 2
         self.levels = len(self.shape)
         if max(self.shape[0]) >= 32768:
-            raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at most "
-                             "32,767 a side (16-bit cell coordinates): use a coarser spacing or solver.preconditioner: jacobi")
+            raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at "
+                             "most 32,767 a side (16-bit cell coordinates): use a coarser spacing or "
+                             "solver.preconditioner: jacobi")
         #: the zero margin at each end of the flat fields (see the module docstring)
         self.margin = self.shape[0][1] + 2
         self.offsets = [self.margin]

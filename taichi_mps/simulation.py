@@ -561,14 +561,18 @@ class Simulation:
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
                 if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
-                    self._warn_each_step("CG short of the tolerance", f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
-                               f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
+                    self._warn_each_step(
+                        "CG short of the tolerance",
+                        f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
+                        f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
                 if self.model.last_courant > courant_warning and not self._courant_warned:
                     self._courant_warned = True
                     self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above {courant_warning:.3g}")
                 if self.model.last_floating_groups:
-                    self._warn_each_step("pinned PPE groups", f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
-                               "free-surface neighbour were pinned")
+                    self._warn_each_step(
+                        "pinned PPE groups",
+                        f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
+                        "free-surface neighbour were pinned")
                 output_due = self._outputs.due(self.steps, self.time)
                 if output_due:
                     self._record_outputs()
