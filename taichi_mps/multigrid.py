@@ -98,8 +98,8 @@ class CellMultigrid:
         self.levels = len(self.shape)
         if max(self.shape[0]) >= 32768:
             raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at "
-                             "most 32,767 a side (16-bit cell coordinates): use a coarser spacing or "
-                             "solver.preconditioner: jacobi")
+                             "most 32,767 a side (its cells' coordinates are packed in 16 bits each): use a "
+                             "coarser spacing or solver.preconditioner: jacobi")
         #: the zero margin at each end of the flat fields (see the module docstring)
         self.margin = self.shape[0][1] + 2
         self.offsets = [self.margin]
@@ -136,15 +136,15 @@ class CellMultigrid:
         #: the V-cycle's fine scratch r - A z: the model's A p, free between a CG iteration's two halves
         #: (the matrix half computes and uses it before the V-cycle, and the next one overwrites it)
         self.fine_tmp = model.cg_Ap
-        #: each unknown's cell of level 1 as (column, row), for the Galerkin setup (16-bit: a level-1 grid
-        #: has far fewer than 32,768 columns or rows)
-        self.fine_cell_column_row = ti.Vector.field(2, ti.i16, model.n)
+        #: each unknown's cell of level 1 as column * 65536 + row, for the Galerkin setup (one 32-bit
+        #: integer: 8- and 16-bit fields are not portable, Taichi 1.7's SPIR-V backend has none)
+        self.fine_cell_column_row = ti.field(ti.i32, model.n)
         #: each unknown's row of A P, its couplings summed per cell of level 1, 3 x 3 around its own (a
         #: pair farther apart lumped into its own cell, as in :meth:`build`): the V-cycle's second sweep
         #: takes its coarse term from it instead of a second product with A (see :meth:`vcycle`)
         self.coupling = ti.field(ti.f64, (model.n, 9))
         #: 1 where an unknown's row has a pair more than a cell apart (its coupling lumps that pair)
-        self.has_far_pair = ti.field(ti.i8, model.n)
+        self.has_far_pair = ti.field(ti.i32, model.n)
         self.serial = model.serial
         self.streaming_serial = model.streaming_serial
         self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
@@ -158,7 +158,7 @@ class CellMultigrid:
         return self.first_serial_level == 0
 
     def field_bytes(self) -> int:
-        return self.total * (9 + 4) * 8 + self.model.n * (4 + 4 + 1 + 9 * 8) + self.column_offsets[-1] * 8
+        return self.total * (9 + 4) * 8 + self.model.n * (4 + 4 + 4 + 9 * 8) + self.column_offsets[-1] * 8
 
     # ------------------------------------------------------------------ level-generic cell operations
     @ti.func
@@ -450,28 +450,28 @@ class CellMultigrid:
                 cx = ti.max(0, ti.min(nx1 - 1, int(ti.floor((p[0] - self.x0) / self.h1))))
                 cy = ti.max(0, ti.min(ny1 - 1, int(ti.floor((p[1] - self.y0) / self.h1))))
                 self.fine_cell[i] = self.offsets[0] + cx * ny1 + cy
-                self.fine_cell_column_row[i] = ti.Vector([cx, cy], ti.i16)
+                self.fine_cell_column_row[i] = (cx << 16) | cy
             else:
                 self.fine_cell[i] = -1
         ti.loop_config(serialize=self.serial)
         for i in range(self.model.n):
             c = self.fine_cell[i]
             if c >= 0:
-                me = ti.cast(self.fine_cell_column_row[i], ti.i32)
+                me = self.fine_cell_column_row[i]
                 row = ti.Vector([0.0] * 9)
                 row[CENTRE] = self.model.diag[i]
                 far = 0
                 for q in range(self.model.row_start[i], self.model.row_start[i + 1]):
-                    other = ti.cast(self.fine_cell_column_row[self.model.matrix_col[q]], ti.i32)
-                    ox = other[0] - me[0]
-                    oy = other[1] - me[1]
+                    other = self.fine_cell_column_row[self.model.matrix_col[q]]
+                    ox = (other >> 16) - (me >> 16)
+                    oy = (other & 0xFFFF) - (me & 0xFFFF)
                     k = CENTRE       # lumped into the diagonal unless a neighbour cell: see the module docstring
                     if -1 <= ox <= 1 and -1 <= oy <= 1:
                         k = (ox + 1) * 3 + oy + 1
                     else:
                         far = 1
                     row[k] -= self.model.matrix_val[q]
-                self.has_far_pair[i] = ti.cast(far, ti.i8)
+                self.has_far_pair[i] = far
                 for k in ti.static(range(9)):
                     self.coupling[i, k] = row[k]
                     if row[k] != 0.0:
