@@ -50,7 +50,9 @@ class Renderer:
         self.radius_px = max(0.75, 0.5 * spacing * self.scale)
         self.capacity = capacity
         self.image = ti.Vector.field(3, ti.f32, (self.width, self.height))
-        self.pixels = ti.field(ti.u8, (self.height, self.width, 3))   # row 0 at the top, ready for PNG
+        # row 0 at the top, as a PNG's; 32-bit, made bytes in numpy: Taichi 1.7's SPIR-V backend
+        # (--arch vulkan) has no 8-bit type
+        self.pixels = ti.field(ti.i32, (self.height, self.width, 3))
         self.position = ti.Vector.field(2, ti.f32, capacity)
         self.value = ti.field(ti.f32, capacity)
         self.kind = ti.field(ti.i32, capacity)
@@ -90,7 +92,7 @@ class Renderer:
         for i, j in self.image:
             for c in ti.static(range(3)):
                 v = ti.min(1.0, ti.max(0.0, self.image[i, j][c]))
-                self.pixels[self.height - 1 - j, i, c] = ti.cast(v * 255.0 + 0.5, ti.u8)
+                self.pixels[self.height - 1 - j, i, c] = ti.cast(v * 255.0 + 0.5, ti.i32)
 
     @ti.kernel
     def splat(self, count: ti.i32, lo: ti.f32, hi: ti.f32):
@@ -138,7 +140,7 @@ class Renderer:
         self.clear(a0, b0, a1, b1)
         self.splat(n, lo, hi)
         self.to_pixels()
-        return self.pixels.to_numpy()
+        return self.pixels.to_numpy().astype(np.uint8)
 
 
 COLOUR_QUANTITIES = ("speed", "pressure", "vorticity")
