@@ -137,7 +137,7 @@ class CellMultigrid:
         #: (the matrix half computes and uses it before the V-cycle, and the next one overwrites it)
         self.fine_tmp = model.cg_Ap
         #: each unknown's cell of level 1 as column * 65536 + row, for the Galerkin setup (one 32-bit
-        #: integer: 8- and 16-bit fields are not portable, Taichi 1.7's SPIR-V backend has none)
+        #: integer: Taichi 1.7.4's SPIR-V backend refuses 8- and 16-bit fields, taichi-dev/taichi#8758)
         self.fine_cell_column_row = ti.field(ti.i32, model.n)
         #: each unknown's row of A P, its couplings summed per cell of level 1, 3 x 3 around its own (a
         #: pair farther apart lumped into its own cell, as in :meth:`build`): the V-cycle's second sweep

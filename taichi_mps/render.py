@@ -50,8 +50,8 @@ class Renderer:
         self.radius_px = max(0.75, 0.5 * spacing * self.scale)
         self.capacity = capacity
         self.image = ti.Vector.field(3, ti.f32, (self.width, self.height))
-        # row 0 at the top, as a PNG's; 32-bit, made bytes in numpy: Taichi 1.7's SPIR-V backend
-        # (--arch vulkan) has no 8-bit type
+        # row 0 at the top, as a PNG's; 32-bit, made bytes in numpy: Taichi 1.7.4's SPIR-V backend
+        # (--arch vulkan) refuses 8-bit fields (taichi-dev/taichi#8758)
         self.pixels = ti.field(ti.i32, (self.height, self.width, 3))
         self.position = ti.Vector.field(2, ti.f32, capacity)
         self.value = ti.field(ti.f32, capacity)
