@@ -10,8 +10,9 @@ the same threads after our runs, and the ratios are printed last. DFSPH's step i
 `cflFactor * 0.4 * diameter / |v + a dt|` with cflFactor 1 (its example's), a Courant number of 0.4 in our
 units (its diameter is our dp), so `--courant 0.4` is the like-for-like adaptive run (`make bench-peer`).
 
-The tank is 3a high: the run-up on the far wall leaves it over the top at about t = 0.75 s, so a run
-with --end past that stops there as diverging, with that diagnosis (printed).  --tolerance sets the PPE's CG
+The tank is 3a high (--height): the run-up on the far wall leaves it over the top at about t = 0.75 s,
+so a run with --end past that stops there as diverging, with that diagnosis (printed), unless the tank
+is taller.  --tolerance sets the PPE's CG
 tolerance (the scenes' 1e-8 of ||b|| by default).
 
 With --step both (the default) the run is made twice in the same process: with the fixed step, then
@@ -20,7 +21,7 @@ so the two are compared on the same machine state.
 
 Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
        [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2] [--spacing 0.005]
-       [--tolerance 1e-8] [--peer PYTHON]
+       [--height 3] [--tolerance 1e-8] [--peer PYTHON]
 """
 import argparse
 import json
@@ -41,6 +42,7 @@ ap.add_argument("--dt-max", type=float, default=2e-3, help="the adaptive step's 
 ap.add_argument("--step", choices=["fixed", "adaptive", "both"], default="both")
 ap.add_argument("--courant", type=float, default=0.2, help="the adaptive step's Courant number")
 ap.add_argument("--spacing", type=float, default=0.005, help="particle spacing (0.005: 20,000 fluid particles)")
+ap.add_argument("--height", type=float, default=3.0, help="the tank's height in column widths a (3: 1.5 m)")
 ap.add_argument("--tolerance", type=float, default=None,
                 help="the PPE's CG tolerance (relative to ||b||; default the scenes' 1e-8)")
 ap.add_argument("--peer", metavar="PYTHON", help="a Python with pysplishsplash: run bench/dfsph.py with it too")
@@ -57,7 +59,7 @@ def run(adaptive: bool):
     dt = args.dt_max if adaptive else args.dt
     scene = load_scene({"name": "bench_dam_break", "discretisation": {"spacing": spacing},
                         "time": {"dt": dt, "end": args.end, "adaptive": adaptive, "courant": args.courant},
-                        "tank": {"length": 4 * a, "height": 3 * a},
+                        "tank": {"length": 4 * a, "height": args.height * a},
                         "water": {"blocks": [{"x": [0.0, a], "y": [0.0, 2 * a]}]},
                         "solver": {"preconditioner": args.preconditioner,
                                    **({} if args.tolerance is None else {"tolerance": args.tolerance})},
@@ -97,7 +99,7 @@ def run_peer(python: str) -> float:
     """bench/dfsph.py under ``python``, same geometry, threads and end time; its wall time per simulated second."""
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "dfsph.py")
     cmd = [python, script, "--threads", str(args.threads), "--end", str(args.end), "--spacing", str(spacing),
-           "--a", str(a), "--json"]
+           "--a", str(a), "--height", str(args.height), "--json"]
     out = subprocess.run(cmd, capture_output=True, text=True)
     lines = out.stdout.strip().splitlines()
     if out.returncode != 0 or not lines or not lines[-1].startswith("{"):

@@ -16,7 +16,7 @@ reported apart), with the time spent reading positions for the front subtracted.
 The wheels bundle their own libGLdispatch, which segfaults on import where the system's libGLX loads
 (this machine); the script then re-executes itself with the system's libGLdispatch preloaded.
 
-Usage: python bench/dfsph.py [--threads 2] [--end 0.5] [--spacing 0.005] [--a 0.5] [--json]
+Usage: python bench/dfsph.py [--threads 2] [--end 0.5] [--spacing 0.005] [--a 0.5] [--height 3] [--json]
        [--max-iterations 100] [--dt-max 0.005]
 """
 import argparse
@@ -34,6 +34,7 @@ ap.add_argument("--threads", type=int, default=2)
 ap.add_argument("--end", type=float, default=0.5, help="simulated seconds")
 ap.add_argument("--spacing", type=float, default=0.005, help="particle spacing (twice SPlisHSPlasH's radius)")
 ap.add_argument("--a", type=float, default=0.5, help="column width (m)")
+ap.add_argument("--height", type=float, default=3.0, help="the tank's height in column widths")
 ap.add_argument("--max-iterations", type=int, default=100, help="DFSPH's density and divergence solves")
 ap.add_argument("--dt-max", type=float, default=0.005, help="the CFL step's largest value (s)")
 ap.add_argument("--json", action="store_true", help="print one JSON line of results last")
@@ -48,7 +49,7 @@ import numpy as np  # noqa: E402
 import pysplishsplash as sph  # noqa: E402
 
 a, r = args.a, 0.5 * args.spacing
-length, height = 4 * a, 3 * a
+length, height = 4 * a, args.height * a
 unit_box = os.path.join(os.path.dirname(sys.executable), "data", "models", "UnitBox.obj")
 if not os.path.exists(unit_box):
     sys.exit(f"dfsph: no {unit_box} (the pysplishsplash package installs it beside its Python)")
