@@ -397,6 +397,11 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         problems.append(("time.end", scene.time.end, f"must be at least one step (time.dt = {scene.time.dt})"))
     if scene.time.dt_min is not None and scene.time.dt_min >= scene.time.dt:
         problems.append(("time.dt_min", scene.time.dt_min, f"must be below time.dt = {scene.time.dt}"))
+    d = scene.discretisation
+    if d.surface_beta_low >= d.surface_beta:
+        problems.append(("discretisation.surface_beta_low", d.surface_beta_low,
+                         f"must be below discretisation.surface_beta = {d.surface_beta} (eq. 17's n < beta_low n0 "
+                         "marks a particle surface outright, n > beta n0 interior, and the |F| test decides between)"))
     if 4 * dp > min(L, H):
         problems.append(("discretisation.spacing", dp, f"must be at most a quarter of the tank's smaller side ({min(L, H)})"))
         return problems          # the checks below scale with dp and mean nothing (or overflow) beyond this

@@ -46,6 +46,7 @@ def test_a_list_item_is_addressed_by_brackets_or_by_a_dotted_index():
     ({"time.dt": "0"}, "time.dt"),
     ({"tank.length": "-1"}, "tank.length"),
     ({"nosuch.section": "1"}, "nosuch"),
+    ({"discretisation.surface_beta_low": "0.98"}, "discretisation.surface_beta_low"),  # above surface_beta 0.97
 ])
 def test_bad_input_names_the_key(override, key):
     with pytest.raises(ConfigError) as exc:
