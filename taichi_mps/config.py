@@ -729,6 +729,9 @@ def scene_warnings(scene: Scene) -> list[str]:
     out = []
     dp = scene.spacing
     out.extend(_clearance_warnings(scene))
+    if scene.discretisation.collision_distance == 0.0:
+        out.append("discretisation.collision_distance = 0: the collision model is off, and nothing keeps particles "
+                   "apart where the pressure cannot (scenes/dam_break.yaml diverges at t = 0.28 s without it)")
     if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
                    "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "

@@ -354,3 +354,13 @@ def test_a_body_within_a_spacing_of_a_tank_wall_warns():
     assert ["the floor" in w for w in near(**{"bodies[1].center": "[1.2, 0.055]"})] == [True]      # 5 mm up
     assert ["the right wall" in w for w in near(**{"bodies[1].center": "[1.845, 0.4]"})] == [True]
     assert ["the left wall" in w for w in near(**{"bodies[0].center": "[0.105, 0.4]"})] == [True]
+
+
+def test_the_collision_model_turned_off_warns():
+    """``collision_distance: 0`` is legal (an experiment) but the dam break diverges without it: warned."""
+    from taichi_mps.config import scene_warnings
+
+    assert not any("collision_distance" in w for w in scene_warnings(load_scene(BASE)))
+    off = scene_warnings(load_scene(BASE, {"discretisation.collision_distance": "0"}))
+    assert any(w.startswith("discretisation.collision_distance = 0") for w in off)
+
