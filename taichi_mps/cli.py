@@ -412,6 +412,10 @@ def cmd_analyze(args) -> int:
             print(f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])})")
         else:
             print(f"no reflection coefficient from gauges {', '.join(r['gauges'])}: {r['error']}")
+    if not (result["gauges"] or result.get("runup") or result.get("bodies") or "reflection" in result):
+        kinds = sorted({g.type for g in scene.gauges}) or ["none"]
+        print(f"nothing to analyse in {run_dir}: analyze reads elevation and runup gauges and bodies, and this "
+              f"run has none (its gauges: {', '.join(kinds)}; their records are in gauges.csv)")
     return EXIT_OK
 
 

@@ -89,3 +89,15 @@ def test_check_previews_a_circles_heave_and_skips_the_roll_it_has_no_stiffness_f
     open_water = next(x for x in r.stdout.splitlines() if "in these waves" in x)
     tank = next(x for x in r.stdout.splitlines() if "in this tank" in x)
     assert "heave" in open_water and "heave" in tank
+
+
+def test_analyze_says_so_when_a_run_has_nothing_it_analyses(tmp_path):
+    """A run with only a pressure gauge (no elevation or runup gauge, no body): analyze says there is
+    nothing to analyse and names the gauges it has, instead of printing nothing."""
+    scene = dict(SCENE, gauges=[{"name": "p", "type": "pressure", "point": [0.2, 0.02]}], time={"dt": 0.001, "end": 0.01})
+    r, out = _run(tmp_path, scene, "--no-frames")
+    assert r.returncode == 0, r.stderr
+    a = subprocess.run([sys.executable, "-m", "taichi_mps", "analyze", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert a.returncode == 0, a.stderr
+    assert "nothing to analyse" in a.stdout and "pressure" in a.stdout
