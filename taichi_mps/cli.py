@@ -259,6 +259,10 @@ def cmd_render(args) -> int:
     summary = run_dir / "summary.json"
     if not summary.is_file():
         raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+    if args.range and not (math.isfinite(args.range[0]) and math.isfinite(args.range[1]) and args.range[0] < args.range[1]):
+        raise ConfigError([("--range", list(args.range), "needs finite LO < HI")])
+    if args.width is not None and args.width < 1:
+        raise ConfigError([("--width", args.width, "must be a positive number of pixels")])
     scene = validate(json.loads(summary.read_text())["parameters"])
     init_taichi("cpu")
     from .render import phases_image, write_vtk

@@ -101,3 +101,14 @@ def test_analyze_says_so_when_a_run_has_nothing_it_analyses(tmp_path):
                        timeout=300)
     assert a.returncode == 0, a.stderr
     assert "nothing to analyse" in a.stdout and "pressure" in a.stdout
+
+
+def test_render_refuses_a_reversed_colour_range_and_a_width_below_one(tmp_path):
+    """``render --range 5 1`` drew every particle in one saturated colour (the range's span clipped to
+    1e-12); it and ``--width 0`` are now refused with exit code 2, naming the option."""
+    r, out = _run(tmp_path, dict(SCENE, time={"dt": 0.001, "end": 0.01}), "--no-frames")
+    assert r.returncode == 0, r.stderr
+    for extra, key in ((["--range", "5", "1"], "--range"), (["--width", "0"], "--width")):
+        bad = subprocess.run([sys.executable, "-m", "taichi_mps", "render", str(out), *extra], capture_output=True,
+                             text=True, timeout=300)
+        assert bad.returncode == 2 and key in bad.stderr, (extra, bad.stderr)
