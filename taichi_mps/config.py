@@ -571,7 +571,9 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
             problems.append((f"{key}.mass", b.mass, "give exactly one of mass or density"))
         if b.shape == "box":
             if b.size is None:
-                problems.append((f"{key}.size", None, "a box needs its size [width, height]"))
+                hint = (" (a radius is given: shape: circle?)" if b.radius is not None
+                        else " (vertices are given: shape: polygon?)" if b.vertices is not None else "")
+                problems.append((f"{key}.size", None, "a box (the default shape) needs its size [width, height]" + hint))
                 continue
             if b.radius is not None:
                 problems.append((f"{key}.radius", b.radius, "a box has a size, not a radius (or shape: circle)"))
