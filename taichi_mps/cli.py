@@ -141,10 +141,11 @@ def cmd_check(args) -> int:
             for line in _potential_flow_preview(b, scene, h):
                 print(f"                   {line}")
     from .config import scene_warnings
-    from .operators import lattice_offsets
+    from .operators import LatticeConstants
     from .scene import lattice_geometry
     from .solver import field_bytes_per_particle
-    per = field_bytes_per_particle(len(lattice_offsets(scene.discretisation.re_ratio, cell=lattice_geometry(scene))))
+    lattice = LatticeConstants.compute(scene.spacing, scene.discretisation.re_ratio, cell=lattice_geometry(scene))
+    per = field_bytes_per_particle(lattice.neighbours)      # the model's list sizes (MPSModel.max_neighbours)
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
     per_step = estimated_step_seconds(c["total"], scene.solver.preconditioner)
     print(f"  run time (rough) {per_step:.3g} s a step, {per_step * steps / 3600:.3g} h in all on 2 cores "
@@ -259,7 +260,8 @@ def cmd_render(args) -> int:
     summary = run_dir / "summary.json"
     if not summary.is_file():
         raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
-    if args.range and not (math.isfinite(args.range[0]) and math.isfinite(args.range[1]) and args.range[0] < args.range[1]):
+    if args.range and not (math.isfinite(args.range[0]) and math.isfinite(args.range[1])
+                           and args.range[0] < args.range[1]):
         raise ConfigError([("--range", list(args.range), "needs finite LO < HI")])
     if args.width is not None and args.width < 1:
         raise ConfigError([("--width", args.width, "must be a positive number of pixels")])
