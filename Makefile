@@ -39,7 +39,7 @@ demo-dam-break: $(VENV)/.installed
 
 # two pytest workers, a test each at a time; a file sharing a module fixture runs whole on one (tests/conftest.py)
 test: $(VENV)/.installed-test
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --durations=15
 
 # the suite with every dependency at its pyproject.toml lower bound (tools/lower_bounds.py), in a venv of its
 # own: a bound below an API the code uses fails here, not in a user's install (about 12 min on 2 cores)
@@ -48,7 +48,7 @@ test-lower-bounds:
 	test -x $(LOWER)/bin/python || $(PYTHON) -m venv $(LOWER)
 	$(PYTHON) tools/lower_bounds.py > $(LOWER)/constraints.txt
 	$(LOWER)/bin/python -m pip install --quiet -c $(LOWER)/constraints.txt -e ".[test]"
-	$(LOWER)/bin/python -m pytest -q -n 2 --dist loadgroup -p no:cacheprovider
+	$(LOWER)/bin/python -m pytest -q -n 2 --dist loadgroup --durations=15 -p no:cacheprovider
 
 bench: $(VENV)/.installed-test
 	$(BIN)/python bench/ppe.py

@@ -1297,10 +1297,6 @@ class MPSModel:
                         half_row_row = self.is_unknown[i] == 1
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
-                    if ti.static(self.half_row_surface):
-                        if half_row_row:
-                            if self._dry_boundary(j):
-                                continue
                     if ti.static(self.skip_dry_boundary):
                         if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
                             continue
@@ -1312,12 +1308,29 @@ class MPSModel:
                     w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
                     g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
                     grad += pair * g * dx
-                    if ti.static(self.half_row_surface):
-                        if half_row_row:
-                            first_moment += g * dx
                     local_norm += g * r * r
                     if ti.static(self.gradient_correction):
                         moment += g * dx.outer_product(dx)
+                if ti.static(self.half_row_surface):
+                    if half_row_row:
+                        # a second pass over the few surface rows, so that the interior's loop above stays
+                        # the paper's: the dry boundary neighbours taken back out, the first moment summed
+                        for k in range(self.neighbour_count[i]):
+                            j = self.neighbour[i, k]
+                            if ti.static(self.skip_dry_boundary):
+                                if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
+                                    continue
+                            dx = self.position[j] - self.position[i]
+                            r = dx.norm()
+                            inv_r, inv_s = pair_reciprocals(r, self.re)
+                            w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
+                            g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
+                            if self._dry_boundary(j):
+                                grad -= (ti.max(self.pressure[j], 0.0) - p_ref) * g * dx
+                                local_norm -= g * r * r
+                                moment -= g * dx.outer_product(dx)
+                            else:
+                                first_moment += g * dx
                 norm = self.gradient_norm
                 if ti.static(self.local_gradient_density):
                     norm = ti.max(local_norm, 0.5 * self.gradient_norm)
