@@ -1297,16 +1297,11 @@ class MPSModel:
                         half_row_row = self.is_unknown[i] == 1
                 for k in range(self.neighbour_count[i]):
                     j = self.neighbour[i, k]
-                    if ti.static(self.skip_dry_boundary):
-                        if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
-                            continue
-                    dx = self.position[j] - self.position[i]
-                    r = dx.norm()
+                    if self._gradient_skips(j):
+                        continue
+                    dx, r, g = self._gradient_pair_weight(i, j)
                     pj = ti.max(self.pressure[j], 0.0)
                     pair = pj + pi if ti.static(self.conservative_gradient) else pj - p_ref
-                    inv_r, inv_s = pair_reciprocals(r, self.re)
-                    w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
-                    g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
                     grad += pair * g * dx
                     local_norm += g * r * r
                     if ti.static(self.gradient_correction):
@@ -1317,14 +1312,9 @@ class MPSModel:
                         # the paper's: the dry boundary neighbours taken back out, the first moment summed
                         for k in range(self.neighbour_count[i]):
                             j = self.neighbour[i, k]
-                            if ti.static(self.skip_dry_boundary):
-                                if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
-                                    continue
-                            dx = self.position[j] - self.position[i]
-                            r = dx.norm()
-                            inv_r, inv_s = pair_reciprocals(r, self.re)
-                            w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
-                            g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
+                            if self._gradient_skips(j):
+                                continue
+                            dx, r, g = self._gradient_pair_weight(i, j)
                             if self._dry_boundary(j):
                                 grad -= (ti.max(self.pressure[j], 0.0) - p_ref) * g * dx
                                 local_norm -= g * r * r
@@ -1355,6 +1345,25 @@ class MPSModel:
                         corrected = True
                 if not corrected:
                     self.acceleration[i] = -DIM / norm * grad / self.rho
+
+    @ti.func
+    def _gradient_skips(self, j) -> ti.i32:
+        """``gradient_dry_boundary: false``: a boundary particle at zero pressure is left out of the sums."""
+        skip = False
+        if ti.static(self.skip_dry_boundary):
+            if self.kind[j] != FLUID and self.pressure[j] <= 0.0:
+                skip = True
+        return skip
+
+    @ti.func
+    def _gradient_pair_weight(self, i, j):
+        """The gradient's pair: ``r_j - r_i``, its length and the weight ``w / r`` (or ``w / r^2``)."""
+        dx = self.position[j] - self.position[i]
+        r = dx.norm()
+        inv_r, inv_s = pair_reciprocals(r, self.re)
+        w = kernel_weight_from(inv_s, self.re) if r < self.re else 0.0
+        g = w * inv_r if ti.static(self.inverse_distance_gradient) else w * inv_r * inv_r
+        return dx, r, g
 
     @ti.kernel
     def collision_impulses(self, restitution: ti.f64):
