@@ -205,6 +205,28 @@ def _analyze_runup(result, scene, t, rows, piston, cg, start, t_end):
         result["runup"] = out
 
 
+def body_x_span(body) -> tuple[float, float]:
+    """The x-interval a body can cover at any roll: its geometric centre +- half its outline's diagonal."""
+    w, h = body.extent
+    half = 0.5 * math.hypot(w, h)
+    return body.center[0] - half, body.center[0] + half
+
+
+def reflection_gauge_pairs(gauges, bodies=()) -> list:
+    """The pairs of gauges (each with an ``x``) with no body between them.  The two-gauge method splits the
+    elevation at two points into one wave each way along open water; a body between the gauges (the
+    cylinder scene's 0.5 m and 1.6 m gauges either side of the cylinder at 1.0 m) makes its coefficient
+    meaningless (1.10 was printed there for a 0.7-s wave)."""
+    spans = [body_x_span(b) for b in bodies or ()]
+    out = []
+    for i, a in enumerate(gauges):
+        for b in gauges[i + 1:]:
+            lo, hi = sorted((a.x, b.x))
+            if not any(s0 <= hi and s1 >= lo for s0, s1 in spans):
+                out.append((a, b))
+    return out
+
+
 def analyze_run(run_dir, scene, start=None, end=None) -> dict:
     """Wave statistics of every elevation gauge of a run, phase against linear theory, and the
     reflection coefficient from the pair of elevation gauges whose spacing is nearest a quarter
@@ -259,14 +281,19 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         result["gauges"][g.name] = entry
     if len(gauges) >= 2:
         quarter = 0.25 * 2 * math.pi / piston.k
-        pairs = [(a, b) for i, a in enumerate(gauges) for b in gauges[i + 1:]]
-        a, b = min(pairs, key=lambda p: abs(abs(p[1].x - p[0].x) - quarter))
-        t0 = start if start is not None else piston.ramp_time + max(a.x, b.x) / cg + w.period
-        try:
-            r = reflection_two_gauges(t, series[a.name], series[b.name], a.x, b.x, piston.k, piston.omega, t0, t_end)
-            result["reflection"] = {"gauges": [a.name, b.name], "window": [t0, t_end], **r}
-        except (ValueError, np.linalg.LinAlgError) as exc:
-            result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
+        pairs = reflection_gauge_pairs(gauges, scene.bodies)
+        if not pairs:
+            result["reflection"] = {"gauges": [], "error": "a body lies between every two elevation gauges, and the "
+                                    "two-gauge method needs a stretch of open water between them"}
+        else:
+            a, b = min(pairs, key=lambda p: abs(abs(p[1].x - p[0].x) - quarter))
+            t0 = start if start is not None else piston.ramp_time + max(a.x, b.x) / cg + w.period
+            try:
+                r = reflection_two_gauges(t, series[a.name], series[b.name], a.x, b.x, piston.k, piston.omega, t0,
+                                          t_end)
+                result["reflection"] = {"gauges": [a.name, b.name], "window": [t0, t_end], **r}
+            except (ValueError, np.linalg.LinAlgError) as exc:
+                result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
     _bodies_against_measured_waves(result, scene, piston)
     if runup:
         _analyze_runup(result, scene, t, rows, piston, cg, start, t_end)

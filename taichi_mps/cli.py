@@ -399,6 +399,8 @@ def cmd_analyze(args) -> int:
                         parts.append(f"{g} {h * 1000:.3g} mm" + (f" (measured {m * 1000:.3g})" if m is not None
                                                                   and math.isfinite(m) else ""))
                     print(f"{name}: wave heights in this tank by potential flow: " + ", ".join(parts))
+            if "free_transient_note" in w:
+                print(f"{name}: {w['free_transient_note']}")
             if "free_transient" in w:
                 f = w["free_transient"]
                 print(f"{name}: with the free roll fitted beside it: steady amplitude {f['amplitude_deg']:.3g} deg"
@@ -417,7 +419,8 @@ def cmd_analyze(args) -> int:
         if "reflection_coefficient" in r:
             print(f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])})")
         else:
-            print(f"no reflection coefficient from gauges {', '.join(r['gauges'])}: {r['error']}")
+            print("no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
+                  + f": {r['error']}")
     if not (result["gauges"] or result.get("runup") or result.get("bodies") or "reflection" in result):
         kinds = sorted({g.type for g in scene.gauges}) or ["none"]
         print(f"nothing to analyse in {run_dir}: analyze reads elevation and runup gauges and bodies, and this "

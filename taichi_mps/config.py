@@ -770,15 +770,20 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
         if 2 * math.pi / k < 20 * dp:
             out.append(f"wavemaker.period = {w.period}: the wavelength is only {2 * math.pi / k / dp:.3g} spacings")
-        xs = [g.x for g in scene.gauges if g.type == "elevation" and g.x is not None]
-        if len(xs) >= 2:
-            from .analysis import GODA_SUZUKI_RANGE
+        elevation = [g for g in scene.gauges if g.type == "elevation" and g.x is not None]
+        if len(elevation) >= 2:
+            from .analysis import GODA_SUZUKI_RANGE, reflection_gauge_pairs
 
-            apart = [abs(b - a) * k / (2 * math.pi) for i, a in enumerate(xs) for b in xs[i + 1:]]
-            if not any(GODA_SUZUKI_RANGE[0] <= d % 0.5 <= GODA_SUZUKI_RANGE[1] for d in apart):
+            pairs = reflection_gauge_pairs(elevation, scene.bodies)
+            apart = [abs(b.x - a.x) * k / (2 * math.pi) for a, b in pairs]
+            if not pairs:
+                out.append("gauges: a body lies between every two elevation gauges, so analyze gives no "
+                           "reflection coefficient (the two-gauge method needs open water between them)")
+            elif not any(GODA_SUZUKI_RANGE[0] <= d % 0.5 <= GODA_SUZUKI_RANGE[1] for d in apart):
                 out.append(f"gauges: no two elevation gauges are {GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} "
-                           f"wavelengths apart (modulo a half; the wavelength is {wavelength:.4g} m), so "
-                           "analyze gives no reflection coefficient")
+                           f"wavelengths apart (modulo a half; the wavelength is {wavelength:.4g} m)"
+                           + (" with no body between them" if scene.bodies else "")
+                           + ", so analyze gives no reflection coefficient")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
             from .wavemaker import group_velocity
 

@@ -535,11 +535,16 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                         guess = tank_box if tank_box is not None else box
                         natural = (potential_flow_decay(guess, hydro["C44"], inertia)["period"] if guess is not None
                                    else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
-                        try:
-                            resp["free_transient"] = response_with_free_transient(
-                                t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
-                        except ValueError:
-                            pass
+                        if not (math.isfinite(natural) and natural * 1.25 < t1 - t0):
+                            resp["free_transient_note"] = (
+                                f"no free roll fitted: the natural roll period, {natural:.3g} s, is not well "
+                                f"within the {t1 - t0:.3g}-s window")
+                        else:
+                            try:
+                                resp["free_transient"] = response_with_free_transient(
+                                    t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
+                            except ValueError:
+                                pass
                     # M_B over the last whole period of the window, from an up-crossing of the roll
                     ts, th = t[win], rec["theta_deg"][win]
                     ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]

@@ -74,7 +74,10 @@ def test_circle_hydrostatics_are_exact():
     h = hydrostatics(body, scene)
     assert h["draft"] == pytest.approx(R) and h["area"] == pytest.approx(0.5 * math.pi * R * R)
     assert h["KB"] == pytest.approx(R - 4 * R / (3 * math.pi))                 # a half disc's centroid
-    assert h["GM"] == pytest.approx(0.0, abs=1e-15) and h["waterline"] == pytest.approx(2 * R)
+    # exactly neutral (as R - KG it was 2.8e-17 m, which analyze read as a 3.4e7-s roll period)
+    assert h["GM"] == 0.0 and h["C44"] == 0.0 and h["waterline"] == pytest.approx(2 * R)
+    in_waves = load_scene("scenes/cylinder_in_waves.yaml")
+    assert hydrostatics(in_waves.bodies[0], in_waves)["GM"] == 0.0
     for draft in (0.02, 0.07, 0.13, 0.19):
         area, kb, half = circle_segment(R, draft)
         ys = np.linspace(-R, -R + draft, 20001)                              # the segment by strips

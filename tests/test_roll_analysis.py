@@ -292,3 +292,27 @@ def test_the_measured_wave_rao_takes_the_nearest_gauge_upstream_of_any_section(b
     height = result["gauges"][expected]["height"]
     assert waves["rao_measured_wave"] == pytest.approx(math.radians(2.0) / (piston.k * 0.5 * height))
     assert result["bodies"]["hull"]["potential_flow"]["amplitude_deg_at_measured_wave"] == pytest.approx(2.5 * height / 0.04)
+
+
+def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window(tmp_path):
+    """A cylinder with G 0.5 mm below its centre rolls with a natural period of several seconds: the
+    two-part fit has no cycle of it to see in the window, so analyze says so instead of fitting one
+    (with G at the centre, GM came out 2.8e-17 m and the fit printed a free roll of 1.6e5 deg)."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene("scenes/cylinder_in_waves.yaml", {"bodies[0].free": ["heave", "roll"],
+                                                         "bodies[0].center_of_gravity": [1.0, 0.3995]})
+    t = np.arange(0, 10, 0.01)
+    roll = 0.5 * np.sin(2 * math.pi / scene.wavemaker.period * t)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "cylinder", 1.0, 0.4, roll[k], 0, 0, 0, 0, 0, 0.01 * roll[k]])
+    waves = analyze_bodies(tmp_path, scene)["cylinder"]["waves"]
+    assert waves["amplitude_deg"] == pytest.approx(0.5, rel=0.01)
+    assert "free_transient" not in waves and "natural roll period" in waves["free_transient_note"]

@@ -266,3 +266,25 @@ def test_analysis_json_is_strict_json_when_a_record_has_no_waves(tmp_path):
                                             "c": np.arange(2.0), "d": (1.5, None)})
     assert json.loads((tmp_path / "x.json").read_text(), parse_constant=refuse) == \
         {"a": None, "b": [None, 3, True], "c": [0.0, 1.0], "d": [1.5, None]}
+
+
+def test_the_reflection_pair_has_open_water_between_its_gauges():
+    """The two-gauge method assumes one wave each way between the gauges: a body between them (the
+    cylinder scene's gauges at 0.5 m and 1.6 m, the cylinder at 1.0 m) gave a coefficient of 1.10."""
+    from types import SimpleNamespace
+
+    from taichi_mps.analysis import reflection_gauge_pairs
+    from taichi_mps.config import load_scene, scene_warnings
+
+    biw = load_scene("scenes/box_in_waves.yaml")
+    names = [(a.name, b.name) for a, b in reflection_gauge_pairs(biw.gauges, biw.bodies)]
+    assert names == [("g200", "g225")]                      # the box, 0.9-1.2 m, lies between g060 and the rest
+    assert len(reflection_gauge_pairs(biw.gauges)) == 3
+    # a body reaches as far as half its diagonal at any roll: a gauge 0.15 m from a 0.3 x 0.1 box's
+    # centre, beyond its upright side but inside the diagonal's 0.158 m, is not open water
+    g = [SimpleNamespace(name=n, x=x) for n, x in (("a", 0.5), ("b", 0.85), ("d", 1.205), ("e", 1.5))]
+    assert [(a.name, b.name) for a, b in reflection_gauge_pairs(g, biw.bodies)] == [("a", "b")]
+    cylinder = load_scene("scenes/cylinder_in_waves.yaml")
+    assert reflection_gauge_pairs(cylinder.gauges, cylinder.bodies) == []
+    assert any("a body lies between every two elevation gauges" in w for w in scene_warnings(cylinder))
+    assert not any("reflection coefficient" in w for w in scene_warnings(biw))
