@@ -876,6 +876,14 @@ def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[floa
     return bed if reach >= length - 2.0 * dp else None
 
 
+def _immersed_upright(body, scene: Scene) -> bool:
+    """Upright hydrostatics exist for the body: still water with a depth, and some of it immersed."""
+    from .bodies import hydrostatics
+
+    h = hydrostatics(body, scene)
+    return bool(h) and h["area"] > 0
+
+
 def _floating_body_warnings(scene: Scene) -> list[str]:
     """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
     one heavier than the water it can displace sinks, and one free to roll, released upright, whose
@@ -891,6 +899,15 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
                 out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: upright, its centre of "
                            f"buoyancy is {abs(arm) * 1000:.3g} mm to the {'right' if arm > 0 else 'left'} of G, so "
                            f"it heels as soon as it is released (free to roll)")
+        if "roll" in b.free and b.motion is None and _immersed_upright(b, scene):
+            gm = hydrostatics(b, scene)["GM"]
+            if gm < 0.0:
+                out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: GM = {gm:.4g} m, G above "
+                           "the metacentre, so the body is unstable upright and, free to roll, heels over "
+                           "(no natural roll period or roll theory applies)")
+            elif gm == 0.0:
+                out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: GM = 0, neutral in roll "
+                           "(no restoring moment, no natural roll period)")
         if "heave" not in b.free or b.motion is not None:
             continue
         Hb = b.extent[1]

@@ -212,3 +212,17 @@ def test_an_unbalanced_section_released_upright_is_warned_of():
     assert any("heels as soon as it is released" in w for w in scene_warnings(scene))
     balanced = _scene(VEE, center=(0.45, 0.2), free=("roll",))
     assert not any("heels" in w for w in scene_warnings(balanced))
+
+
+def test_a_body_unstable_or_neutral_upright_is_warned_of():
+    """Free to roll with G above the metacentre (GM < 0) a body capsizes, and with GM = 0 (a circle with G
+    at its centre) it has no natural roll period: check says so; the paper's box (GM = 0.125 m) is quiet."""
+    from taichi_mps.config import load_scene, scene_warnings
+
+    tall_g = load_scene("scenes/roll_decay.yaml", {"bodies[0].size": [0.15, 0.1],
+                                                   "bodies[0].center_of_gravity": [1.05, 0.49]})
+    assert any("GM = -0.0775 m" in w and "unstable upright" in w for w in scene_warnings(tall_g))
+    circle = load_scene("scenes/cylinder_in_waves.yaml", {"bodies[0].free": ["roll"]})
+    assert any("GM = 0, neutral in roll" in w for w in scene_warnings(circle))
+    for quiet in (load_scene("scenes/roll_decay.yaml"), load_scene("scenes/cylinder_in_waves.yaml")):
+        assert not any("GM =" in w for w in scene_warnings(quiet))
