@@ -876,14 +876,6 @@ def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[floa
     return bed if reach >= length - 2.0 * dp else None
 
 
-def _immersed_upright(body, scene: Scene) -> bool:
-    """Upright hydrostatics exist for the body: still water with a depth, and some of it immersed."""
-    from .bodies import hydrostatics
-
-    h = hydrostatics(body, scene)
-    return bool(h) and h["area"] > 0
-
-
 def _floating_body_warnings(scene: Scene) -> list[str]:
     """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
     one heavier than the water it can displace sinks, and one free to roll, released upright, whose
@@ -892,15 +884,16 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
 
     out = []
     for i, b in enumerate(scene.bodies):
-        if "roll" in b.free and b.motion is None and b.initial_roll_deg == 0.0:
-            h = hydrostatics(b, scene)
-            arm = h["x_B"] - b.gravity_centre[0] if h and h["area"] > 0 else 0.0
+        h = hydrostatics(b, scene) if "roll" in b.free and b.motion is None else {}
+        immersed = bool(h) and h["area"] > 0
+        if immersed and b.initial_roll_deg == 0.0:
+            arm = h["x_B"] - b.gravity_centre[0]
             if abs(arm) > 0.1 * scene.spacing:
                 out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: upright, its centre of "
                            f"buoyancy is {abs(arm) * 1000:.3g} mm to the {'right' if arm > 0 else 'left'} of G, so "
                            f"it heels as soon as it is released (free to roll)")
-        if "roll" in b.free and b.motion is None and _immersed_upright(b, scene):
-            gm = hydrostatics(b, scene)["GM"]
+        if immersed:
+            gm = h["GM"]
             if gm < 0.0:
                 out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: GM = {gm:.4g} m, G above "
                            "the metacentre, so the body is unstable upright and, free to roll, heels over "
