@@ -347,12 +347,17 @@ def response_with_free_transient(t, theta_deg, omega, natural_period, t0=None, t
     transient_amplitude_deg (at t0), transient_period, transient_damping_ratio, beats_in_window (the
     window's length over the beat period: under 1 the split is uncertain), the RMS residuals of the
     plain and the two-part fits, and the coefficients (p, q, c, r, u) with omega (for
-    :func:`free_transient_model`)."""
+    :func:`free_transient_model`).  Raises ValueError where the window holds under ``period_range[1]``
+    natural periods (or the period is not finite: a body neutral in roll), or no period in the range is
+    separable from the wave's."""
     t = np.asarray(t, float)
     sel = _window(t, t0, t1)
     ts, y = t[sel], np.asarray(theta_deg, float)[sel]
     s = ts - ts[0]
     length = float(s[-1])
+    if not (math.isfinite(natural_period) and natural_period * period_range[1] < length):
+        raise ValueError(f"the natural roll period, {natural_period:.3g} s, is not well within the "
+                         f"{length:.3g}-s window")
     base = np.column_stack([np.sin(omega * ts), np.cos(omega * ts), np.ones_like(ts)])
     plain, *_ = np.linalg.lstsq(base, y, rcond=None)
     plain_rss = float(np.sum((y - base @ plain) ** 2))
@@ -535,16 +540,11 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                         guess = tank_box if tank_box is not None else box
                         natural = (potential_flow_decay(guess, hydro["C44"], inertia)["period"] if guess is not None
                                    else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
-                        if not (math.isfinite(natural) and natural * 1.25 < t1 - t0):
-                            resp["free_transient_note"] = (
-                                f"no free roll fitted: the natural roll period, {natural:.3g} s, is not well "
-                                f"within the {t1 - t0:.3g}-s window")
-                        else:
-                            try:
-                                resp["free_transient"] = response_with_free_transient(
-                                    t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
-                            except ValueError:
-                                pass
+                        try:
+                            resp["free_transient"] = response_with_free_transient(
+                                t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
+                        except ValueError as e:
+                            resp["free_transient_note"] = f"no free roll fitted: {e}"
                     # M_B over the last whole period of the window, from an up-crossing of the roll
                     ts, th = t[win], rec["theta_deg"][win]
                     ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]

@@ -118,12 +118,15 @@ def test_free_transient_is_separated_from_the_steady_roll(t0, t1, zeta):
 
 
 def test_free_transient_refuses_a_window_too_short_to_tell_the_two_apart():
-    """Under 0.3 s no period of 0.8-1.25 times the guess is half a beat away from the wave's."""
+    """Over 1.5 s, with the wave period and the guess both 1 s, no period of 0.8-1.25 times the guess is
+    half a beat (1/3 Hz) away from the wave's; under 1.25 natural periods the window is refused first."""
     from taichi_mps.roll_analysis import response_with_free_transient
 
-    t = np.arange(0, 0.3, 0.01)
+    t = np.arange(0, 1.51, 0.01)
     with pytest.raises(ValueError, match="separable"):
-        response_with_free_transient(t, np.sin(7.85 * t), 7.85, 0.8, max_damping_ratio=0.1)
+        response_with_free_transient(t, np.sin(2 * np.pi * t), 2 * np.pi, 1.0, max_damping_ratio=0.1)
+    with pytest.raises(ValueError, match="not well within"):
+        response_with_free_transient(t[:30], np.sin(2 * np.pi * t[:30]), 2 * np.pi, 1.0, max_damping_ratio=0.1)
 
 
 def test_reference_potential_flow_numbers():
@@ -302,7 +305,7 @@ def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window
 
     from taichi_mps.bodies import BODY_COLUMNS
     from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.roll_analysis import analyze_bodies, response_with_free_transient
 
     scene = load_scene("scenes/cylinder_in_waves.yaml", {"bodies[0].free": ["heave", "roll"],
                                                          "bodies[0].center_of_gravity": [1.0, 0.3995]})
@@ -316,3 +319,7 @@ def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window
     waves = analyze_bodies(tmp_path, scene)["cylinder"]["waves"]
     assert waves["amplitude_deg"] == pytest.approx(0.5, rel=0.01)
     assert "free_transient" not in waves and "natural roll period" in waves["free_transient_note"]
+    with pytest.raises(ValueError, match="not well within"):
+        response_with_free_transient(t, roll, 2 * math.pi / scene.wavemaker.period, 8.0, 4.0, 10.0)
+    with pytest.raises(ValueError, match="not well within"):
+        response_with_free_transient(t, roll, 2 * math.pi / scene.wavemaker.period, math.inf, 4.0, 10.0)
