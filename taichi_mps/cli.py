@@ -375,6 +375,8 @@ def cmd_analyze(args) -> int:
                     line += (f"; in this tank {pt[f'{dof}_amplitude'] * 1000:.3g} mm, "
                              f"phase {pt[f'{dof}_phase_periods']:+.3f} T")
                 line += ")"
+            if "drift_per_s" in r:
+                line += f"; drifting {r['drift_per_s'] * 1000:+.3g} mm/s (fitted beside it)"
             print(line)
         if "waves" in b:
             w = b["waves"]

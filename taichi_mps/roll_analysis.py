@@ -40,11 +40,12 @@ def body_theory(spec, scene, modes: int = 40, tank: bool = False):
     wall at x = 0 where there is none) at its rest position reflecting the body's waves and the far end
     absorbing them; the exciting loads are then those the paddle's motion makes, per unit amplitude of
     the open-water wave it would make.  None where :func:`tank_applies` says the tank is not of that
-    kind."""
+    kind, and where the tank holds other bodies: their scattering (the waves they reflect back, the
+    shelter they give) is not in the model, so it would describe a tank that is not the scene's."""
     from .bodies import hydrostatics
     from .potential_flow import FloatingBox, FloatingSection
 
-    if scene.water.depth is None or (tank and not tank_applies(scene)):
+    if scene.water.depth is None or (tank and (not tank_applies(scene) or len(scene.bodies) > 1)):
         return None
     hydro = hydrostatics(spec, scene)
     d = hydro["draft"]
@@ -301,15 +302,30 @@ def forced_motion_coefficients(t, displacement, load, omega, restoring: float, t
             "window": [float(t[sel][0]), float(t[sel][-1])]}
 
 
-def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, reference=None) -> dict:
+def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, reference=None,
+                      drift: bool = False) -> dict:
     """Steady roll amplitude (deg), its phase against ``reference`` (an incident-wave record on the same
-    times, if given, in periods) and the RAO ``amplitude / (k a)`` (dimensionless, rad per rad)."""
+    times, if given, in periods) and the RAO ``amplitude / (k a)`` (dimensionless, rad per rad).
+
+    ``drift``: fit a steady drift beside the harmonic, ``y ~ p sin + q cos + c + d (t - t_mid)``, for a
+    motion with no restoring force (free surge: the waves' mean drift force pushes the body along, and a
+    harmonic fit alone would take part of that drift for the oscillation); ``drift_per_s`` is d and
+    ``mean_deg`` the mean at the window's middle ``window_middle``."""
     t = np.asarray(t, float)
     sel = _window(t, t0, t1)
-    p, q, c = harmonic_coefficients(t[sel], np.asarray(theta_deg)[sel], omega)
+    ts, y = t[sel], np.asarray(theta_deg, float)[sel]
+    if drift:
+        mid = 0.5 * (ts[0] + ts[-1])
+        M = np.column_stack([np.sin(omega * ts), np.cos(omega * ts), np.ones_like(ts), ts - mid])
+        (p, q, c, d), *_ = np.linalg.lstsq(M, y, rcond=None)
+        p, q, c = float(p), float(q), float(c)
+    else:
+        p, q, c = harmonic_coefficients(ts, y, omega)
     amp = math.hypot(p, q)
     out = {"amplitude_deg": amp, "mean_deg": c, "rao": math.radians(amp) / (k * wave_amplitude),
-           "window": [float(t[sel][0]), float(t[sel][-1])]}
+           "window": [float(ts[0]), float(ts[-1])]}
+    if drift:
+        out.update(drift_per_s=float(d), window_middle=float(mid))
     if reference is not None:
         rp, rq, _ = harmonic_coefficients(t[sel], np.asarray(reference)[sel], omega)
         d = (math.atan2(q, p) - math.atan2(rq, rp)) / (2 * math.pi)
@@ -454,8 +470,9 @@ def loads_at_row_times(t, load) -> np.ndarray:
 
 def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
-    ``roll_<body>.png`` (roll and M_B against time, with theory) and, in waves, ``moment_<body>.png``
-    (M_B over one wave period, the paper's Fig. 7)."""
+    ``roll_<body>.png`` (roll and M_B against time, with theory; not for a body that moves but never
+    rolls), in waves ``moment_<body>.png`` (M_B over one wave period, the paper's Fig. 7) and, where
+    surge or heave is free, ``motion_<body>.png``; ``heave_<body>.png`` for a free heave decay."""
     from pathlib import Path
 
     from .bodies import hydrostatics
@@ -553,10 +570,13 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                         entry["one_period_start"] = float(ups[-1])
                 for dof, column in (("surge", "x"), ("heave", "y")):
                     if dof in spec.free:
-                        r = response_in_waves(t, rec[column], piston.omega, piston.k, a, t0, t1, incident)
+                        r = response_in_waves(t, rec[column], piston.omega, piston.k, a, t0, t1, incident,
+                                              drift=dof == "surge")
                         entry.setdefault("waves_translation", {})[dof] = {
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
-                            "phase_periods": r["phase_periods"], "window": r["window"]}
+                            "phase_periods": r["phase_periods"], "window": r["window"],
+                            **({"drift_per_s": r["drift_per_s"], "window_middle": r["window_middle"]}
+                               if "drift_per_s" in r else {})}
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
                     box = body_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
@@ -655,6 +675,14 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     import matplotlib.pyplot as plt
 
     t = rec["t"]
+    if "waves_translation" in entry:
+        _plot_translations(run_dir, spec, rec, entry, scene)
+    if "heave_decay" in entry:
+        _plot_heave(run_dir, spec, rec, entry["heave_decay"], scene)
+    rolls = "roll" in spec.free or (spec.motion is not None and spec.motion.dof == "roll")
+    if not rolls and (spec.free or spec.motion is not None):
+        (run_dir / f"roll_{spec.name}.png").unlink(missing_ok=True)   # an earlier analysis's, if any
+        return                                   # moves, but never rolls: a flat roll plot says nothing
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5.6), sharex=True)
     a1.plot(t, rec["theta_deg"], lw=1.3, label=f"{spec.name}: roll")
     pf = entry.get("potential_flow", {})
@@ -692,8 +720,6 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     fig.tight_layout()
     fig.savefig(run_dir / f"roll_{spec.name}.png", dpi=110)
     plt.close(fig)
-    if "heave_decay" in entry:
-        _plot_heave(run_dir, spec, rec, entry["heave_decay"], scene)
     if "one_period_start" in entry and scene.wavemaker is not None:
         T = scene.wavemaker.period
         ph, mb = one_period(t, rec["M_B"], T, entry["one_period_start"])
@@ -715,6 +741,55 @@ def _plot_body(run_dir, spec, rec, entry, scene):
         fig.tight_layout()
         fig.savefig(run_dir / f"moment_{spec.name}.png", dpi=110)
         plt.close(fig)
+
+
+def _steady_translation(r, omega, tw, yw):
+    """The fitted steady motion of a ``waves_translation`` entry at the window's times ``tw``: the harmonic
+    refitted on ``yw`` with the entry's mean and drift removed first."""
+    trend = r["mean"] + r.get("drift_per_s", 0.0) * (tw - r.get("window_middle", 0.0))
+    p, q, _ = harmonic_coefficients(tw, yw - trend, omega)
+    return trend + p * np.sin(omega * tw) + q * np.cos(omega * tw)
+
+
+def _plot_translations(run_dir, spec, rec, entry, scene):
+    """``motion_<body>.png``: each free translation in waves (surge, heave) about its mean over the
+    steady window, the harmonic fitted there and the potential-flow amplitudes (open water, and the tank
+    where that form applies)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = rec["t"]
+    dofs = list(entry["waves_translation"])
+    omega = 2 * math.pi / scene.wavemaker.period
+    fig, axes = plt.subplots(len(dofs), 1, figsize=(9, 2.9 * len(dofs) + 0.6), sharex=True, squeeze=False)
+    for ax, dof in zip(axes[:, 0], dofs):
+        r = entry["waves_translation"][dof]
+        y = rec["x" if dof == "surge" else "y"]
+        w0, w1 = r["window"]
+        ax.plot(t, (y - r["mean"]) * 1000, lw=1.3, label=f"{spec.name}: {dof} about its steady mean")
+        tw = t[(t >= w0) & (t <= w1)]
+        fit = _steady_translation(r, omega, tw, y[(t >= w0) & (t <= w1)])
+        label = f"steady fit, +-{r['amplitude'] * 1000:.3g} mm"
+        if "drift_per_s" in r:
+            label += f", drifting {r['drift_per_s'] * 1000:+.3g} mm/s"
+        ax.plot(tw, (fit - r["mean"]) * 1000, color="k", lw=0.7, alpha=0.8, label=label)
+        ax.axvline(w0, color="0.6", lw=0.8)
+        for key, style, what in (("potential_flow", "--", "potential flow"),
+                                 ("potential_flow_tank", ":", "potential flow in this tank")):
+            amp = entry.get(key, {}).get(f"{dof}_amplitude")
+            if amp is not None:
+                ax.axhline(amp * 1000, color="k", ls=style, lw=0.8, label=f"{what} +-{amp * 1000:.3g} mm")
+                ax.axhline(-amp * 1000, color="k", ls=style, lw=0.8)
+        ax.set_ylabel(f"{dof} (mm)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"{spec.name}: motion in waves (T = {scene.wavemaker.period:.3g} s)")
+    fig.tight_layout()
+    fig.savefig(run_dir / f"motion_{spec.name}.png", dpi=110)
+    plt.close(fig)
 
 
 def _plot_heave(run_dir, spec, rec, d, scene):

@@ -193,6 +193,11 @@ def test_tank_theory_needs_a_reflecting_paddle_and_an_absorbing_far_end():
     assert body_theory(both.bodies[0], both, tank=True) is None
     closed = load_scene(base, {"sponges": [], "beach": None})
     assert body_theory(closed.bodies[0], closed, tank=True) is None
+    # a second body scatters waves the model leaves out: no tank form for either, open water for both
+    box = load_scene(base).bodies[0].model_dump()
+    two = load_scene(base, {"bodies": [box, {**box, "name": "second", "center": [2.5, 0.9],
+                                            "center_of_gravity": [2.5, 0.9]}]})
+    assert all(body_theory(b, two, tank=True) is None and body_theory(b, two) is not None for b in two.bodies)
     with pytest.raises(ValueError, match="paddle_distance"):
         FloatingBox(0.3, 0.05, H, paddle_distance=0.1)
 

@@ -323,3 +323,48 @@ def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window
         response_with_free_transient(t, roll, 2 * math.pi / scene.wavemaker.period, 8.0, 4.0, 10.0)
     with pytest.raises(ValueError, match="not well within"):
         response_with_free_transient(t, roll, 2 * math.pi / scene.wavemaker.period, math.inf, 4.0, 10.0)
+
+
+def test_a_drifting_surge_is_fitted_with_its_drift():
+    """Free surge has no restoring force, so the waves' mean drift force moves the body along: 20 mm at
+    T = 1.4 s plus 3 mm/s over 2.3 periods.  The harmonic alone takes part of the drift for the
+    oscillation (its amplitude off by over 5 %); with the drift fitted beside it, amplitude, phase and
+    drift come back within 0.5 %."""
+    omega = 2 * math.pi / 1.4
+    t = np.arange(0, 12, 0.01)
+    eta = 0.02 * np.cos(omega * t)
+    y = 2.0 + 0.02 * np.cos(omega * t - 1.0) + 0.003 * (t - 6.0)
+    t0, t1 = 6.0, 6.0 + 2.3 * 1.4
+    plain = response_in_waves(t, y, omega, 1.0, 0.02, t0, t1, eta)
+    assert abs(plain["amplitude_deg"] / 0.02 - 1) > 0.03
+    r = response_in_waves(t, y, omega, 1.0, 0.02, t0, t1, eta, drift=True)
+    assert r["amplitude_deg"] == pytest.approx(0.02, rel=0.005)
+    assert r["phase_periods"] == pytest.approx(-1.0 / (2 * math.pi), abs=0.002)
+    assert r["drift_per_s"] == pytest.approx(0.003, rel=0.005)
+    assert r["mean_deg"] == pytest.approx(2.0 + 0.003 * (r["window_middle"] - 6.0), abs=1e-5)
+
+
+def test_a_body_that_heaves_but_never_rolls_gets_a_motion_plot_not_a_roll_plot(tmp_path):
+    """A cylinder free in heave alone, in waves: ``motion_<body>.png`` with its heave (a flat roll plot
+    says nothing; one left from an earlier analysis is removed), and the heave's amplitude read back."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene("scenes/cylinder_in_waves.yaml")
+    omega = 2 * math.pi / scene.wavemaker.period
+    t = np.arange(0, 10, 0.01)
+    heave = 0.4 - 0.0167 + 0.012 * np.sin(omega * t)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "cylinder", 1.0, heave[k], 0, 0, 0, 0, 0, 221.9, 0])
+    (tmp_path / "roll_cylinder.png").write_bytes(b"stale")
+    entry = analyze_bodies(tmp_path, scene)["cylinder"]
+    assert entry["waves_translation"]["heave"]["amplitude"] == pytest.approx(0.012, rel=0.01)
+    assert "drift_per_s" not in entry["waves_translation"]["heave"]
+    assert (tmp_path / "motion_cylinder.png").stat().st_size > 10_000
+    assert not (tmp_path / "roll_cylinder.png").exists()
