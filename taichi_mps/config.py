@@ -740,6 +740,12 @@ def _clearance_warnings(scene: Scene) -> list[str]:
             f"no fluid particle fits between them{extra}" for i, what, gap, extra in near if 0.0 <= gap < scene.spacing]
 
 
+#: A far-end sponge shorter than this many wavelengths warns: bench/wave_conditions.py measured a
+#: reflection of 0.130 with a 0.68-wavelength sponge over a beach and 0.073 with a 1.02-wavelength one
+#: (T = 1.5 s, h = 0.3 m, strength 10 1/s); interpolated, 10 % falls near 0.85 wavelengths.
+SPONGE_WAVELENGTHS = 0.85
+
+
 def scene_warnings(scene: Scene) -> list[str]:
     """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
     out = []
@@ -784,6 +790,12 @@ def scene_warnings(scene: Scene) -> list[str]:
                            f"wavelengths apart (modulo a half; the wavelength is {wavelength:.4g} m)"
                            + (" with no body between them" if scene.bodies else "")
                            + ", so analyze gives no reflection coefficient")
+        for i, sp in enumerate(scene.sponges):
+            if sp.side == "right" and sp.strength > 0 and sp.length < SPONGE_WAVELENGTHS * wavelength:
+                out.append(f"sponges[{i}].length = {sp.length}: {sp.length / wavelength:.2g} of the wavelength "
+                           f"{wavelength:.4g} m; measured, a far-end sponge of 0.68 wavelengths reflected 13 % "
+                           f"of the wave and one of 1.02 wavelengths 7.3 % (README, Wave tank), so under "
+                           f"{SPONGE_WAVELENGTHS} wavelengths it may reflect more than 10 %")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
             from .wavemaker import group_velocity
 

@@ -213,7 +213,7 @@ def test_a_wave_tank_without_a_far_sponge_warns_when_the_reflection_returns_in_t
     assert any(w.startswith("sponges") for w in scene_warnings(left_only))
     absorbed = load_scene(dict(waves, sponges=[{"side": "right", "length": 0.5, "strength": 10.0}],
                                time={"dt": 1e-3, "end": 2 * back}))
-    assert not any(w.startswith("sponges") for w in scene_warnings(absorbed))
+    assert not any(w.startswith("sponges: none") for w in scene_warnings(absorbed))
 
 
 def test_every_shipped_scene_loads_and_is_named_after_its_file():
@@ -368,3 +368,15 @@ def test_the_collision_model_turned_off_warns():
     off = scene_warnings(load_scene(BASE, {"discretisation.collision_distance": "0"}))
     assert any(w.startswith("discretisation.collision_distance = 0") for w in off)
 
+
+
+def test_a_far_end_sponge_short_of_the_wavelength_warns():
+    """The paper's tank: a 1.0 m sponge, one wavelength at T = 0.8 s, is quiet; at T = 1.5 s
+    (L = 3.29 m) it is 0.3 of the wavelength and warns, naming the key and the ratio."""
+    from taichi_mps.config import scene_warnings
+
+    quiet = [w for w in scene_warnings(load_scene("scenes/wave_making.yaml")) if w.startswith("sponges[")]
+    assert quiet == []
+    long = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 1.5, "wavemaker.height": 0.04})
+    short = [w for w in scene_warnings(long) if w.startswith("sponges[")]
+    assert len(short) == 1 and short[0].startswith("sponges[0].length = 1.0: 0.3 of the wavelength 3.293 m"), short
