@@ -430,12 +430,24 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
             "waterline_centre": waterline_centre, "x_B": x_b}
 
 
+def outline_polygon(body: Body) -> Optional[np.ndarray]:
+    """The upright outline as a counter-clockwise polygon in the tank's frame: a box's four corners, a
+    polygon's vertices; None for a circle."""
+    if body.shape == "polygon":
+        return body.polygon()
+    if body.shape == "circle":
+        return None
+    (cx, cy), (w, h) = body.center, body.size
+    return np.array([[cx - w / 2, cy - h / 2], [cx + w / 2, cy - h / 2], [cx + w / 2, cy + h / 2],
+                     [cx - w / 2, cy + h / 2]])
+
+
 def polygon_section(body: Body, level: float, theta: float = 0.0):
-    """A polygon body, rolled by ``theta`` about G (G in place), cut at ``y = level``: the area below,
-    its centroid and the waterline's ends ``(x_left, x_right)`` (None where the level misses it)."""
+    """A box or polygon body, rolled by ``theta`` about G (G in place), cut at ``y = level``: the area
+    below, its centroid and the waterline's ends ``(x_left, x_right)`` (None where the level misses it)."""
     from . import polygon as pg
 
-    poly = body.polygon()
+    poly = outline_polygon(body)
     if theta:
         poly = pg.rotate(poly, theta, body.gravity_centre)
     part, _ = pg.below(poly, level)
@@ -475,22 +487,58 @@ def wall_sided_moment(body: Body, scene: Scene, theta: float) -> float:
 
 def restoring_moment(body: Body, scene: Scene, theta: float) -> float:
     """The hydrostatic restoring moment about G of the body held with G in place and rolled by ``theta``
-    (the fluid's moment is its negative).  A box: :func:`wall_sided_moment`.  A circle, exactly: the
-    buoyancy of the segment below the still level acts up through the centre ``O``, which the roll
-    moves to ``G + R(theta) (O - G)``, so the moment is ``rho g A(d(theta)) (x_G - x_O)`` with the draft
-    ``d`` that the centre's new height gives.  A polygon, exactly: the part under the still level of the
-    outline rolled about G, its buoyancy acting up through that part's centroid B: ``rho g A (x_G - x_B)``."""
-    if body.shape == "polygon":
+    (the fluid's moment is its negative).  A circle, exactly: the buoyancy of the segment below the
+    still level acts up through the centre ``O``, which the roll moves to ``G + R(theta) (O - G)``, so
+    the moment is ``rho g A(d(theta)) (x_G - x_O)`` with the draft ``d`` that the centre's new height
+    gives.  A box or a polygon, exactly: the part under the still level of the outline rolled about G,
+    its buoyancy acting up through that part's centroid B: ``rho g A (x_G - x_B)``.  For a box with G on
+    its centreline, while the waterline stays on its sides, that is :func:`wall_sided_moment`; with G
+    off the centreline it also holds the upright moment ``rho g A (x_G - x_centre)``."""
+    if body.shape != "circle":
         area, centroid, _ = polygon_section(body, scene.water.depth, theta)
         return scene.physics.density * scene.physics.gravity * area * (body.gravity_centre[0] - centroid[0])
-    if body.shape != "circle":
-        return wall_sided_moment(body, scene, theta)
     gx, gy = body.gravity_centre
     ox, oy = body.center[0] - gx, body.center[1] - gy
     c, s = math.cos(theta), math.sin(theta)
     x_o, y_o = gx + c * ox - s * oy, gy + s * ox + c * oy
     area = circle_segment(body.radius, scene.water.depth - (y_o - body.radius))[0]
     return scene.physics.density * scene.physics.gravity * area * (gx - x_o)
+
+
+def equilibrium_heel(body: Body, scene: Scene, limit_deg: float = 80.0) -> float:
+    """The heel (rad) at which the body held with G in place floats in balance, the root of
+    :func:`restoring_moment` that a release from upright rolls to: 0 where upright is balanced (G over
+    the centre of buoyancy), otherwise found stepping half a degree at a time the way the upright
+    moment turns it, then by bisection.  NaN where no balance is found within ``limit_deg`` (it
+    capsizes) or the body is not immersed.  Where G is in place, the draft does not adjust: the case of
+    the paper's bodies, rolling about a fixed G."""
+    if scene.water.depth is None:
+        return math.nan
+    upright = restoring_moment(body, scene, 0.0)
+    scale = scene.physics.density * scene.physics.gravity * body.area * max(body.extent)
+    if scale <= 0 or not math.isfinite(upright):
+        return math.nan
+    if abs(upright) <= 1e-12 * scale:
+        return 0.0
+    way = -math.copysign(1.0, upright)             # a positive restoring moment turns it to negative heel
+    step = math.radians(0.5)
+    a, fa = 0.0, upright
+    while abs(a) < math.radians(limit_deg):
+        b = a + way * step
+        fb = restoring_moment(body, scene, b)
+        if fb == 0.0:
+            return b
+        if (fa > 0) != (fb > 0):
+            for _ in range(60):
+                m = 0.5 * (a + b)
+                fm = restoring_moment(body, scene, m)
+                if (fm > 0) == (fa > 0):
+                    a, fa = m, fm
+                else:
+                    b = m
+            return 0.5 * (a + b)
+        a, fa = b, fb
+    return math.nan
 
 
 @dataclass

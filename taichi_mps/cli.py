@@ -136,6 +136,15 @@ def cmd_check(args) -> int:
                 print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy "
                       f"{h['buoyancy']:.4g} N/m (weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, "
                       f"C44 {h['C44']:.4g} N m/rad")
+                if "roll" in b.free and b.motion is None:
+                    from .bodies import equilibrium_heel
+
+                    heel = equilibrium_heel(b, scene)
+                    if not math.isfinite(heel):
+                        print("                   no balanced heel within 80 deg with G in place: it capsizes")
+                    elif heel != 0.0:
+                        print(f"                   balanced heel {math.degrees(heel):.3g} deg with G in place (G is not "
+                              f"over the centre of buoyancy upright); the decay analysis measures about it")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
             for line in _potential_flow_preview(b, scene, h):
@@ -326,6 +335,11 @@ def cmd_analyze(args) -> int:
                 pf = b["potential_flow"]
                 line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
             print(line)
+            if "equilibrium_given_deg" in d:
+                print(f"{name}: amplitudes about the heel it settles to, {d['equilibrium_deg']:.3g} deg from its "
+                      f"extrema (hydrostatics with G in place: {d['equilibrium_given_deg']:.3g} deg)")
+            if "equilibrium_note" in d:
+                print(f"{name}: {d['equilibrium_note']}")
             if "potential_flow_tank" in b:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "

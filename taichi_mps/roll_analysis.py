@@ -252,12 +252,33 @@ def extrema(t, theta) -> tuple[np.ndarray, np.ndarray]:
     return times[keep], values[keep]
 
 
-def decay_analysis(t, theta_deg, min_amplitude_deg: float = 0.5) -> dict:
-    """Damped period, logarithmic decrements and damping ratios of a free-decay record (degrees)."""
-    te, ve = extrema(t, theta_deg)
+def decay_analysis(t, theta_deg, min_amplitude_deg: float = 0.5, equilibrium_deg: float = 0.0) -> dict:
+    """Damped period, logarithmic decrements and damping ratios of a free-decay record (degrees), the
+    amplitudes taken about ``equilibrium_deg`` (the heel the body settles to: 0 upright, other where G
+    is not over the centre of buoyancy, :func:`bodies.equilibrium_heel`); ``extrema_deg`` are the roll
+    angles themselves.
+
+    A heel given (not 0) is a model's (G in place, the still level); the discretised body settles a
+    little off it, which biases the small amplitudes at the record's end.  So the extrema are found
+    about the given heel, then the level is refined from them: three successive extrema of a decay
+    ``c + A r^k (-1)^k`` give ``c = (e0 e2 - e1^2) / (e0 + e2 - 2 e1)`` (Aitken), the median over the
+    triples is ``equilibrium_deg`` (the given one kept as ``equilibrium_given_deg``), and the amplitudes
+    are taken about it.  Upright (0) is taken as it is, the symmetric case."""
+    y = np.asarray(theta_deg, float)
+    te, ve = extrema(t, y - equilibrium_deg)
+    level, given = equilibrium_deg, equilibrium_deg
+    if equilibrium_deg != 0.0 and te.size >= 3:
+        e = ve + equilibrium_deg
+        den = e[:-2] + e[2:] - 2 * e[1:-1]
+        ok = np.abs(den) > 1e-9
+        if ok.any():
+            level = float(np.median((e[:-2] * e[2:] - e[1:-1] ** 2)[ok] / den[ok]))
+            te, ve = extrema(t, y - level)
     sel = np.abs(ve) >= min_amplitude_deg
     te, ve = te[sel], ve[sel]
-    out = {"extrema_t": te.tolist(), "extrema_deg": ve.tolist()}
+    out = {"extrema_t": te.tolist(), "extrema_deg": (ve + level).tolist(), "equilibrium_deg": level}
+    if given != 0.0:
+        out["equilibrium_given_deg"] = given
     if te.size < 3:
         out.update(period=math.nan, decrements=[], damping_ratios=[], amplitude_ratio_per_cycle=math.nan)
         return out
@@ -520,7 +541,12 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 entry["forced"]["potential_flow"] = pf
                 entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / pf["added_inertia"] - 1
         elif "roll" in spec.free and scene.wavemaker is None:
-            d = decay_analysis(t, rec["theta_deg"])
+            from .bodies import equilibrium_heel
+
+            heel = equilibrium_heel(spec, scene)
+            d = decay_analysis(t, rec["theta_deg"], equilibrium_deg=math.degrees(heel) if math.isfinite(heel) else 0.0)
+            if not math.isfinite(heel):
+                d["equilibrium_note"] = "no balanced heel within 80 deg with G in place: amplitudes taken about upright"
             entry["decay"] = d
             box = body_theory(spec, scene)
             if hydro and box is not None and hydro["C44"] > 0:
@@ -708,10 +734,10 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     a1.legend(fontsize=8, loc="upper right")
     a2.plot(t, rec["M_B"], lw=1.0, color="C3", label="M_B, fluid moment about G")
     if "hydrostatics" in entry and entry["hydrostatics"]:
-        from .bodies import wall_sided_moment
+        from .bodies import restoring_moment
 
-        ref = [-wall_sided_moment(spec, scene, math.radians(v)) for v in rec["theta_deg"]]
-        a2.plot(t, ref, "k:", lw=0.8, label="hydrostatic restoring moment (wall-sided)")
+        ref = [-restoring_moment(spec, scene, math.radians(v)) for v in rec["theta_deg"]]
+        a2.plot(t, ref, "k:", lw=0.8, label="hydrostatic restoring moment (G in place)")
     a2.set_ylabel("moment (N m / m)")
     a2.set_xlabel("t (s)")
     a2.grid(alpha=0.3)

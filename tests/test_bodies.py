@@ -29,6 +29,30 @@ def _loads(scene, t_from=0.3):
     return body_load_rows(scene, t_from)
 
 
+def test_a_box_with_g_off_its_centreline_balances_at_a_heel():
+    """The paper's box with G 20 mm right of its centreline, held at G: upright the buoyancy's lever
+    about G is 20 mm, so it heels to starboard (negative roll) until the centre of buoyancy is under G.
+    The linear estimate ``-rho g A e / C44`` is -9.2 deg; the exact balance (the box's outline rolled
+    about G and clipped) is where the restoring moment vanishes, with a positive slope; on the
+    centreline the balance is upright, and the clipped moment is the wall-sided one."""
+    from taichi_mps.bodies import equilibrium_heel, restoring_moment
+
+    scene = _scene()
+    body = scene.bodies[0]
+    assert equilibrium_heel(body, scene) == 0.0
+    for deg in (5, 10, 15):
+        assert restoring_moment(body, scene, math.radians(deg)) == pytest.approx(
+            wall_sided_moment(body, scene, math.radians(deg)), rel=1e-9)
+    off = load_scene({**scene.model_dump(), "bodies": [{**body.model_dump(),
+                                                        "center_of_gravity": [body.center[0] + 0.02, body.center[1]]}]})
+    b, h = off.bodies[0], hydrostatics(off.bodies[0], off)
+    assert restoring_moment(b, off, 0.0) == pytest.approx(h["buoyancy"] * 0.02, rel=1e-9)
+    heel = equilibrium_heel(b, off)
+    assert -0.2 < heel < 0 and math.degrees(heel) == pytest.approx(-math.degrees(h["buoyancy"] * 0.02 / h["C44"]), rel=0.1)
+    assert abs(restoring_moment(b, off, heel)) < 1e-9 * h["buoyancy"]
+    assert restoring_moment(b, off, heel + 0.01) > 0 > restoring_moment(b, off, heel - 0.01)
+
+
 def test_box_lattice_owns_the_perimeter_in_face_segments():
     spec = _scene().bodies[0]
     bp = box_particles(spec, 0.01)

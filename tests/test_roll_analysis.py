@@ -23,6 +23,26 @@ def test_decay_analysis_recovers_period_and_damping_of_a_damped_cosine():
     assert r["extrema_deg"][0] == 15
 
 
+def test_a_decay_about_a_heel_is_measured_about_that_heel():
+    """A body whose G is off its centreline settles to a heel, here -8 deg, released from +15: about
+    upright the record never swings to the positive side after its start, and the amplitudes taken
+    about 0 are wrong (the ratio off by 10 %); about the heel the period and the ratio come back."""
+    zeta, period = 0.03, 1.03
+    wd = 2 * math.pi / period
+    wn = wd / math.sqrt(1 - zeta ** 2)
+    t = np.arange(0, 6, 0.01)
+    theta = -8 + 23 * np.exp(-zeta * wn * t) * np.cos(wd * t)
+    ratio = math.exp(-zeta * wn * period)
+    upright = decay_analysis(t, theta)
+    assert abs(upright["amplitude_ratio_per_cycle"] / ratio - 1) > 0.05
+    # the model's heel 0.5 deg off the one the record settles to: refined from the extrema
+    r = decay_analysis(t, theta, equilibrium_deg=-7.5)
+    assert r["equilibrium_deg"] == pytest.approx(-8.0, abs=0.02) and r["equilibrium_given_deg"] == -7.5
+    assert r["period"] == pytest.approx(period, rel=0.01)
+    assert r["amplitude_ratio_per_cycle"] == pytest.approx(ratio, rel=0.01)
+    assert r["extrema_deg"][0] == 15
+
+
 @pytest.mark.parametrize("start", [1, -1])
 def test_heave_decay_needs_no_reference_level(start):
     """A heave record about a level 3 mm off the one expected, heavily damped as a box's heave is, with a
