@@ -346,6 +346,8 @@ def cmd_analyze(args) -> int:
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
         if "waves_note" in b:
             print(f"{name}: {b['waves_note']}")
+        if "roll_note" in b:
+            print(f"{name}: {b['roll_note']}")
         if "heave_decay" in b:
             h = b["heave_decay"]
             if h["sinks"]:

@@ -540,6 +540,9 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 pf = {"added_inertia": float(c.added_mass[i, i]), "damping": float(c.damping[i, i])}
                 entry["forced"]["potential_flow"] = pf
                 entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / pf["added_inertia"] - 1
+        elif "roll" in spec.free and scene.wavemaker is None and scene.water.depth is None:
+            entry["roll_note"] = ("no roll decay analysed: the water is given as blocks, so it is not still "
+                                  "at the start and the roll is not a free decay")
         elif "roll" in spec.free and scene.wavemaker is None:
             from .bodies import equilibrium_heel
 

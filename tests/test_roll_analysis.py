@@ -388,3 +388,28 @@ def test_a_body_that_heaves_but_never_rolls_gets_a_motion_plot_not_a_roll_plot(t
     assert "drift_per_s" not in entry["waves_translation"]["heave"]
     assert (tmp_path / "motion_cylinder.png").stat().st_size > 10_000
     assert not (tmp_path / "roll_cylinder.png").exists()
+
+
+def test_no_roll_decay_is_read_from_a_body_in_water_given_as_blocks(tmp_path):
+    """A box struck by a dam break rolls back and forth as the flow pushes it; that is not a free decay
+    (a dam-break run of this box gave a "damped period" of 0.92 s), so analyze says why it gives none."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene({"name": "dam_box", "discretisation": {"spacing": 0.01}, "time": {"dt": 5e-4, "end": 1.5},
+                        "tank": {"length": 1.6, "height": 0.8},
+                        "water": {"blocks": [{"x": [0.0, 0.4], "y": [0.0, 0.4]}, {"x": [0.4, 1.6], "y": [0.0, 0.1]}]},
+                        "bodies": [{"name": "box", "size": [0.16, 0.06], "center": [1.0, 0.1], "density": 500.0,
+                                    "free": ["surge", "heave", "roll"]}]})
+    t = np.arange(0, 1.5, 0.01)
+    roll = 30 * np.exp(-t) * np.sin(2 * math.pi * t / 0.9)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 1.0 + 0.3 * t[k], 0.1, roll[k], 0.3, 0, 0, 0, 47.1, 0])
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    assert "decay" not in entry and "water is given as blocks" in entry["roll_note"]
