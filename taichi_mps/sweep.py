@@ -141,6 +141,11 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                         row[f"{name}.rao_potential_flow"] = b["potential_flow"]["rao"]
                 elif "waves_note" in b:    # why there is no steady response (a record too short, ...)
                     row[f"{name}.note"] = b["waves_note"]
+                for dof, r in b.get("waves_translation", {}).items():      # surge and heave, where free
+                    row[f"{name}.{dof}_amplitude"] = r["amplitude"]
+                    row[f"{name}.{dof}_rao"] = r["rao"]
+                    if f"{dof}_rao" in b.get("potential_flow", {}):
+                        row[f"{name}.{dof}_rao_potential_flow"] = b["potential_flow"][f"{dof}_rao"]
                 if "decay" in b:
                     row[f"{name}.period"] = b["decay"]["period"]
                 if "forced" in b:
@@ -160,7 +165,50 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
         w.writerows(rows)
     os.replace(tmp, out / "sweep.csv")
     _plot_rao(out, key, rows, scene_path, overrides)
+    _plot_translation_rao(out, key, rows, scene_path, overrides)
     return summary
+
+
+def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides: dict):
+    """``rao_<body>_<dof>.png`` for each free surge or heave in the sweep: the MPS amplitude over the
+    wave amplitude against linear potential flow (open water, and the tank where that form applies)."""
+    series = sorted({tuple(k[:-len("_rao")].split(".", 1)) for row in rows for k in row
+                     if k.endswith(("surge_rao", "heave_rao"))})
+    if not series:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .bodies import hydrostatics
+    from .roll_analysis import body_theory, potential_flow_response
+
+    scene = load_scene(scene_path, overrides)
+    for name, dof in series:
+        pts = [(r["value"], r[f"{name}.{dof}_rao"]) for r in rows if f"{name}.{dof}_rao" in r]
+        fig, ax = plt.subplots(figsize=(6.5, 4))
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
+        spec = next(b for b in scene.bodies if b.name == name)
+        for tank, style, label in ((False, "k--", "linear potential flow, open water"),
+                                   (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
+            box = body_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
+            if box is None or not pts:
+                continue
+            h = hydrostatics(spec, scene)
+            periods = [p[0] for p in pts]
+            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
+            rao = [abs(potential_flow_response(box, 2 * math.pi / T, spec.free, spec.body_mass, spec.body_inertia,
+                                               h["C44"], 1.0).get(dof, 0.0)) for T in grid]
+            ax.plot(grid, rao, style, lw=0.9, label=label)
+        ax.set_xlabel("wave period T (s)" if key == "wavemaker.period" else key)
+        ax.set_ylabel(f"{dof} RAO  (amplitude / a)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.suptitle(f"{name}: {dof} response amplitude operator")
+        fig.tight_layout()
+        fig.savefig(out / f"rao_{name}_{dof}.png", dpi=110)
+        plt.close(fig)
 
 
 def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides: dict):

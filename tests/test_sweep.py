@@ -109,3 +109,32 @@ def test_a_variant_with_no_steady_response_says_why_in_the_table(tmp_path, monke
     assert rows[1]["box.note"] == note and "box.rao" not in rows[1]
     header = (tmp_path / "sweep.csv").read_text().splitlines()[0].split(",")
     assert "box.note" in header
+
+
+def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, monkeypatch):
+    """The cylinder of ``scenes/cylinder_in_waves.yaml`` heaves and never rolls: the sweep's table takes
+    its heave amplitude and RAO (a roll-only table had nothing for it), and ``rao_cylinder_heave.png``
+    draws them against potential flow (stubbed here: the circle's boundary elements at 180 periods take
+    40 s)."""
+    import taichi_mps.analysis
+    import taichi_mps.roll_analysis
+    from taichi_mps.sweep import gather
+
+    drawn = []
+    monkeypatch.setattr(taichi_mps.roll_analysis, "potential_flow_response",
+                        lambda box, omega, free, *args: drawn.append(omega) or {"heave": 1.0 + 0j})
+
+    results = {T: {"bodies": {"cylinder": {"waves_translation": {"heave": {"amplitude": 0.01 * T, "rao": T}},
+                                           "potential_flow": {"heave_rao": 0.9 * T}}}}
+               for T in (0.8, 1.0, 1.2)}
+    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+    outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
+    rows = gather(tmp_path, str(ROOT / "scenes" / "cylinder_in_waves.yaml"), "wavemaker.period", list(results), {},
+                  outcomes)["variants"]
+    assert [r["cylinder.heave_rao"] for r in rows] == [0.8, 1.0, 1.2]
+    assert rows[1]["cylinder.heave_amplitude"] == 0.01 and rows[1]["cylinder.heave_rao_potential_flow"] == 0.9
+    assert not any(k.endswith(".rao") for r in rows for k in r)
+    assert (tmp_path / "rao_cylinder_heave.png").stat().st_size > 10_000
+    assert len(drawn) == 60 + 120                           # open water and the tank, both drawn
+    assert not (tmp_path / "rao_cylinder.png").exists()
