@@ -169,6 +169,25 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
     return summary
 
 
+def _theory_curves(spec, scene, key: str, periods: list[float], response):
+    """(tank, style, label, periods, values) of linear potential flow for a period sweep's plot, in open
+    water and in the tank where that form applies: ``response(box, T, hydrostatics)`` at 60 periods (120
+    in the tank, whose resonances are sharp) from 0.8 x the shortest swept to 1.2 x the longest."""
+    from .bodies import hydrostatics
+    from .roll_analysis import body_theory
+
+    if key != "wavemaker.period" or not periods:
+        return
+    for tank, style, label in ((False, "k--", "linear potential flow, open water"),
+                               (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
+        box = body_theory(spec, scene, modes=20, tank=tank)  # 20 modes: within ~1 % of converged, 4x cheaper
+        if box is None:
+            continue
+        h = hydrostatics(spec, scene)
+        grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
+        yield tank, style, label, grid, [response(box, T, h) for T in grid]
+
+
 def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides: dict):
     """``rao_<body>_<dof>.png`` for each free surge or heave in the sweep: the MPS amplitude over the
     wave amplitude against linear potential flow (open water, and the tank where that form applies)."""
@@ -181,25 +200,20 @@ def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .bodies import hydrostatics
-    from .roll_analysis import body_theory, potential_flow_response
-
     scene = load_scene(scene_path, overrides)
     for name, dof in series:
         pts = [(r["value"], r[f"{name}.{dof}_rao"]) for r in rows if f"{name}.{dof}_rao" in r]
         fig, ax = plt.subplots(figsize=(6.5, 4))
         ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
         spec = next(b for b in scene.bodies if b.name == name)
-        for tank, style, label in ((False, "k--", "linear potential flow, open water"),
-                                   (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
-            box = body_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
-            if box is None or not pts:
-                continue
-            h = hydrostatics(spec, scene)
-            periods = [p[0] for p in pts]
-            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
-            rao = [abs(potential_flow_response(box, 2 * math.pi / T, spec.free, spec.body_mass, spec.body_inertia,
-                                               h["C44"], 1.0).get(dof, 0.0)) for T in grid]
+
+        def rao_of(box, T, h, dof=dof, spec=spec):
+            from .roll_analysis import potential_flow_response
+
+            return abs(potential_flow_response(box, 2 * math.pi / T, spec.free, spec.body_mass, spec.body_inertia,
+                                               h["C44"], 1.0).get(dof, 0.0))
+
+        for tank, style, label, grid, rao in _theory_curves(spec, scene, key, [p[0] for p in pts], rao_of):
             ax.plot(grid, rao, style, lw=0.9, label=label)
         ax.set_xlabel("wave period T (s)" if key == "wavemaker.period" else key)
         ax.set_ylabel(f"{dof} RAO  (amplitude / a)")
@@ -220,8 +234,7 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .bodies import hydrostatics
-    from .roll_analysis import body_theory, potential_flow_roll_amplitude
+    from .roll_analysis import potential_flow_roll_amplitude
     from .wavemaker import wavenumber
 
     scene = load_scene(scene_path, overrides)
@@ -239,21 +252,12 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
                   for r in rows if r.get(f"{name}.amplitude_deg") and f"{name}.steady_amplitude_deg" in r]
         if steady:
             ax.plot([p[0] for p in steady], [p[1] for p in steady], "s:", ms=4, label="MPS, free roll fitted beside")
-        for tank, style, label in ((False, "k--", "linear potential flow, open water"),
-                                   (True, "k-", "linear potential flow in this tank (reflecting paddle)")):
-            # 20 modes: within ~1 % of the converged curve, enough for a plot, 4x cheaper
-            box = body_theory(spec, scene, modes=20, tank=tank) if key == "wavemaker.period" else None
-            if box is None or not pts:
-                continue
-            h = hydrostatics(spec, scene)
-            periods = [p[0] for p in pts]
-            grid = np.linspace(0.8 * min(periods), 1.2 * max(periods), 120 if tank else 60)
-            rao = []
-            for T in grid:
-                k = wavenumber(T, scene.water.depth, scene.physics.gravity)
-                amp = potential_flow_roll_amplitude(box, 2 * math.pi / T, spec.body_inertia, h["C44"], 1.0,
-                                                    free=spec.free, mass=spec.body_mass)
-                rao.append(amp / k)
+        def rao_of(box, T, h, spec=spec):
+            k = wavenumber(T, scene.water.depth, scene.physics.gravity)
+            return potential_flow_roll_amplitude(box, 2 * math.pi / T, spec.body_inertia, h["C44"], 1.0,
+                                                 free=spec.free, mass=spec.body_mass) / k
+
+        for tank, style, label, grid, rao in _theory_curves(spec, scene, key, [p[0] for p in pts], rao_of):
             ax.plot(grid, rao, style, lw=0.9, label=label)
             if not tank:
                 top = 2.0 * max([max(rao)] + [p[1] for p in pts + steady])
