@@ -378,6 +378,8 @@ def cmd_analyze(args) -> int:
             if "potential_flow" in f:
                 line += (f" (potential flow {f['potential_flow']['added_inertia']:.4g}, "
                          f"{f['potential_flow']['damping']:.4g})")
+            if "note" in f:
+                line += f" ({f['note']})"
             print(line)
         for dof, r in b.get("waves_translation", {}).items():
             pf = b.get("potential_flow", {})

@@ -896,6 +896,10 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
 
     out = []
     for i, b in enumerate(scene.bodies):
+        if b.motion is not None and scene.wavemaker is not None:
+            out.append(f"bodies[{i}].motion: a prescribed {b.motion.dof} in waves: the load then holds the waves' "
+                       "exciting force too, so analyze's added inertia and damping are not still water's (run "
+                       "the forced motion without the wave-maker for those)")
         h = hydrostatics(b, scene) if "roll" in b.free and b.motion is None else {}
         immersed = bool(h) and h["area"] > 0
         if immersed and b.initial_roll_deg == 0.0:

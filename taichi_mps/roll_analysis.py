@@ -532,7 +532,10 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             coeff = forced_motion_coefficients(t, disp, load, omega, restoring, t0, t1)
             entry["forced"] = {"dof": dof, "omega": omega, "restoring": restoring, **coeff}
             box = body_theory(spec, scene)
-            if box is not None:
+            if scene.wavemaker is not None:
+                entry["forced"]["note"] = ("waves run too, so the load holds their exciting force beside the "
+                                           "radiation load: these are not still water's added inertia and damping")
+            elif box is not None:
                 from .potential_flow import MODES
 
                 i = MODES.index(dof)

@@ -413,3 +413,29 @@ def test_no_roll_decay_is_read_from_a_body_in_water_given_as_blocks(tmp_path):
             out.writerow([t[k], "box", 1.0 + 0.3 * t[k], 0.1, roll[k], 0.3, 0, 0, 0, 47.1, 0])
     entry = analyze_bodies(tmp_path, scene)["box"]
     assert "decay" not in entry and "water is given as blocks" in entry["roll_note"]
+
+
+def test_a_forced_roll_in_waves_is_not_read_as_still_water_coefficients(tmp_path):
+    """A roll forced in the box-in-waves tank: the moment holds the waves' exciting moment too, so the
+    coefficients come with a note and no potential-flow comparison; `check` warns beforehand."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    forced = {"bodies[0].free": [], "bodies[0].motion": {"dof": "roll", "amplitude": 5.0, "period": 0.8}}
+    scene = load_scene("scenes/box_in_waves.yaml", forced)
+    assert any(w.startswith("bodies[0].motion: a prescribed roll in waves") for w in scene_warnings(scene))
+    t = np.arange(0, 6, 0.01)
+    roll = 5 * np.sin(2 * math.pi * t / 0.8)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 1.05, 0.9, roll[k], 0, 0, 0, 0, 147.0, -0.3 * roll[k]])
+    f = analyze_bodies(tmp_path, scene)["box"]["forced"]
+    assert "exciting force" in f["note"] and "potential_flow" not in f
+    still = load_scene("scenes/roll_decay.yaml", forced)
+    assert not any("prescribed" in w for w in scene_warnings(still))
+    assert "potential_flow" in analyze_bodies(tmp_path, still)["box"]["forced"]
