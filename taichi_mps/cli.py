@@ -164,6 +164,12 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
+#: A roll the linear theory puts above this is flagged in ``check``: the wall-sided moment differs from
+#: C44 theta by 1.9 % at 10 deg for the paper's box (BM tan^2 / 2 against GM), and the deck edge or the
+#: keel corner of a box with its freeboard and draft meets the water at 18 deg.
+LINEAR_ROLL_LIMIT_DEG = 10.0
+
+
 def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     """What linear potential flow expects of the body: its natural heave period (heave free), its natural
     roll period (G held; where it has a roll stiffness) and, in the scene's waves, the amplitudes of its
@@ -196,6 +202,11 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         if "roll" in xi:
             parts.append(f"roll RAO {abs(xi['roll']) / (k * 0.5 * w.height):.3g}")
         lines.append("potential flow in these waves: " + ", ".join(parts))
+        if "roll" in xi and math.degrees(abs(xi["roll"])) > LINEAR_ROLL_LIMIT_DEG:
+            ratio = w.period / decay["period"] if rolls else math.nan
+            near = (f"; the wave period is {ratio:.2f} of the natural roll period: near resonance the damping sets "
+                    "the roll, and with radiation damping alone the theory overstates it" if 0.8 <= ratio <= 1.25 else "")
+            lines.append(f"  (over {LINEAR_ROLL_LIMIT_DEG:g} deg: beyond the small angles linear theory is for{near})")
         tank = body_theory(body, scene, tank=True)
         if tank is not None:
             xi = potential_flow_response(tank, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],

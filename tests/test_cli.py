@@ -91,6 +91,22 @@ def test_check_previews_a_circles_heave_and_skips_the_roll_it_has_no_stiffness_f
     assert "heave" in open_water and "heave" in tank
 
 
+def test_check_flags_a_linear_roll_beyond_small_angles_near_resonance():
+    """The cylinder with G 30 mm below its centre, heave and roll free: its natural roll period is
+    0.96 s against the 1.0 s wave, and linear potential flow puts the roll at 36.5 deg, which check flags;
+    the paper's box in its waves (3.7 deg) is not flagged."""
+    root = Path(__file__).resolve().parents[1]
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml", "--set",
+                        "bodies[0].free=[heave,roll]", "--set", "bodies[0].center_of_gravity=[1.0,0.37]"],
+                       capture_output=True, text=True, cwd=root)
+    assert r.returncode == 0, r.stderr
+    assert "roll 36.5 deg" in r.stdout
+    assert "over 10 deg: beyond the small angles" in r.stdout and "1.04 of the natural roll period" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml"],
+                       capture_output=True, text=True, cwd=root)
+    assert r.returncode == 0 and "roll 3.73 deg" in r.stdout and "over 10 deg" not in r.stdout
+
+
 def test_analyze_says_so_when_a_run_has_nothing_it_analyses(tmp_path):
     """A run with only a pressure gauge (no elevation or runup gauge, no body): analyze says there is
     nothing to analyse and names the gauges it has, instead of printing nothing."""
