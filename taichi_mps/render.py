@@ -203,15 +203,26 @@ def vorticity(snapshot: dict, radius_spacings: float = 2.1) -> np.ndarray:
     return out
 
 
-def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, float]]:
-    """(name, outline points in metres, roll in degrees) of each body at the saved states (x, y, theta)."""
+def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, str]]:
+    """(name, outline points in metres, label) of each body at the saved states (x, y, theta of G): the
+    label is its roll in degrees where it can roll (free, prescribed or heeled at the start), else its
+    heave and surge from the start in millimetres where it moves, else "held"."""
     from .config import body_outline
 
     out = []
     if body_states is None:
         return out
     for spec, (x, y, th) in zip(scene.bodies, np.asarray(body_states).reshape(-1, 3)):
-        out.append((spec.name, body_outline(spec, float(x), float(y), float(th)), float(np.degrees(th))))
+        moves = set(spec.free) | ({spec.motion.dof} if spec.motion is not None else set())
+        x0, y0 = spec.gravity_centre
+        if "roll" in moves or spec.initial_roll_deg != 0.0:
+            label = f"roll {float(np.degrees(th)):+6.2f} deg"
+        elif moves:
+            label = ", ".join(f"{dof} {1000 * d:+6.1f} mm" for dof, d in (("heave", y - y0), ("surge", x - x0))
+                              if dof in moves)
+        else:
+            label = "held"
+        out.append((spec.name, body_outline(spec, float(x), float(y), float(th)), label))
     return out
 
 
@@ -221,7 +232,8 @@ def ramp_for(colour_by: str) -> np.ndarray:
 
 def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float, renderer=None,
              outlines=()) -> np.ndarray:
-    """Time stamp, colour bar and, with ``renderer`` given, each body's outline and roll (Pillow)."""
+    """Time stamp, colour bar and, with ``renderer`` given, each body's outline and its label (Pillow;
+    ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label)."""
     from PIL import Image, ImageDraw, ImageFont
 
     img = Image.fromarray(rgb)
@@ -230,10 +242,12 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
     font = ImageFont.load_default(size=size)
     draw.text((size // 2, size // 2), f"t = {time:7.3f} s", fill=(0, 0, 0), font=font)
     if renderer is not None:
-        for k, (name, corners, roll) in enumerate(outlines):
+        for k, (name, corners, label) in enumerate(outlines):
             pts = [renderer.to_pixel(x, y) for x, y in corners]
             draw.line(pts + [pts[0]], fill=(20, 20, 20), width=max(1, size // 8))
-            draw.text((size // 2, size // 2 + (k + 1) * int(1.3 * size)), f"{name}: roll {roll:+6.2f} deg",
+            if not isinstance(label, str):               # a roll in degrees, as callers passed before
+                label = f"roll {label:+6.2f} deg"
+            draw.text((size // 2, size // 2 + (k + 1) * int(1.3 * size)), f"{name}: {label}",
                       fill=(0, 0, 0), font=font)
     unit = UNITS.get(colour_by, "")
     label = f"{colour_by} {lo:.3g} .. {hi:.3g} {unit}"

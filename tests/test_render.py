@@ -166,3 +166,19 @@ def test_default_view_includes_the_pistons_full_retreat():
     assert default_view(scene, 3)[0] < -0.5 * stroke - 3 * scene.spacing
     still = load_scene("scenes/still_water.yaml")
     assert default_view(still, 3)[0] == pytest.approx(-3.5 * still.spacing)
+
+
+def test_a_body_that_never_rolls_is_labelled_by_its_heave():
+    """The frame's label says what the body does: a roll for the box that rolls, the heave from the
+    start for the cylinder that only heaves (it read "roll +0.00 deg"), "held" for a held body."""
+    from taichi_mps.config import load_scene
+    from taichi_mps.render import body_outlines
+
+    scene = load_scene("scenes/two_bodies_flap.yaml")
+    box, cyl = scene.bodies
+    states = np.array([[box.gravity_centre[0] + 0.01, box.gravity_centre[1], np.radians(2.5)],
+                       [cyl.gravity_centre[0], cyl.gravity_centre[1] - 0.0123, 0.0]])
+    labels = [label for _, _, label in body_outlines(scene, states)]
+    assert labels == ["roll  +2.50 deg", "heave  -12.3 mm"]
+    held = load_scene("scenes/two_bodies_flap.yaml", {"bodies[1].free": []})
+    assert body_outlines(held, states)[1][2] == "held"
