@@ -133,9 +133,15 @@ def cmd_check(args) -> int:
             h = hydrostatics(b, scene) if scene.water.depth is not None else {}
             if h:
                 where = "floating upright" if h["draft_from"] == "equilibrium" else "upright as placed"
-                print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy "
-                      f"{h['buoyancy']:.4g} N/m (weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, "
-                      f"C44 {h['C44']:.4g} N m/rad")
+                top = b.keel + b.extent[1]
+                if h["draft"] >= b.extent[1] and top < scene.water.depth:
+                    where += f", submerged ({scene.water.depth - top:.3g} m under the still level)"
+                if h["draft"] <= 0.0:
+                    print(f"                   upright as placed, clear of the water (keel {b.keel - scene.water.depth:.3g} m "
+                          f"above the still level): no buoyancy (weight {b.body_mass * scene.physics.gravity:.4g} N/m)")
+                else:
+                    print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy {h['buoyancy']:.4g} N/m "
+                          f"(weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, C44 {h['C44']:.4g} N m/rad")
                 if "roll" in b.free and b.motion is None:
                     from .bodies import equilibrium_heel
 

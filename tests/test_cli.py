@@ -107,6 +107,19 @@ def test_check_flags_a_linear_roll_beyond_small_angles_near_resonance():
     assert r.returncode == 0 and "roll 3.73 deg" in r.stdout and "over 10 deg" not in r.stdout
 
 
+def test_check_says_when_a_body_is_submerged_or_clear_of_the_water():
+    """A held cylinder wholly under the still level, another above it: check says so (the second used
+    to print GM inf and C44 nan)."""
+    bodies = ("[{name: deep, shape: circle, radius: 0.1, center: [0.8, 0.2], density: 500},"
+              " {name: dry, shape: circle, radius: 0.1, center: [1.5, 0.55], density: 500}]")
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml", "--set",
+                        f"bodies={bodies}"], capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    assert "upright as placed, submerged (0.1 m under the still level): draft 0.2 m, buoyancy 308.2 N/m" in r.stdout
+    assert "clear of the water (keel 0.05 m above the still level): no buoyancy" in r.stdout
+    assert "inf" not in r.stdout and "nan" not in r.stdout
+
+
 def test_analyze_says_so_when_a_run_has_nothing_it_analyses(tmp_path):
     """A run with only a pressure gauge (no elevation or runup gauge, no body): analyze says there is
     nothing to analyse and names the gauges it has, instead of printing nothing."""
