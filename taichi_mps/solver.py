@@ -787,6 +787,11 @@ class MPSModel:
         of still water; a body's submerged ring, short of support too, keeps its row as it is: clipped,
         a held box felt 1.17 rho g A).  The gradient (:meth:`_pressure_acceleration`) fills the same
         support the same way, so the projection's two operators agree.
+
+        An unknown whose row gets nothing (every neighbour a dummy or dry boundary, so no entry and no
+        Dirichlet weight: a fluid particle on a dry deck has n = 0.44 n0, above the half row's floor)
+        takes P = 0 (a unit diagonal, no source).  Its row was 0 = 0 before, and CG broke down on it: the
+        box rolling 30 deg at its roll resonance diverged so at 7.8 s.
         """
         scale = self.laplacian_scale
         div_coeff = DIM / self.n0
@@ -856,6 +861,12 @@ class MPSModel:
                         compression = ti.max(compression, 0.0)
                 source = (1.0 - self.gamma) * self.rho / dt * div - self.gamma * self.rho / (dt * dt) * compression
                 b = -source
+                if diag == 0.0:
+                    # coupled to nothing (a fluid particle whose whole support is dry boundary, e.g. one
+                    # resting on a heeled body's dry deck): the row would be 0 = 0, which no pinning mends
+                    # and CG breaks down on; it takes P = 0, and no other row refers to it
+                    diag = 1.0
+                    b = 0.0
             self.diag[i] = diag
             self.dirichlet_weight[i] = diag - offsum
             self.rhs[i] = b

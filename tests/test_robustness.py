@@ -1,6 +1,7 @@
 """Deterministic mode, checkpoints, kill-and-resume, signals (issue 6)."""
 import csv
 import hashlib
+import math
 import json
 import os
 import signal
@@ -8,6 +9,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 import yaml
 
@@ -293,3 +295,34 @@ def test_a_missing_gpu_backend_is_warned_and_the_summary_names_the_one_that_ran(
         assert "warning: " + fell_back[0] in log
     else:
         assert fell_back == []
+
+
+def test_a_drop_resting_on_a_dry_deck_takes_zero_pressure():
+    """The paper's box held at -30.6 deg (dp = 0.015) with one water particle 8.6 mm above its raised
+    deck, as in the sweep's run at T = 1.0 s when it diverged at 7.8 s: the particle's whole support is
+    the deck's dry ring and dummies, so under ``free_surface: half_row`` its PPE row had no entry and no
+    Dirichlet weight (0 = 0), while its number density, 0.40 n0, just above the half row's floor, kept
+    it an unknown; CG broke down on it (NaN at the first step).  Such a row takes P = 0 and the step
+    converges."""
+    from taichi_mps.config import load_scene
+    from taichi_mps.simulation import Simulation
+
+    dp, theta, centre = 0.015, math.radians(-30.59), np.array([0.5, 0.3])
+    scene = load_scene({"name": "deck", "discretisation": {"spacing": dp}, "time": {"dt": 1.5e-3, "end": 0.01},
+                        "tank": {"length": 1.0, "height": 0.6},
+                        "water": {"blocks": [{"x": [0.0, 1.0], "y": [0.0, 0.3]}, {"x": [0.9, 0.9 + dp], "y": [0.5, 0.5 + dp]}]},
+                        "bodies": [{"name": "box", "size": [0.3, 0.1], "center": list(centre), "density": 500.0,
+                                    "initial_roll_deg": math.degrees(theta)}],
+                        "solver": {"preconditioner": "multigrid"}})
+    sim = Simulation(scene, threads=1, frames=False)
+    m = sim.model
+    pos = m.position.to_numpy()
+    drop = int(np.flatnonzero((m.particles.kind == 0) & (pos[:, 1] > 0.45))[0])
+    c, s = math.cos(theta), math.sin(theta)
+    local = (-0.1214, 0.0586)                      # in the box's frame: above the deck, 8.6 mm off it
+    pos[drop] = centre + [c * local[0] - s * local[1], s * local[0] + c * local[1]]
+    m.position.from_numpy(pos)
+    assert sim.run(steps=1) == "completed"
+    assert m.last_cg_residual <= scene.solver.tolerance
+    assert m.is_unknown.to_numpy()[drop] == 1 and m.number_density.to_numpy()[drop] > m.half_row_surface_floor
+    assert m.diag.to_numpy()[drop] == 1.0 and m.pressure.to_numpy()[drop] == 0.0
