@@ -326,7 +326,8 @@ def forced_motion_coefficients(t, displacement, load, omega, restoring: float, t
 def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, reference=None,
                       drift: bool = False) -> dict:
     """Steady roll amplitude (deg), its phase against ``reference`` (an incident-wave record on the same
-    times, if given, in periods) and the RAO ``amplitude / (k a)`` (dimensionless, rad per rad).
+    times, if given, in periods), the RAO ``amplitude / (k a)`` (dimensionless, rad per rad) and the
+    fit's ``harmonic`` (p, q of ``p sin(omega t) + q cos(omega t)``).
 
     ``drift``: fit a steady drift beside the harmonic, ``y ~ p sin + q cos + c + d (t - t_mid)``, for a
     motion with no restoring force (free surge: the waves' mean drift force pushes the body along, and a
@@ -338,15 +339,15 @@ def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, 
     if drift:
         mid = 0.5 * (ts[0] + ts[-1])
         M = np.column_stack([np.sin(omega * ts), np.cos(omega * ts), np.ones_like(ts), ts - mid])
-        (p, q, c, d), *_ = np.linalg.lstsq(M, y, rcond=None)
+        (p, q, c, slope), *_ = np.linalg.lstsq(M, y, rcond=None)
         p, q, c = float(p), float(q), float(c)
     else:
         p, q, c = harmonic_coefficients(ts, y, omega)
     amp = math.hypot(p, q)
     out = {"amplitude_deg": amp, "mean_deg": c, "rao": math.radians(amp) / (k * wave_amplitude),
-           "window": [float(ts[0]), float(ts[-1])]}
+           "window": [float(ts[0]), float(ts[-1])], "harmonic": [p, q]}
     if drift:
-        out.update(drift_per_s=float(d), window_middle=float(mid))
+        out.update(drift_per_s=float(slope), window_middle=float(mid))
     if reference is not None:
         rp, rq, _ = harmonic_coefficients(t[sel], np.asarray(reference)[sel], omega)
         d = (math.atan2(q, p) - math.atan2(rq, rp)) / (2 * math.pi)
@@ -606,7 +607,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                                               drift=dof == "surge")
                         entry.setdefault("waves_translation", {})[dof] = {
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
-                            "phase_periods": r["phase_periods"], "window": r["window"],
+                            "phase_periods": r["phase_periods"], "window": r["window"], "harmonic": r["harmonic"],
                             **({"drift_per_s": r["drift_per_s"], "window_middle": r["window_middle"]}
                                if "drift_per_s" in r else {})}
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
@@ -775,11 +776,11 @@ def _plot_body(run_dir, spec, rec, entry, scene):
         plt.close(fig)
 
 
-def _steady_translation(r, omega, tw, yw):
-    """The fitted steady motion of a ``waves_translation`` entry at the window's times ``tw``: the harmonic
-    refitted on ``yw`` with the entry's mean and drift removed first."""
+def _steady_translation(r, omega, tw):
+    """The fitted steady motion of a ``waves_translation`` entry at the window's times ``tw``: its mean,
+    drift and harmonic."""
+    p, q = r["harmonic"]
     trend = r["mean"] + r.get("drift_per_s", 0.0) * (tw - r.get("window_middle", 0.0))
-    p, q, _ = harmonic_coefficients(tw, yw - trend, omega)
     return trend + p * np.sin(omega * tw) + q * np.cos(omega * tw)
 
 
@@ -802,7 +803,7 @@ def _plot_translations(run_dir, spec, rec, entry, scene):
         w0, w1 = r["window"]
         ax.plot(t, (y - r["mean"]) * 1000, lw=1.3, label=f"{spec.name}: {dof} about its steady mean")
         tw = t[(t >= w0) & (t <= w1)]
-        fit = _steady_translation(r, omega, tw, y[(t >= w0) & (t <= w1)])
+        fit = _steady_translation(r, omega, tw)
         label = f"steady fit, +-{r['amplitude'] * 1000:.3g} mm"
         if "drift_per_s" in r:
             label += f", drifting {r['drift_per_s'] * 1000:+.3g} mm/s"
