@@ -425,6 +425,8 @@ def hydrostatics(body: Body, scene: Scene) -> dict:
     # a circle's metacentre is its centre at every draft: GM is G's depth below it, taken directly (as
     # R - KG it came out 2.8e-17 m for G at the centre, a roll period of 3.4e7 s in analyze's free-roll fit)
     gm = body.center[1] - body.gravity_centre[1] if body.shape == "circle" and area > 0 else kb + bm - kg
+    if abs(gm) < 1e-12 * max(body.extent):
+        gm = 0.0                 # a zero that rounding left (the lopsided triangle's: -1.4e-17 m)
     return {"draft": d, "placed_draft": placed, "draft_from": draft_from, "area": area, "buoyancy": rho * g * area,
             "KB": kb, "BM": bm, "GM": gm, "C44": rho * g * area * gm, "waterline": waterline, "KG": kg,
             "waterline_centre": waterline_centre, "x_B": x_b}

@@ -905,9 +905,14 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
         if immersed and b.initial_roll_deg == 0.0:
             arm = h["x_B"] - b.gravity_centre[0]
             if abs(arm) > 0.1 * scene.spacing:
+                from .bodies import equilibrium_heel
+
+                heel = equilibrium_heel(b, scene)
+                to = (f" towards its balance at {math.degrees(heel):.3g} deg (G in place)" if math.isfinite(heel)
+                      else ", and finds no balance within 80 deg (G in place): it capsizes")
                 out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: upright, its centre of "
                            f"buoyancy is {abs(arm) * 1000:.3g} mm to the {'right' if arm > 0 else 'left'} of G, so "
-                           f"it heels as soon as it is released (free to roll)")
+                           f"it heels as soon as it is released (free to roll){to}")
         if immersed:
             gm = h["GM"]
             if gm < 0.0:

@@ -204,12 +204,16 @@ def test_vertices_need_not_be_centred_on_the_reference_point():
 
 
 def test_an_unbalanced_section_released_upright_is_warned_of():
-    """A right-angled triangle, G at its centroid, roll free: upright, its buoyancy acts off G's line."""
+    """A right-angled triangle, G at its centroid, roll free: upright, its buoyancy acts 11 mm off G's
+    line, and it balances at 22.4 deg (``bodies.equilibrium_heel``).  Its GM is 0 (KB + BM = KG; rounding
+    gave -1.4e-17 m, which warned of an unstable body)."""
     from taichi_mps.config import scene_warnings
 
     lopsided = [[-0.1, -0.05], [0.1, -0.05], [-0.1, 0.05]]
     scene = _scene(lopsided, center=(0.45, 0.2), free=("roll",))
-    assert any("heels as soon as it is released" in w for w in scene_warnings(scene))
+    warnings = scene_warnings(scene)
+    assert any("heels as soon as it is released" in w and "balance at 22.4 deg" in w for w in warnings)
+    assert hydrostatics(scene.bodies[0], scene)["GM"] == 0.0 and not any("unstable" in w for w in warnings)
     balanced = _scene(VEE, center=(0.45, 0.2), free=("roll",))
     assert not any("heels" in w for w in scene_warnings(balanced))
 
