@@ -149,8 +149,10 @@ def cmd_check(args) -> int:
                     if not math.isfinite(heel):
                         print("                   no balanced heel within 80 deg with G in place: it capsizes")
                     elif heel != 0.0:
+                        about = ("in waves the roll swings about it" if scene.wavemaker is not None
+                                 else "the decay analysis measures about it")
                         print(f"                   balanced heel {math.degrees(heel):.3g} deg with G in place (G is not "
-                              f"over the centre of buoyancy upright); the decay analysis measures about it")
+                              f"over the centre of buoyancy upright); {about}")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
             for line in _potential_flow_preview(b, scene, h):
