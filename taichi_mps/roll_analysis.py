@@ -607,9 +607,8 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                                               drift=dof == "surge")
                         entry.setdefault("waves_translation", {})[dof] = {
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
-                            "phase_periods": r["phase_periods"], "window": r["window"], "harmonic": r["harmonic"],
-                            **({"drift_per_s": r["drift_per_s"], "window_middle": r["window_middle"]}
-                               if "drift_per_s" in r else {})}
+                            **{k: r[k] for k in ("phase_periods", "window", "harmonic", "drift_per_s",
+                                                 "window_middle") if k in r}}
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
                     box = body_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
