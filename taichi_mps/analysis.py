@@ -212,12 +212,68 @@ def body_x_span(body) -> tuple[float, float]:
     return body.center[0] - half, body.center[0] + half
 
 
-def reflection_gauge_pairs(gauges, bodies=()) -> list:
+def body_x_extent(body, x, y, theta_deg) -> tuple[np.ndarray, np.ndarray]:
+    """The x-interval (lo, hi) the body's outline covers with G at ``(x, y)`` rolled by ``theta_deg``
+    (arrays of a ``bodies.csv`` record)."""
+    from . import polygon as pg
+    from .bodies import outline_polygon
+
+    x, y, th = (np.atleast_1d(np.asarray(v, float)) for v in (x, y, theta_deg))
+    gx, gy = body.gravity_centre
+    poly = outline_polygon(body)
+    if poly is None:                                   # a circle: its centre rotates about G
+        poly, r = np.array([body.center], float), body.radius
+    else:
+        r = 0.0
+    rel = poly - np.array([gx, gy])
+    c, s = np.cos(np.radians(th)), np.sin(np.radians(th))
+    xs = x[:, None] + c[:, None] * rel[None, :, 0] - s[:, None] * rel[None, :, 1]
+    return xs.min(axis=1) - r, xs.max(axis=1) + r
+
+
+def swept_x_spans(scene, records, t0=None, t1=None) -> dict:
+    """Per body, the x-interval it can cover while it moves over ``[t0, t1]``: :func:`body_x_span` (any
+    roll about its place) joined with the extent it had at each time of its record (``records``: from
+    ``roll_analysis.read_bodies_csv``), so a body that drifts claims the water it crossed."""
+    out = {}
+    for b in scene.bodies:
+        lo, hi = body_x_span(b)
+        rec = (records or {}).get(b.name)
+        if rec is not None and rec["t"].size:
+            sel = np.ones(rec["t"].size, bool)
+            if t0 is not None:
+                sel &= rec["t"] >= t0
+            if t1 is not None:
+                sel &= rec["t"] <= t1
+            if sel.any():
+                l, h = body_x_extent(b, rec["x"][sel], rec["y"][sel], rec["theta_deg"][sel])
+                lo, hi = min(lo, float(l.min())), max(hi, float(h.max()))
+        out[b.name] = (lo, hi)
+    return out
+
+
+def gauge_covered(body, rec, x, t0=None, t1=None):
+    """(first, last) time in ``[t0, t1]`` at which the body's outline lay over the point ``x`` of the
+    floor, or None: an elevation gauge there read the water under the body, not a free surface."""
+    t = rec["t"]
+    lo, hi = body_x_extent(body, rec["x"], rec["y"], rec["theta_deg"])
+    over = (lo <= x) & (x <= hi)
+    if t0 is not None:
+        over &= t >= t0
+    if t1 is not None:
+        over &= t <= t1
+    if not over.any():
+        return None
+    return float(t[over][0]), float(t[over][-1])
+
+
+def reflection_gauge_pairs(gauges, bodies=(), spans=None) -> list:
     """The pairs of gauges (each with an ``x``) with no body between them.  The two-gauge method splits the
     elevation at two points into one wave each way along open water; a body between the gauges (the
     cylinder scene's 0.5 m and 1.6 m gauges either side of the cylinder at 1.0 m) makes its coefficient
-    meaningless (1.10 was printed there for a 0.7-s wave)."""
-    spans = [body_x_span(b) for b in bodies or ()]
+    meaningless (1.10 was printed there for a 0.7-s wave).  ``spans``: the bodies' x-intervals where they
+    move (:func:`swept_x_spans`), else each body's :func:`body_x_span` about its place."""
+    spans = list(spans) if spans is not None else [body_x_span(b) for b in bodies or ()]
     out = []
     for i, a in enumerate(gauges):
         for b in gauges[i + 1:]:
@@ -245,10 +301,12 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
     gauges = [g for g in scene.gauges if g.type == "elevation"]
     runup = any(g.type == "runup" for g in scene.gauges)
     result = {"window": {}, "gauges": {}}
+    records = {}
     if scene.bodies and (run_dir / "bodies.csv").is_file():
-        from .roll_analysis import analyze_bodies
+        from .roll_analysis import analyze_bodies, read_bodies_csv
 
         result["bodies"] = analyze_bodies(run_dir, scene, start, end)
+        records = read_bodies_csv(run_dir / "bodies.csv")
     if scene.wavemaker is None and runup:       # no waves to compare with: the highest edge, and when
         result["runup"] = {}
         for g in (g for g in scene.gauges if g.type == "runup"):
@@ -278,13 +336,24 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         if stats["waves"]:
             theory = np.array([piston.linear_elevation(g.x, s) for s in t])
             entry["phase_lag_periods"] = phase_lag(t, eta, theory, piston.omega, t0, t_end)
+        for b in scene.bodies:
+            over = gauge_covered(b, records[b.name], g.x, t0, t_end) if b.name in records else None
+            if over is not None:
+                entry.setdefault("covered_by", {})[b.name] = list(over)
+                entry["covered_note"] = (f"body {b.name} lay over this gauge from {over[0]:.3g} to {over[1]:.3g} s of the "
+                                 f"window: there it read the water under the body, not the free surface")
         result["gauges"][g.name] = entry
     if len(gauges) >= 2:
         quarter = 0.25 * 2 * math.pi / piston.k
-        pairs = reflection_gauge_pairs(gauges, scene.bodies)
+        t0 = start if start is not None else piston.ramp_time + min(g.x for g in gauges) / cg + w.period
+        open_gauges = [g for g in gauges if "covered_by" not in result["gauges"][g.name]]
+        pairs = reflection_gauge_pairs(open_gauges, scene.bodies,
+                                       swept_x_spans(scene, records, t0, t_end).values())
         if not pairs:
             result["reflection"] = {"gauges": [], "error": "a body lies between every two elevation gauges, and the "
-                                    "two-gauge method needs a stretch of open water between them"}
+                                    "two-gauge method needs a stretch of open water between them"
+                                    + (" (gauges a body passed over are left out)" if len(open_gauges) < len(gauges)
+                                       else "")}
         else:
             a, b = min(pairs, key=lambda p: abs(abs(p[1].x - p[0].x) - quarter))
             t0 = start if start is not None else piston.ramp_time + max(a.x, b.x) / cg + w.period
@@ -301,7 +370,8 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
                         "stroke": piston.stroke, "group_velocity": cg}
     write_json_atomic(run_dir / "analysis.json", result)
     if gauges:
-        _plot_against_theory(run_dir, t, series, gauges, piston)
+        _plot_against_theory(run_dir, t, series, gauges, piston,
+                             {n: g.get("covered_by", {}) for n, g in result["gauges"].items()})
     return json.loads(json.dumps(result))
 
 
@@ -313,7 +383,7 @@ def _bodies_against_measured_waves(result, scene, piston):
         if "waves" not in entry:
             continue
         upstream = [(name, g) for name, g in result["gauges"].items()
-                    if g["x"] < spec.x_range[0] and g.get("waves")]
+                    if g["x"] < spec.x_range[0] and g.get("waves") and "covered_by" not in g]
         if not upstream:
             continue
         name, g = max(upstream, key=lambda item: item[1]["x"])
@@ -327,7 +397,9 @@ def _bodies_against_measured_waves(result, scene, piston):
                 entry["potential_flow"]["amplitude_deg"] * g["height"] / scene.wavemaker.height)
 
 
-def _plot_against_theory(run_dir, t, series, gauges, piston):
+def _plot_against_theory(run_dir, t, series, gauges, piston, covered=None):
+    """``gauges_theory.png``: each elevation gauge against linear theory, the times a body lay over it
+    (``covered``: gauge name to {body: [first, last]}) shaded."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -338,6 +410,8 @@ def _plot_against_theory(run_dir, t, series, gauges, piston):
         theory = np.array([piston.linear_elevation(g.x, s) for s in t])
         ax.plot(t, series[g.name] * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
         ax.plot(t, theory * 1000, "k--", lw=0.9, label="linear theory (no ramp)")
+        for body, (first, last) in (covered or {}).get(g.name, {}).items():
+            ax.axvspan(first, last, color="0.85", label=f"{body} over the gauge")
         ax.set_ylabel("elevation (mm)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper left")

@@ -334,6 +334,8 @@ def cmd_analyze(args) -> int:
             continue
         print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
               + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
+        if "covered_note" in g:
+            print(f"{name}: {g['covered_note']}")
     for name, r in result.get("runup", {}).items():
         if "theory" not in r:             # no wave-maker: the highest edge only
             print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at t = {r['time_of_highest']:.4g} s")
@@ -363,6 +365,8 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+        if "encounter" in b and "waves_note" not in b:
+            print(f"{name}: {b['encounter']['note']}")
         if "waves_note" in b:
             print(f"{name}: {b['waves_note']}")
         if "roll_note" in b:

@@ -888,8 +888,14 @@ def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[floa
     return bed if reach >= length - 2.0 * dp else None
 
 
+MIN_DRAFT_SPACINGS = 2.0
+"""``check`` warns of a body whose draft is under this many spacings (the paper's box at the demo's
+dp = 0.02 has 2.5; its density-150 variant, 0.75, heaved 10.8 mm in a wave that moved the water 29 mm)."""
+
+
 def _floating_body_warnings(scene: Scene) -> list[str]:
-    """A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
+    """A body whose draft is under :data:`MIN_DRAFT_SPACINGS` spacings is coarsely resolved.
+    A body free to heave that is placed far from its floating draft starts with a drop (or a jump),
     one heavier than the water it can displace sinks, and one free to roll, released upright, whose
     centre of buoyancy is not under G heels at once."""
     from .bodies import hydrostatics, equilibrium_draft
@@ -922,7 +928,14 @@ def _floating_body_warnings(scene: Scene) -> list[str]:
             elif gm == 0.0:
                 out.append(f"bodies[{i}].center_of_gravity = {list(b.gravity_centre)}: GM = 0, neutral in roll "
                            "(no restoring moment, no natural roll period)")
-        if "heave" not in b.free or b.motion is not None:
+        floats = "heave" in b.free and b.motion is None
+        draft = equilibrium_draft(b, scene) if floats else hydrostatics(b, scene)["placed_draft"]
+        if 0.0 < draft < min(MIN_DRAFT_SPACINGS * scene.spacing, b.extent[1]):
+            out.append(f"bodies[{i}]: its {'floating' if floats else 'placed'} draft, {draft:.4g} m, is only "
+                       f"{draft / scene.spacing:.2g} spacings: fewer than {MIN_DRAFT_SPACINGS:g} rows of particles "
+                       f"lie along its immersed sides, too few to resolve the load on it (discretisation.spacing "
+                       f"<= {draft / MIN_DRAFT_SPACINGS:.3g} gives {MIN_DRAFT_SPACINGS:g})")
+        if not floats:
             continue
         Hb = b.extent[1]
         floating = equilibrium_draft(b, scene)

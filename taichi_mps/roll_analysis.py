@@ -10,6 +10,10 @@
 * **Waves**: steady roll amplitude and phase by a harmonic fit at the wave frequency, RAO = amplitude /
   (k a); and the same with the body's free roll (a damped sinusoid near its natural period) fitted
   beside it (:func:`response_with_free_transient`), which a record shorter than a few beat periods needs.
+  A body free in surge that drifts meets the waves at the encounter frequency ``omega - k U`` (U its
+  fitted drift speed along the waves' +x); where that slips the phase by more than
+  ``ENCOUNTER_SLIP_CYCLES`` over the window, every fit of that body is made at the encounter frequency
+  and its phase against the linear incident wave at the body's own track (:func:`encounter`).
 * **Theory** for any surface-piercing box (``potential_flow``: eigenfunction matching, checked against the
   BEM values of REFERENCE.md section 4), circle or convex polygon (the hybrid boundary elements of
   ``potential_flow.FloatingSection``): the damped period and radiation-only decay, the forced-motion
@@ -20,6 +24,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+ENCOUNTER_SLIP_CYCLES = 0.1
+"""Fit a drifting body at its encounter frequency where the wave frequency's phase would slip by more
+than this over the window (a harmonic fit at the wrong frequency loses about 1.6 % of the amplitude
+at a slip of 0.1 cycles, half of it at 0.6)."""
 
 
 def tank_applies(scene) -> bool:
@@ -355,6 +364,26 @@ def response_in_waves(t, theta_deg, omega, k, wave_amplitude, t0=None, t1=None, 
     return out
 
 
+def encounter(omega: float, k: float, drift_speed: float, window) -> dict | None:
+    """The encounter frequency of a body drifting at ``drift_speed`` (m/s along +x, the waves' direction)
+    through waves of frequency ``omega`` and wavenumber ``k``: ``omega_e = omega - k U`` (the Doppler
+    shift of a crest pattern ``cos(k x - omega t)`` seen from ``x = x0 + U t``), returned with the phase
+    slip ``|k U| (t1 - t0) / 2 pi`` in cycles over ``window``, or None where that slip is under
+    :data:`ENCOUNTER_SLIP_CYCLES` and the wave frequency serves."""
+    slip = abs(k * drift_speed) * (window[1] - window[0]) / (2 * math.pi)
+    if slip <= ENCOUNTER_SLIP_CYCLES:
+        return None
+    omega_e = omega - k * drift_speed
+    return {"drift_speed": float(drift_speed), "celerity": omega / k, "omega": float(omega_e),
+            "period": 2 * math.pi / omega_e if omega_e > 0 else math.inf, "phase_slip_cycles": float(slip),
+            "note": (f"the body drifts at {drift_speed * 1000:+.3g} mm/s ({drift_speed * k / omega:+.1%} of "
+                     f"the wave celerity), so it meets the waves every {2 * math.pi / omega_e:.3g} s, not "
+                     f"every {2 * math.pi / omega:.3g} s: its motions are fitted at that encounter period and "
+                     "phased against the incident wave at its own position; potential flow is for a body "
+                     "at rest on average")
+            if omega_e > 0 else "the body drifts as fast as the waves travel: no steady response"}
+
+
 def _transient_fit(s, y, base, omega_d, zeta):
     """Least squares of ``y`` on ``base`` plus a free oscillation ``exp(-zeta omega_n s) (r sin + u cos)
     (omega_d s)``: (coefficients, residual sum of squares)."""
@@ -578,9 +607,20 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 a = 0.5 * w.height
                 incident = np.array([piston.linear_elevation(x, s) for s in t])
                 win = (t >= t0) & (t <= t1)
-                if "roll" in spec.free:
-                    resp = response_in_waves(t, rec["theta_deg"], piston.omega, piston.k, a, t0, t1, incident)
-                    p, q, _ = harmonic_coefficients(t[win], rec["M_B"][win], piston.omega)
+                omega = piston.omega
+                if "surge" in spec.free:
+                    drifting = response_in_waves(t, rec["x"], omega, piston.k, a, t0, t1, drift=True)
+                    met = encounter(omega, piston.k, drifting["drift_per_s"], drifting["window"])
+                    if met is not None:
+                        entry["encounter"] = met
+                        omega = met["omega"]
+                        incident = np.array([piston.linear_elevation(xs, s) for xs, s in zip(rec["x"], t)])
+                if omega <= 0:
+                    entry["waves_note"] = entry["encounter"]["note"]
+                    omega = None
+                if omega is not None and "roll" in spec.free:
+                    resp = response_in_waves(t, rec["theta_deg"], omega, piston.k, a, t0, t1, incident)
+                    p, q, _ = harmonic_coefficients(t[win], rec["M_B"][win], omega)
                     resp["M_B_amplitude"] = math.hypot(p, q)
                     entry["waves"] = resp
                     box = body_theory(spec, scene)
@@ -592,24 +632,27 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                                    else 2 * math.pi * math.sqrt(inertia / hydro["C44"]))
                         try:
                             resp["free_transient"] = response_with_free_transient(
-                                t, rec["theta_deg"], piston.omega, natural, t0, t1, incident)
+                                t, rec["theta_deg"], omega, natural, t0, t1, incident)
                         except ValueError as e:
                             resp["free_transient_note"] = f"no free roll fitted: {e}"
                     # M_B over the last whole period of the window, from an up-crossing of the roll
+                    period = 2 * math.pi / omega
                     ts, th = t[win], rec["theta_deg"][win]
                     ups = ts[:-1][(th[:-1] < np.mean(th)) & (th[1:] >= np.mean(th))]
-                    ups = ups[ups <= t1 - w.period]
+                    ups = ups[ups <= t1 - period]
                     if ups.size:
                         entry["one_period_start"] = float(ups[-1])
                 for dof, column in (("surge", "x"), ("heave", "y")):
-                    if dof in spec.free:
-                        r = response_in_waves(t, rec[column], piston.omega, piston.k, a, t0, t1, incident,
+                    if omega is not None and dof in spec.free:
+                        r = response_in_waves(t, rec[column], omega, piston.k, a, t0, t1, incident,
                                               drift=dof == "surge")
                         entry.setdefault("waves_translation", {})[dof] = {
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
                             **{k: r[k] for k in ("phase_periods", "window", "harmonic", "drift_per_s",
                                                  "window_middle") if k in r}}
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
+                    if tank and "encounter" in entry:
+                        continue      # the tank's form holds the body at its distance from the paddle
                     box = body_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
@@ -753,7 +796,7 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     fig.savefig(run_dir / f"roll_{spec.name}.png", dpi=110)
     plt.close(fig)
     if "one_period_start" in entry and scene.wavemaker is not None:
-        T = scene.wavemaker.period
+        T = entry["encounter"]["period"] if "encounter" in entry else scene.wavemaker.period
         ph, mb = one_period(t, rec["M_B"], T, entry["one_period_start"])
         _, th = one_period(t, rec["theta_deg"], T, entry["one_period_start"])
         fig, ax = plt.subplots(figsize=(6.5, 3.8))
@@ -794,7 +837,7 @@ def _plot_translations(run_dir, spec, rec, entry, scene):
 
     t = rec["t"]
     dofs = list(entry["waves_translation"])
-    omega = 2 * math.pi / scene.wavemaker.period
+    omega = entry["encounter"]["omega"] if "encounter" in entry else 2 * math.pi / scene.wavemaker.period
     fig, axes = plt.subplots(len(dofs), 1, figsize=(9, 2.9 * len(dofs) + 0.6), sharex=True, squeeze=False)
     for ax, dof in zip(axes[:, 0], dofs):
         r = entry["waves_translation"][dof]
@@ -818,7 +861,10 @@ def _plot_translations(run_dir, spec, rec, entry, scene):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("t (s)")
-    fig.suptitle(f"{spec.name}: motion in waves (T = {scene.wavemaker.period:.3g} s)")
+    title = f"{spec.name}: motion in waves (T = {scene.wavemaker.period:.3g} s"
+    if "encounter" in entry:
+        title += f", met every {entry['encounter']['period']:.3g} s as it drifts"
+    fig.suptitle(title + ")")
     fig.tight_layout()
     fig.savefig(run_dir / f"motion_{spec.name}.png", dpi=110)
     plt.close(fig)

@@ -97,6 +97,22 @@ def test_a_box_free_to_heave_rolls_about_its_floating_draft_not_its_placement():
     assert any("bodies[0].density = 1100" in w and "sinks" in w for w in sinking), sinking
 
 
+def test_check_warns_of_a_draft_under_two_spacings():
+    """The draft a body floats at (free to heave) or is placed at (held) against the spacing: 0.05 m at
+    dp = 0.02 is 2.5 spacings, no warning; a density-150 box floats at 0.015 m, 0.75 spacings; held at a
+    placed draft of 0.03 m it is 1.5."""
+    from taichi_mps.config import scene_warnings
+
+    def draft_warnings(**kw):
+        return [w for w in scene_warnings(_scene(spacing=0.02, **kw)) if "spacings: fewer than" in w]
+
+    assert not draft_warnings(free=["heave", "roll"])
+    light = draft_warnings(density=150.0, free=["heave", "roll"])
+    assert len(light) == 1 and "floating draft, 0.015 m, is only 0.75 spacings" in light[0], light
+    held = draft_warnings(free=["roll"], center=[0.45, 0.22])
+    assert len(held) == 1 and "placed draft, 0.03 m, is only 1.5 spacings" in held[0], held
+
+
 def test_fluid_is_removed_from_the_box():
     scene = _scene(roll=10.0)
     p = build_particles(scene)

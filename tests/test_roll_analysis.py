@@ -439,3 +439,91 @@ def test_a_forced_roll_in_waves_is_not_read_as_still_water_coefficients(tmp_path
     still = load_scene("scenes/roll_decay.yaml", forced)
     assert not any("prescribed" in w for w in scene_warnings(still))
     assert "potential_flow" in analyze_bodies(tmp_path, still)["box"]["forced"]
+
+
+def _drifting_box_run(tmp_path, speed, start=2.0):
+    """A synthetic run of the paper's box free in surge, heave and roll, drifting down the tank at
+    ``speed`` from ``start``: it heaves with the linear incident wave at its own position and rolls 5 deg
+    at the frequency it meets the crests; the gauges read the linear wave.  Returns (scene, omega_e)."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.wavemaker import PistonMotion
+
+    scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": ["surge", "heave", "roll"],
+                                                    "bodies[0].center": [1.05, 0.9]})
+    w = scene.wavemaker
+    piston = PistonMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity)
+    omega_e = piston.omega - piston.k * speed
+    t = np.arange(0, 10, 0.01)
+    x = 1.05 + speed * np.clip(t - start, 0.0, None)
+    eta = np.array([piston.linear_elevation(xs, s) for xs, s in zip(x, t)])
+    heave = 0.9 + eta
+    roll = 5.0 * np.sin(omega_e * t + 0.7)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", x[k], heave[k], roll[k], 0, 0, 0, 0, 0, 0.2 * roll[k]])
+    with open(tmp_path / "gauges.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["t"] + [g.name for g in scene.gauges])
+        for s in t:
+            out.writerow([s] + [piston.linear_elevation(g.x, s) for g in scene.gauges])
+    return scene, omega_e
+
+
+def test_a_drifting_body_is_fitted_at_the_frequency_it_meets_the_waves(tmp_path):
+    """A light body in steep waves drifts (dp = 0.02, density 150, H = 0.08 m: 222 mm/s, and its heave,
+    +-10 mm to the eye, was fitted at the wave period as +-2.3 mm).  Drifting at U it meets the crests at
+    omega - k U: at 0.2 m/s the heave with the wave at its own position and the roll come back within
+    1 % at that frequency, the heave in phase with that wave, and the tank theory (the body at its
+    distance from the paddle) is not given."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene, omega_e = _drifting_box_run(tmp_path, 0.2)
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    met = entry["encounter"]
+    assert met["drift_speed"] == pytest.approx(0.2, rel=0.01)
+    assert met["omega"] == pytest.approx(omega_e, rel=0.005)
+    heave = entry["waves_translation"]["heave"]
+    assert heave["rao"] == pytest.approx(1.0, rel=0.01)
+    assert abs(heave["phase_periods"]) < 0.01
+    assert entry["waves"]["amplitude_deg"] == pytest.approx(5.0, rel=0.01)
+    assert "potential_flow" in entry and "potential_flow_tank" not in entry
+    assert (tmp_path / "motion_box.png").stat().st_size > 10_000
+
+
+def test_a_body_at_rest_on_average_keeps_the_wave_frequency(tmp_path):
+    """A drift of 2 mm/s (the two-body scene's) slips the phase by under a tenth of a cycle over the
+    window: no encounter frequency, the tank theory given."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene, _ = _drifting_box_run(tmp_path, 0.002)
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    assert "encounter" not in entry and "potential_flow_tank" in entry
+    assert entry["waves_translation"]["heave"]["rao"] == pytest.approx(1.0, rel=0.01)
+
+
+def test_gauges_a_drifting_body_passed_over_are_flagged_and_left_out_of_the_reflection(tmp_path):
+    """The box drifting at 0.2 m/s from 1.05 m crosses the gauges at 2.0 and 2.25 m: each is flagged with
+    the times the body lay over it, the reflection pair (those two) is not formed, and the upstream gauge
+    at 0.6 m stays open.  Held in place, the same box flags none."""
+    from taichi_mps.analysis import analyze_run
+
+    scene, _ = _drifting_box_run(tmp_path, 0.2)
+    result = analyze_run(tmp_path, scene)
+    g = result["gauges"]
+    assert "covered_by" not in g["g060"]
+    first, last = g["g200"]["covered_by"]["box"]
+    assert first == pytest.approx(2.0 + (2.0 - 0.15 - 1.05) / 0.2, abs=0.15)
+    assert last == pytest.approx(2.0 + (2.0 + 0.15 - 1.05) / 0.2, abs=0.15)
+    assert "box" in g["g225"]["covered_by"]
+    assert result["reflection"]["gauges"] == []
+    assert result["bodies"]["box"]["waves"]["incident_gauge"] == "g060"
+
+    still, _ = _drifting_box_run(tmp_path, 0.0)
+    result = analyze_run(tmp_path, still)
+    assert not any("covered_by" in v for v in result["gauges"].values())
+    assert result["reflection"]["gauges"] == ["g200", "g225"]
