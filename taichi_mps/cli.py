@@ -365,6 +365,8 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+        if "window_end_note" in b:
+            print(f"{name}: {b['window_end_note']}")
         if "encounter" in b and "waves_note" not in b:
             print(f"{name}: {b['encounter']['note']}")
         if "waves_note" in b:

@@ -600,6 +600,12 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             x = spec.gravity_centre[0]
             arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
             t0 = start if start is not None else arrival + w.period
+            left = open_tank_left(spec, rec, scene)
+            if end is None and left is not None and left[1] < t1:
+                t1 = left[1]
+                where = ("the beach's toe, where the depth starts to change" if left[0] == "beach" else
+                         f"the {left[0]}, where the water it moves in is damped")
+                entry["window_end_note"] = f"the body reached {where}, at {t1:.3g} s: the steady window ends there"
             if t0 >= t1 - w.period:
                 entry["waves_note"] = (f"no steady response: the window would start at {t0:.3g} s (the wave's "
                                        f"arrival at x = {x:.3g} m plus a period) and the record ends at {t1:.3g} s")
@@ -662,6 +668,28 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
+
+
+def open_tank_left(spec, rec, scene):
+    """(what, time) at which a body's outline first reaches over the beach's toe or into a sponge layer
+    that it was clear of at the start of its record (``bodies.csv``), or None.  A body that drifts there
+    leaves the constant depth that the incident wave and the theory assume (over the slope the waves
+    shoal), or moves in water whose velocity the layer damps (eq. 21)."""
+    from .analysis import body_x_extent
+
+    lo, hi = body_x_extent(spec, rec["x"], rec["y"], rec["theta_deg"])
+    zones = [(f"{sp.side} sponge", hi > scene.tank.length - sp.length if sp.side == "right" else lo < sp.length)
+             for sp in scene.sponges if sp.strength > 0]
+    if scene.beach is not None:
+        zones.append(("beach", hi > scene.beach.start))
+    first = None
+    for what, inside in zones:
+        if inside[0] or not inside.any():
+            continue
+        t = float(rec["t"][np.argmax(inside)])
+        if first is None or t < first[1]:
+            first = (what, t)
+    return first
 
 
 def _keel_height(spec, y_g):

@@ -527,3 +527,19 @@ def test_gauges_a_drifting_body_passed_over_are_flagged_and_left_out_of_the_refl
     result = analyze_run(tmp_path, still)
     assert not any("covered_by" in v for v in result["gauges"].values())
     assert result["reflection"]["gauges"] == ["g200", "g225"]
+
+
+def test_the_steady_window_ends_where_a_drifting_body_reaches_the_beach(tmp_path):
+    """Drifting at 0.5 m/s from 2 s, the box's right side reaches the beach's toe at 4.0 m at 7.6 s: over
+    the slope the depth changes and the waves shoal, so the window ends there (a run of the density-150
+    box over 25 s drifted onto the beach and into the sponge)."""
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene, _ = _drifting_box_run(tmp_path, 0.5)
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    assert entry["waves"]["window"][1] == pytest.approx(2.0 + (4.0 - 0.15 - 1.05) / 0.5, abs=0.02)
+    assert "beach's toe" in entry["window_end_note"]
+    assert entry["waves"]["amplitude_deg"] == pytest.approx(5.0, rel=0.01)
+    assert entry["encounter"]["drift_speed"] == pytest.approx(0.5, rel=0.01)
+    stays = analyze_bodies(tmp_path, _drifting_box_run(tmp_path, 0.2)[0])["box"]
+    assert "window_end_note" not in stays and stays["waves"]["window"][1] == pytest.approx(9.99)
