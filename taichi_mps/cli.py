@@ -365,6 +365,10 @@ def cmd_analyze(args) -> int:
                 pt = b["potential_flow_tank"]
                 print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                       f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+        if b.get("extremes"):
+            parts = [f"{dof} {e['min'] * (1 if dof == 'roll' else 1000):+.3g} to {e['max'] * (1 if dof == 'roll' else 1000):+.3g} "
+                     f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
+            print(f"{name}: from its start, " + ", ".join(parts))
         if "window_end_note" in b:
             print(f"{name}: {b['window_end_note']}")
         if "encounter" in b and "waves_note" not in b:

@@ -523,7 +523,9 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
     ``roll_<body>.png`` (roll and M_B against time, with theory; not for a body that moves but never
     rolls), in waves ``moment_<body>.png`` (M_B over one wave period, the paper's Fig. 7) and, where
-    surge or heave is free, ``motion_<body>.png``; ``heave_<body>.png`` for a free heave decay."""
+    surge or heave is free, ``motion_<body>.png`` (also, as a plain track, for a free translation that no
+    decay or wave analysis covers); ``heave_<body>.png`` for a free heave decay.  Every body with a free
+    degree of freedom gets its ``extremes`` (:func:`motion_extremes`)."""
     from pathlib import Path
 
     from .bodies import hydrostatics
@@ -665,6 +667,8 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
         if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
             entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
+        if spec.free:
+            entry["extremes"] = motion_extremes(spec, rec)
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
@@ -690,6 +694,20 @@ def open_tank_left(spec, rec, scene):
         if first is None or t < first[1]:
             first = (what, t)
     return first
+
+
+def motion_extremes(spec, rec) -> dict:
+    """Per free degree of freedom, the least and greatest excursion from the start over the record and
+    when each came (surge and heave in m, roll in degrees): the record of any motion, a bore striking a
+    body included, where no decay or wave analysis applies."""
+    t = rec["t"]
+    out = {}
+    for dof, column in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")):
+        if dof in spec.free:
+            d = rec[column] - rec[column][0]
+            lo, hi = int(np.argmin(d)), int(np.argmax(d))
+            out[dof] = {"min": float(d[lo]), "t_min": float(t[lo]), "max": float(d[hi]), "t_max": float(t[hi])}
+    return out
 
 
 def _keel_height(spec, y_g):
@@ -780,6 +798,8 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     t = rec["t"]
     if "waves_translation" in entry:
         _plot_translations(run_dir, spec, rec, entry, scene)
+    elif "heave_decay" not in entry and {"surge", "heave"} & set(spec.free):
+        _plot_track(run_dir, spec, rec)
     if "heave_decay" in entry:
         _plot_heave(run_dir, spec, rec, entry["heave_decay"], scene)
     rolls = "roll" in spec.free or (spec.motion is not None and spec.motion.dof == "roll")
@@ -893,6 +913,30 @@ def _plot_translations(run_dir, spec, rec, entry, scene):
     if "encounter" in entry:
         title += f", met every {entry['encounter']['period']:.3g} s as it drifts"
     fig.suptitle(title + ")")
+    fig.tight_layout()
+    fig.savefig(run_dir / f"motion_{spec.name}.png", dpi=110)
+    plt.close(fig)
+
+
+def _plot_track(run_dir, spec, rec):
+    """``motion_<body>.png`` where no wave or decay analysis covers a free translation (water given as
+    blocks, a bore striking the body): surge and heave from the start, and the roll where it is free."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = rec["t"]
+    rows = [(dof, col) for dof, col in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")) if dof in spec.free]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 2.4 * len(rows) + 0.6), sharex=True, squeeze=False)
+    for ax, (dof, col) in zip(axes[:, 0], rows):
+        d = rec[col] - rec[col][0]
+        ax.plot(t, d if dof == "roll" else d * 1000, lw=1.2, label=f"{spec.name}: {dof} from the start")
+        ax.set_ylabel(f"{dof} ({'deg' if dof == 'roll' else 'mm'})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"{spec.name}: motion")
     fig.tight_layout()
     fig.savefig(run_dir / f"motion_{spec.name}.png", dpi=110)
     plt.close(fig)

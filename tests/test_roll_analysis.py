@@ -543,3 +543,37 @@ def test_the_steady_window_ends_where_a_drifting_body_reaches_the_beach(tmp_path
     assert entry["encounter"]["drift_speed"] == pytest.approx(0.5, rel=0.01)
     stays = analyze_bodies(tmp_path, _drifting_box_run(tmp_path, 0.2)[0])["box"]
     assert "window_end_note" not in stays and stays["waves"]["window"][1] == pytest.approx(9.99)
+
+
+def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
+    """Water given as blocks (a dam break onto a bed carrying a box; run at dp = 0.01 it was thrown
+    519 mm along, 207 mm up and to +58 deg): no decay or wave analysis applies, so analyze gives each
+    free motion's extremes from the start, with their times, and plots the track."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene({"name": "dam_body", "discretisation": {"spacing": 0.01},
+                        "time": {"dt": 0.001, "end": 3.0}, "tank": {"length": 1.6, "height": 1.2},
+                        "water": {"blocks": [{"x": [0.0, 0.3], "y": [0.0, 0.4]}, {"x": [0.3, 1.6], "y": [0.0, 0.1]}]},
+                        "bodies": [{"name": "box", "size": [0.2, 0.06], "center": [1.0, 0.1], "density": 500.0,
+                                    "free": ["surge", "heave", "roll"]}]})
+    t = np.arange(0, 3, 0.01)
+    x = 1.0 + 0.5 * np.tanh(np.clip(t - 0.5, 0, None) * 4)
+    y = 0.1 + 0.2 * np.exp(-((t - 1.05) / 0.3) ** 2)
+    roll = 58.0 * np.exp(-((t - 1.06) / 0.2) ** 2) - 27.0 * np.exp(-((t - 0.62) / 0.1) ** 2)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", x[k], y[k], roll[k], 0, 0, 0, 0, 0, 0])
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    e = entry["extremes"]
+    assert e["surge"]["max"] == pytest.approx(0.5, abs=1e-3) and e["surge"]["min"] == pytest.approx(0.0, abs=1e-9)
+    assert e["heave"]["max"] == pytest.approx(0.2, abs=2e-3) and e["heave"]["t_max"] == pytest.approx(1.05, abs=0.01)
+    assert e["roll"]["max"] == pytest.approx(58.0, abs=0.5) and e["roll"]["t_min"] == pytest.approx(0.62, abs=0.01)
+    assert e["roll"]["min"] == pytest.approx(-27.0, abs=0.5)
+    assert "roll_note" in entry
+    assert (tmp_path / "motion_box.png").stat().st_size > 10_000
