@@ -368,7 +368,8 @@ def cmd_analyze(args) -> int:
         if b.get("extremes"):
             parts = [f"{dof} {e['min'] * (1 if dof == 'roll' else 1000):+.3g} to {e['max'] * (1 if dof == 'roll' else 1000):+.3g} "
                      f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
-            print(f"{name}: from its start, " + ", ".join(parts))
+            print(f"{name}: over the record, " + ", ".join(parts) + (" (surge and heave from the start)"
+                                                                    if set(b["extremes"]) - {"roll"} else ""))
         if "window_end_note" in b:
             print(f"{name}: {b['window_end_note']}")
         if "encounter" in b and "waves_note" not in b:

@@ -697,14 +697,15 @@ def open_tank_left(spec, rec, scene):
 
 
 def motion_extremes(spec, rec) -> dict:
-    """Per free degree of freedom, the least and greatest excursion from the start over the record and
-    when each came (surge and heave in m, roll in degrees): the record of any motion, a bore striking a
-    body included, where no decay or wave analysis applies."""
+    """Per free degree of freedom, the least and greatest value over the record and when each came:
+    surge and heave as the excursion from the start (m), roll as the angle itself (degrees, an initial
+    heel included): the record of any motion, a bore striking a body included, where no decay or wave
+    analysis applies."""
     t = rec["t"]
     out = {}
     for dof, column in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")):
         if dof in spec.free:
-            d = rec[column] - rec[column][0]
+            d = rec[column] - (rec[column][0] if dof != "roll" else 0.0)
             lo, hi = int(np.argmin(d)), int(np.argmax(d))
             out[dof] = {"min": float(d[lo]), "t_min": float(t[lo]), "max": float(d[hi]), "t_max": float(t[hi])}
     return out
@@ -930,8 +931,10 @@ def _plot_track(run_dir, spec, rec):
     rows = [(dof, col) for dof, col in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")) if dof in spec.free]
     fig, axes = plt.subplots(len(rows), 1, figsize=(9, 2.4 * len(rows) + 0.6), sharex=True, squeeze=False)
     for ax, (dof, col) in zip(axes[:, 0], rows):
-        d = rec[col] - rec[col][0]
-        ax.plot(t, d if dof == "roll" else d * 1000, lw=1.2, label=f"{spec.name}: {dof} from the start")
+        if dof == "roll":
+            ax.plot(t, rec[col], lw=1.2, label=f"{spec.name}: roll")
+        else:
+            ax.plot(t, (rec[col] - rec[col][0]) * 1000, lw=1.2, label=f"{spec.name}: {dof} from the start")
         ax.set_ylabel(f"{dof} ({'deg' if dof == 'roll' else 'mm'})")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")

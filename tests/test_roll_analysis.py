@@ -548,7 +548,8 @@ def test_the_steady_window_ends_where_a_drifting_body_reaches_the_beach(tmp_path
 def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
     """Water given as blocks (a dam break onto a bed carrying a box; run at dp = 0.01 it was thrown
     519 mm along, 207 mm up and to +58 deg): no decay or wave analysis applies, so analyze gives each
-    free motion's extremes from the start, with their times, and plots the track."""
+    free motion's extremes (surge and heave from the start, the roll angle itself), with their times, and
+    plots the track."""
     import csv
 
     from taichi_mps.bodies import BODY_COLUMNS
@@ -563,7 +564,7 @@ def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
     t = np.arange(0, 3, 0.01)
     x = 1.0 + 0.5 * np.tanh(np.clip(t - 0.5, 0, None) * 4)
     y = 0.1 + 0.2 * np.exp(-((t - 1.05) / 0.3) ** 2)
-    roll = 58.0 * np.exp(-((t - 1.06) / 0.2) ** 2) - 27.0 * np.exp(-((t - 0.62) / 0.1) ** 2)
+    roll = 5.0 + 58.0 * np.exp(-((t - 1.06) / 0.2) ** 2) - 27.0 * np.exp(-((t - 0.62) / 0.1) ** 2)
     with open(tmp_path / "bodies.csv", "w", newline="") as f:
         out = csv.writer(f)
         out.writerow(BODY_COLUMNS)
@@ -573,7 +574,7 @@ def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
     e = entry["extremes"]
     assert e["surge"]["max"] == pytest.approx(0.5, abs=1e-3) and e["surge"]["min"] == pytest.approx(0.0, abs=1e-9)
     assert e["heave"]["max"] == pytest.approx(0.2, abs=2e-3) and e["heave"]["t_max"] == pytest.approx(1.05, abs=0.01)
-    assert e["roll"]["max"] == pytest.approx(58.0, abs=0.5) and e["roll"]["t_min"] == pytest.approx(0.62, abs=0.01)
-    assert e["roll"]["min"] == pytest.approx(-27.0, abs=0.5)
+    assert e["roll"]["max"] == pytest.approx(63.0, abs=0.5) and e["roll"]["t_min"] == pytest.approx(0.62, abs=0.01)
+    assert e["roll"]["min"] == pytest.approx(-22.0, abs=0.5)
     assert "roll_note" in entry
     assert (tmp_path / "motion_box.png").stat().st_size > 10_000
