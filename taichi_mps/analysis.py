@@ -205,6 +205,118 @@ def _analyze_runup(result, scene, t, rows, piston, cg, start, t_end):
         result["runup"] = out
 
 
+def solitary_window(motion, x, far_end) -> tuple[float, float]:
+    """The times at which a gauge at ``x`` sees the solitary wave pass: from 3.8 / kappa before its crest's
+    arrival (sech^2 = 0.002) to halfway between that arrival and the return of its reflection from
+    ``far_end`` (the still shoreline on a beach, or the right wall)."""
+    c = motion.celerity
+    arrive = motion.arrival(x)
+    back = motion.crest_time + (2.0 * far_end - x) / c
+    return arrive - SOLITARY_LEAD / (motion.kappa * c), 0.5 * (arrive + back)
+
+
+def crest_centroid(t, eta, i, level: float = 0.8) -> float:
+    """When a single crest passed: the centroid in time of ``eta`` above ``level`` of its peak ``eta[i]``,
+    over the samples around ``i`` that stay above it (a flat or noisy top moves the peak sample by
+    several outputs, the centroid of a symmetric crest not at all; the top fifth of a solitary wave
+    lasts 0.96 / (kappa c), clear of the flanks where a reflection from the beach first adds on)."""
+    half = level * eta[i]
+    lo, hi = i, i
+    while lo > 0 and eta[lo - 1] > half:
+        lo -= 1
+    while hi < eta.size - 1 and eta[hi + 1] > half:
+        hi += 1
+    w = eta[lo:hi + 1] - half
+    return float(np.sum(t[lo:hi + 1] * w) / np.sum(w)) if np.sum(w) > 0 else float(t[i])
+
+
+#: kappa times the lead, ahead of the crest, from which a gauge's solitary-wave window starts
+SOLITARY_LEAD = 3.8
+
+
+def _analyze_solitary(result, scene, t, rows, start, end):
+    """A solitary wave's crest at each elevation gauge: its height, and its arrival by
+    :func:`crest_centroid`, against Boussinesq's wave of the target height and ``c = sqrt(g (h + H))``,
+    within :func:`solitary_window`; over the beach only as measured, since the wave shoals there; a note
+    where the reflected front is already back as the crest passes (the mirrored wave ``sech^2(2 kappa
+    (x_far - x))`` over 2 % of H).  The celerity from the first and last gauges over the constant depth
+    with no such note, and each runup gauge's highest edge against Synolakis's law."""
+    from .wavemaker import paddle_motion, synolakis_runup
+
+    motion = paddle_motion(scene)
+    w, h = scene.wavemaker, scene.water.depth
+    # where the wave turns back: the still shoreline on a beach (a non-breaking solitary wave runs up and
+    # returns nearly whole), else the right wall
+    far = scene.beach.start + h / scene.beach.slope if scene.beach is not None else scene.tank.length
+    crests = []
+    for g in (g for g in scene.gauges if g.type == "elevation"):
+        eta = _column(rows, g.name)
+        t0, t1 = solitary_window(motion, g.x, far)
+        t0, t1 = (start if start is not None else t0), (end if end is not None else t1)
+        tw, ew = _window(t, eta, t0, t1)
+        entry = {"x": g.x, "window": [t0, t1], "arrival_theory": motion.arrival(g.x), "height_theory": w.height}
+        share = 1.0 / math.cosh(2.0 * motion.kappa * max(far - g.x, 0.0)) ** 2
+        if share > 0.02 and not (scene.beach is not None and g.x > scene.beach.start):
+            entry["reflection_note"] = (f"the wave's front, reflected from x = {far:g} m, is back here as its crest "
+                                        f"passes: Boussinesq's wave gives it {share:.0%} of H at that time")
+        if tw.size < 3 or t[-1] < motion.arrival(g.x):
+            entry["note"] = (f"the crest reaches x = {g.x:g} m at about {motion.arrival(g.x):.3g} s, and the record "
+                             f"ends at {t[-1]:.3g} s")
+        else:
+            i = int(np.argmax(ew))
+            when = crest_centroid(tw, ew, i)
+            entry.update(crest=float(ew[i]), crest_time=when, arrival_error=when - motion.arrival(g.x))
+            if scene.beach is not None and g.x > scene.beach.start:
+                entry["over_beach"] = True
+            else:
+                entry["height_error"] = entry["crest"] / w.height - 1.0
+                if "reflection_note" not in entry:
+                    crests.append((g.x, entry["crest_time"]))
+        result["gauges"][g.name] = entry
+    if len(crests) >= 2:
+        (x0, c0), (x1, c1) = min(crests), max(crests)
+        if x1 > x0 and c1 > c0:
+            speed = (x1 - x0) / (c1 - c0)
+            result["celerity"] = {"measured": speed, "theory": motion.celerity, "error": speed / motion.celerity - 1.0,
+                                  "between": [x0, x1]}
+    out = {}
+    for g in (g for g in scene.gauges if g.type == "runup"):
+        edge = _column(rows, g.name)
+        tw, ew = _window(t, edge, start, end)
+        law = synolakis_runup(w.height, h, scene.beach.slope)
+        entry = {"theory": {**law, "note": "Synolakis (1987): a non-breaking solitary wave on a plane beach"}}
+        if ew.size:
+            i = int(np.argmax(ew))
+            entry.update(highest=float(ew[i]), time_of_highest=float(tw[i]), ratio=float(ew[i]) / law["runup"])
+        out[g.name] = entry
+    if out:
+        result["runup"] = out
+    result["theory"] = {"wave": "solitary", "height": w.height, "celerity": motion.celerity, "kappa": motion.kappa,
+                        "stroke": motion.stroke, "crest_time": motion.crest_time}
+
+
+def _plot_solitary(run_dir, t, rows, gauges, motion):
+    """``gauges_theory.png`` for a solitary wave: each elevation gauge against Boussinesq's wave."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(gauges), 1, figsize=(9, 2.3 * len(gauges) + 0.6), sharex=True, squeeze=False)
+    for ax, g in zip(axes[:, 0], gauges):
+        ax.plot(t, _column(rows, g.name) * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
+        ax.plot(t, [motion.elevation(g.x, s) * 1000 for s in t], "k--", lw=0.9,
+                label="Boussinesq's solitary wave (target)")
+        ax.set_ylabel("elevation (mm)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(f"solitary wave: H = {motion.height} m in h = {motion.depth} m, c = {motion.celerity:.3g} m/s")
+    fig.tight_layout()
+    fig.savefig(run_dir / "gauges_theory.png", dpi=110)
+    plt.close(fig)
+
+
 def body_x_span(body) -> tuple[float, float]:
     """The x-interval a body can cover at any roll: its geometric centre +- half its outline's diagonal."""
     w, h = body.extent
@@ -316,6 +428,12 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
                 result["runup"][g.name] = {"highest": float(edge[i]), "time_of_highest": float(tw[i])}
     if scene.wavemaker is None or not (gauges or runup):
         write_json_atomic(run_dir / "analysis.json", result)
+        return json.loads(json.dumps(result))
+    if scene.wavemaker.wave == "solitary":
+        _analyze_solitary(result, scene, t, rows, start, end)
+        write_json_atomic(run_dir / "analysis.json", result)
+        if gauges:
+            _plot_solitary(run_dir, t, rows, gauges, paddle_motion(scene))
         return json.loads(json.dumps(result))
     w = scene.wavemaker
     piston = paddle_motion(scene)

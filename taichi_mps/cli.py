@@ -99,7 +99,22 @@ def cmd_check(args) -> int:
         c0 = math.sqrt(scene.physics.gravity * scene.water.depth)
         print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")
     print(f"  viscous number   {scene.physics.viscosity * dt / dp**2:.3g}")
-    if scene.wavemaker is not None:
+    if scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
+        from .wavemaker import paddle_motion, synolakis_runup
+
+        w = scene.wavemaker
+        p = paddle_motion(scene)
+        print(f"  solitary wave    H = {w.height} m, H/h = {w.height / scene.water.depth:.3g}, c = {p.celerity:.4g} m/s, "
+              f"kappa = {p.kappa:.4g} 1/m (sech^2 width 3.8/kappa = {3.8 / p.kappa:.3g} m), H/dp = {w.height / dp:.3g}")
+        print(f"  piston stroke    S = {p.stroke * 1000:.4g} mm over {p.duration:.3g} s (Goring); the crest passes "
+              f"x = 0 at {p.crest_time:.3g} s")
+        if scene.beach is not None:
+            law = synolakis_runup(w.height, scene.water.depth, scene.beach.slope)
+            print(f"  runup            Synolakis R = {law['runup'] * 1000:.3g} mm on the 1:{1 / scene.beach.slope:.3g} "
+                  f"beach (R/h = 2.831 sqrt(cot b) (H/h)^1.25; non-breaking below H/h = "
+                  f"{law['breaking_limit_height_ratio']:.3g}); the crest reaches its toe at "
+                  f"{p.arrival(scene.beach.start):.3g} s")
+    elif scene.wavemaker is not None:
         from .wavemaker import paddle_motion
 
         w = scene.wavemaker
@@ -200,7 +215,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
                      f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
     w = scene.wavemaker
-    if w is not None and body.free and body.motion is None:
+    if w is not None and w.wave == "regular" and body.free and body.motion is None:
         omega = 2 * math.pi / w.period
         xi = potential_flow_response(box, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
                                      0.5 * w.height)
@@ -316,38 +331,36 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
-def cmd_analyze(args) -> int:
-    import json
-
-    from .analysis import analyze_run
-    from .config import validate
-
-    run_dir = Path(args.run_dir)
-    summary = run_dir / "summary.json"
-    if not summary.is_file():
-        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
-    scene = validate(json.loads(summary.read_text())["parameters"])
-    result = analyze_run(run_dir, scene, args.start, args.end)
+def _print_solitary(result) -> None:
+    th = result["theory"]
     for name, g in result["gauges"].items():
         if "note" in g:
             print(f"{name}: {g['note']}")
             continue
-        print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
-              + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
-        if "covered_note" in g:
-            print(f"{name}: {g['covered_note']}")
+        line = (f"{name}: crest {g['crest'] * 1000:.3g} mm at {g['crest_time']:.4g} s (Boussinesq: "
+                f"{th['height'] * 1000:.3g} mm at {g['arrival_theory']:.4g} s)")
+        if "height_error" in g:
+            line += f", {g['height_error']:+.1%} in height, {g['arrival_error'] * 1000:+.3g} ms in arrival"
+        else:
+            line += ", over the beach, where the wave shoals"
+        print(line)
+        if "reflection_note" in g:
+            print(f"{name}: {g['reflection_note']}")
+    if "celerity" in result:
+        c = result["celerity"]
+        print(f"celerity {c['measured']:.4g} m/s between x = {c['between'][0]:g} and {c['between'][1]:g} m "
+              f"(sqrt(g (h + H)) = {c['theory']:.4g} m/s, {c['error']:+.1%})")
     for name, r in result.get("runup", {}).items():
-        if "theory" not in r:             # no wave-maker: the highest edge only
-            print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at t = {r['time_of_highest']:.4g} s")
+        law = r["theory"]
+        if "highest" not in r:
+            print(f"{name}: no edge read")
             continue
-        th = r["theory"]
-        if "note" in r:
-            print(f"{name}: {r['note']}")
-            continue
-        print(f"{name}: runup {r['runup'] * 1000:.3g} mm, rundown {r['rundown'] * 1000:.3g} mm, amplitude "
-              f"{r['amplitude'] * 1000:.3g} mm ({r['amplitude_ratio']:.3g} x the incident {th['incident_amplitude'] * 1000:.3g} mm, "
-              f"{th['incident_from']}), T = {r['period']:.4g} s over {r['waves']} swashes; linear shallow-water theory "
-              f"{th['amplitude'] * 1000:.3g} mm ({th['amplitude_ratio']:.3g} x; kh = {th['kh']:.3g})")
+        print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at {r['time_of_highest']:.4g} s; "
+              f"Synolakis {law['runup'] * 1000:.3g} mm ({r['ratio']:.3g} x)"
+              + ("; the wave breaks on this beach (his law is for non-breaking waves)" if law["breaks"] else ""))
+
+
+def _print_bodies(result, scene) -> None:
     for name, b in result.get("bodies", {}).items():
         if "decay" in b:
             d = b["decay"]
@@ -464,6 +477,45 @@ def cmd_analyze(args) -> int:
                 print(f"{name}: measured incident wave H = {w['incident_height_measured']:.4g} m at {w['incident_gauge']}: "
                       f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
                       "height" if "amplitude_deg_at_measured_wave" in pf else ""))
+
+
+def cmd_analyze(args) -> int:
+    import json
+
+    from .analysis import analyze_run
+    from .config import validate
+
+    run_dir = Path(args.run_dir)
+    summary = run_dir / "summary.json"
+    if not summary.is_file():
+        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+    scene = validate(json.loads(summary.read_text())["parameters"])
+    result = analyze_run(run_dir, scene, args.start, args.end)
+    if result.get("theory", {}).get("wave") == "solitary":
+        _print_solitary(result)
+        _print_bodies(result, scene)
+        return 0
+    for name, g in result["gauges"].items():
+        if "note" in g:
+            print(f"{name}: {g['note']}")
+            continue
+        print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
+              + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
+        if "covered_note" in g:
+            print(f"{name}: {g['covered_note']}")
+    for name, r in result.get("runup", {}).items():
+        if "theory" not in r:             # no wave-maker: the highest edge only
+            print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at t = {r['time_of_highest']:.4g} s")
+            continue
+        th = r["theory"]
+        if "note" in r:
+            print(f"{name}: {r['note']}")
+            continue
+        print(f"{name}: runup {r['runup'] * 1000:.3g} mm, rundown {r['rundown'] * 1000:.3g} mm, amplitude "
+              f"{r['amplitude'] * 1000:.3g} mm ({r['amplitude_ratio']:.3g} x the incident {th['incident_amplitude'] * 1000:.3g} mm, "
+              f"{th['incident_from']}), T = {r['period']:.4g} s over {r['waves']} swashes; linear shallow-water theory "
+              f"{th['amplitude'] * 1000:.3g} mm ({th['amplitude_ratio']:.3g} x; kh = {th['kh']:.3g})")
+    _print_bodies(result, scene)
     if "reflection" in result:
         r = result["reflection"]
         if "reflection_coefficient" in r:

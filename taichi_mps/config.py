@@ -126,8 +126,11 @@ class Water(_Section):
 
 
 class Wavemaker(_Section):
+    """A regular wave of ``period`` and ``height`` (piston or flap), or with ``wave: solitary`` one
+    solitary wave of ``height`` from a piston (Goring's motion, ``wavemaker.SolitaryMotion``; no period)."""
     type: Literal["piston", "flap"] = "piston"
-    period: float = Field(gt=0, description="target wave period, s")
+    wave: Literal["regular", "solitary"] = Field("regular", description="regular waves, or one solitary wave")
+    period: Optional[float] = Field(None, gt=0, description="target wave period, s (regular waves)")
     height: float = Field(gt=0, description="target wave height, m")
     ramp_periods: float = Field(2.0, ge=0, description="periods over which the stroke ramps up")
     hinge_height: float = Field(0.0, ge=0, description="flap: its hinge above the bottom, m (0: bottom-hinged)")
@@ -447,6 +450,21 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                              f"(water.depth = {scene.water.depth}, spacing = {dp})"))
         elif w.type == "piston" and w.hinge_height != 0.0:
             problems.append(("wavemaker.hinge_height", w.hinge_height, "only a flap has a hinge (wavemaker.type: flap)"))
+        elif w.wave == "solitary":
+            if w.type != "piston":
+                problems.append(("wavemaker.type", w.type, "a solitary wave is made by a piston (Goring's motion)"))
+            if w.period is not None:
+                problems.append(("wavemaker.period", w.period, "a solitary wave has no period (wave: solitary)"))
+            if w.height >= SOLITARY_LIMIT * scene.water.depth:
+                problems.append(("wavemaker.height", w.height, f"at or above the solitary wave's limit "
+                                 f"{SOLITARY_LIMIT} h = {SOLITARY_LIMIT * scene.water.depth:.4g} m "
+                                 f"(water.depth = {scene.water.depth})"))
+            if w.height < 2 * dp:
+                problems.append(("wavemaker.height", w.height, f"less than two spacings ({2 * dp} m): "
+                                 "the wave would not be resolved"))
+        elif w.period is None:
+            problems.append(("wavemaker.period", None, "required key is missing (regular waves need a period; "
+                             "wave: solitary makes one solitary wave)"))
         else:
             k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
             limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k     # Miche's breaking limit
@@ -663,7 +681,7 @@ def paddle_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int
     try:
         from .wavemaker import paddle_motion
 
-        half = 0.5 * paddle_motion(scene).stroke
+        half = paddle_motion(scene).advance
     except (ValueError, ArithmeticError):
         return []
     h, l = scene.water.depth, w.hinge_height
@@ -758,7 +776,9 @@ def scene_warnings(scene: Scene) -> list[str]:
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
                    "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "
                    "beach.surface: plane builds the slope from layers parallel to it")
-    if scene.wavemaker is not None and scene.water.depth is not None:
+    if scene.wavemaker is not None and scene.water.depth is not None and scene.wavemaker.wave == "solitary":
+        out.extend(_solitary_warnings(scene))
+    elif scene.wavemaker is not None and scene.water.depth is not None:
         from .wavemaker import wavenumber
 
         w = scene.wavemaker
@@ -810,6 +830,30 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"time.dt = {scene.time.dt}: long-wave Courant number {courant:.3g} above 0.5")
         out.extend(_floating_body_warnings(scene))
     out.extend(_gauge_placement_warnings(scene))
+    return out
+
+
+def _solitary_warnings(scene: Scene) -> list[str]:
+    """A solitary wave under five spacings high, one that breaks on the beach (Synolakis's criterion,
+    beyond which his runup law does not hold), and a run that ends before the crest reaches the beach's
+    toe or the last gauge."""
+    from .wavemaker import SolitaryMotion, synolakis_runup
+
+    w, dp, h = scene.wavemaker, scene.spacing, scene.water.depth
+    motion = SolitaryMotion(w.height, h, scene.physics.gravity)
+    out = []
+    if w.height < 5 * dp:
+        out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
+    if scene.beach is not None:
+        law = synolakis_runup(w.height, h, scene.beach.slope)
+        if law["breaks"]:
+            out.append(f"wavemaker.height = {w.height}: H/h = {w.height / h:.3g}, at or above Synolakis's breaking "
+                       f"criterion {law['breaking_limit_height_ratio']:.3g} for this 1:{1 / scene.beach.slope:.3g} "
+                       "beach, so the wave breaks on it and his runup law does not hold")
+    far = [g.x for g in scene.gauges if g.x is not None] + ([scene.beach.start] if scene.beach is not None else [])
+    if far and motion.arrival(max(far)) > scene.time.end:
+        out.append(f"time.end = {scene.time.end}: the crest reaches x = {max(far):g} m only at about "
+                   f"{motion.arrival(max(far)):.3g} s")
     return out
 
 
@@ -887,6 +931,9 @@ def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[floa
         reach, bed = max(reach, x1), min(bed, y1)
     return bed if reach >= length - 2.0 * dp else None
 
+
+#: the highest solitary wave over the depth (McCowan 1894: H/h = 0.78 at breaking)
+SOLITARY_LIMIT = 0.78
 
 MIN_DRAFT_SPACINGS = 2.0
 """``check`` warns of a body whose draft is under this many spacings (the paper's box at the demo's

@@ -594,6 +594,9 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 tank_box = body_theory(spec, scene, tank=True)
                 if tank_box is not None:
                     entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
+        elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
+            entry["waves_note"] = ("a solitary wave passes: there is no steady response, and the extremes are "
+                                   "the record's")
         elif spec.free and scene.wavemaker is not None:
             from .wavemaker import group_velocity, paddle_motion
 

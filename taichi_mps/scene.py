@@ -168,13 +168,14 @@ def fluid_lattice(scene: Scene) -> np.ndarray:
 
 
 def piston_reach(scene: Scene) -> int:
-    """Extra bottom columns under the piston's retreat (half its stroke), in spacings."""
+    """Extra bottom columns under the piston's retreat (half its stroke; none for a solitary wave's
+    piston, which only advances, beyond the one every paddle has), in spacings."""
     if scene.wavemaker is None or scene.water.depth is None:
         return 0
     from .wavemaker import paddle_motion
 
-    stroke = paddle_motion(scene).stroke
-    return int(math.ceil(0.5 * stroke / scene.spacing)) + 1
+    retreat = paddle_motion(scene).retreat
+    return int(math.ceil(retreat / scene.spacing)) + 1
 
 
 def tank_walls(scene: Scene) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

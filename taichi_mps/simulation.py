@@ -412,7 +412,7 @@ class Simulation:
             analyze_run(self.out_dir, self.scene)
             self.log(f"analysis: {self.out_dir / 'analysis.json'}")
             w = self.scene.wavemaker
-            if w is not None and self.time >= w.period + self.scene.output.frames.interval:
+            if w is not None and w.wave == "regular" and self.time >= w.period + self.scene.output.frames.interval:
                 self.log(f"phases: {phases_image(self.out_dir, self.scene)}")
         except Exception as exc:          # an analysis problem must not fail a finished run
             self._warn(f"end-of-run analysis failed: {exc}")

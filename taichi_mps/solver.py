@@ -247,7 +247,7 @@ class MPSModel:
         #: strengths may change between runs: ``Simulation.set_parameter``)
         self.sponge_layer = ti.Vector.field(3, ti.f64, max(1, len(self.sponges)))
         self._write_sponge_layers()
-        self.escape_left = -0.5 * dp - (0.5 * self.piston.stroke if self.piston else 0.0)
+        self.escape_left = -0.5 * dp - (self.piston.retreat if self.piston else 0.0)
         paddle_wall = (particles.boundary == PISTON) & (particles.kind == WALL)
         self.paddle_rest = ((float(particles.position[paddle_wall, 0].min()),
                              float(particles.position[particles.boundary == PISTON, 1].max()))

@@ -152,8 +152,17 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                     row[f"{name}.added_inertia"] = b["forced"]["added_inertia"]
                     row[f"{name}.damping"] = b["forced"]["damping"]
             for name, g in result.get("gauges", {}).items():
+                if "crest" in g:            # a solitary wave's crest
+                    row[f"{name}.crest"] = g["crest"]
+                    continue
                 row[f"{name}.height"] = g.get("height")
                 row[f"{name}.period"] = g.get("period")
+            for name, r in result.get("runup", {}).items():
+                for k in ("highest", "runup", "rundown", "amplitude", "amplitude_ratio"):
+                    if k in r:
+                        row[f"{name}.{k}"] = r[k]
+                if "runup" in r.get("theory", {}):
+                    row[f"{name}.runup_synolakis"] = r["theory"]["runup"]
         rows.append(row)
     summary = {"scene": scene_path, "key": key, "values": values, "overrides": overrides, "variants": rows}
     write_json_atomic(out / "sweep.json", summary)
@@ -166,7 +175,37 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
     os.replace(tmp, out / "sweep.csv")
     _plot_rao(out, key, rows, scene_path, overrides)
     _plot_translation_rao(out, key, rows, scene_path, overrides)
+    _plot_solitary_runup(out, key, rows)
     return summary
+
+
+def _plot_solitary_runup(out: Path, key: str, rows: list[dict]):
+    """``runup_<gauge>.png`` for a sweep of a solitary wave's ``wavemaker.height``: the highest edge on the
+    beach against Synolakis's law, over H."""
+    names = sorted({k[:-len(".runup_synolakis")] for row in rows for k in row if k.endswith(".runup_synolakis")})
+    if key != "wavemaker.height" or not names:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for name in names:
+        pts = [(r["value"], r[f"{name}.highest"], r[f"{name}.runup_synolakis"]) for r in rows
+               if r.get(f"{name}.highest") is not None]
+        if not pts:
+            continue
+        H, measured, law = (np.array(v, float) for v in zip(*sorted(pts)))
+        fig, ax = plt.subplots(figsize=(6.5, 4.2))
+        ax.plot(H * 1000, measured * 1000, "o-", label="MPS: highest edge on the beach")
+        ax.plot(H * 1000, law * 1000, "k--", label="Synolakis (1987): 2.831 h sqrt(cot b) (H/h)^1.25")
+        ax.set_xlabel("solitary wave height H (mm)")
+        ax.set_ylabel("runup R (mm)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / f"runup_{name}.png", dpi=110)
+        plt.close(fig)
 
 
 def _theory_curves(spec, scene, key: str, periods: list[float], response):

@@ -9,6 +9,10 @@
 * paddle motion ``X(t) = r(t) S/2 sin(omega t)`` at the still water level with a smooth ramp ``r`` over
   ``ramp_periods`` periods (``r = (1 - cos(pi t / t_ramp)) / 2``, so displacement, velocity and
   acceleration start from zero); a flap turns about its hinge by ``atan(X / (h - l))``.
+* a **solitary wave** (``wavemaker.wave: solitary``, a piston): Boussinesq's wave ``eta = H sech^2(kappa
+  (c (t - t_c) - x))``, ``kappa = sqrt(3 H / (4 h^3))``, ``c = sqrt(g (h + H))``, made by Goring's (1978)
+  piston, which moves with the wave's depth-averaged velocity at its own face, ``dX/dt = c eta(X, t) /
+  (h + eta(X, t))`` (:class:`SolitaryMotion`).
 """
 from __future__ import annotations
 
@@ -67,6 +71,17 @@ class PistonMotion:
     """Prescribed paddle displacement and velocity for a target regular wave."""
 
     kind = "piston"
+    wave = "regular"
+
+    @property
+    def retreat(self) -> float:
+        """The paddle's largest excursion behind its rest position (the bottom runs on under it), m."""
+        return 0.5 * self.stroke
+
+    @property
+    def advance(self) -> float:
+        """The paddle's largest excursion ahead of its rest position, m."""
+        return 0.5 * self.stroke
 
     def __init__(self, period: float, height: float, depth: float, ramp_periods: float = 2.0,
                  gravity: float = 9.81):
@@ -131,9 +146,109 @@ class FlapMotion(PistonMotion):
         return self.velocity(t) / arm / (1.0 + x * x)
 
 
+#: kappa times the distance of the solitary wave's crest from the paddle when the paddle starts
+#: (sech^2(3.8) = 0.002: the paddle starts and ends at 0.2 % of its peak speed)
+SOLITARY_START = 3.8
+
+
+class SolitaryMotion:
+    """Goring's piston for Boussinesq's solitary wave of height ``H`` in depth ``h``.
+
+    The target wave is ``eta(x, t) = H sech^2(kappa (c (t - t_c) - x))``: its crest passes the paddle's
+    rest position x = 0 at ``crest_time`` ``t_c = (3.8 / kappa + S / 2) / c``, so at t = 0 the crest is
+    3.8 / kappa behind the paddle at its mid-stroke.  The piston moves with the wave's depth-averaged
+    velocity at its own face, ``dX/dt = c eta(X, t) / (h + eta(X, t))``, from X(0) = 0 (integrated here by
+    fourth-order Runge-Kutta on 4,000 steps over ``duration``, until the crest is as far ahead of the
+    advanced paddle as it was behind it at the start, then held; between the steps a
+    cubic Hermite curve through the positions and speeds).  Its stroke tends to
+    ``S = 4 sqrt(H h / 3)``; ``stroke`` is the one integrated.  The paddle only advances."""
+
+    kind = "piston"
+    wave = "solitary"
+
+    def __init__(self, height: float, depth: float, gravity: float = 9.81, samples: int = 4000):
+        if height <= 0 or depth <= 0 or gravity <= 0:
+            raise ValueError("height, depth and gravity must be positive")
+        self.height, self.depth, self.gravity = height, depth, gravity
+        self.kappa = math.sqrt(3.0 * height / (4.0 * depth ** 3))
+        self.celerity = math.sqrt(gravity * (depth + height))
+        nominal = 4.0 * math.sqrt(height * depth / 3.0)
+        self.crest_time = (SOLITARY_START / self.kappa + 0.5 * nominal) / self.celerity
+        # until the crest is as far ahead of the advanced paddle as it was behind it at the start
+        self.duration = self.crest_time + (SOLITARY_START / self.kappa + 1.5 * nominal) / self.celerity
+        self.ramp_time = 0.0
+        import numpy as np
+
+        ts = np.linspace(0.0, self.duration, samples + 1)
+        xs = np.zeros_like(ts)
+        f = self._paddle_speed
+        for i in range(samples):
+            t, x, h = ts[i], xs[i], ts[i + 1] - ts[i]
+            k1 = f(x, t)
+            k2 = f(x + 0.5 * h * k1, t + 0.5 * h)
+            k3 = f(x + 0.5 * h * k2, t + 0.5 * h)
+            k4 = f(x + h * k3, t + h)
+            xs[i + 1] = x + h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0
+        self._t, self._x = ts, xs
+        self._v = np.array([f(x, t) for x, t in zip(xs, ts)])
+        self.stroke = float(xs[-1])
+
+    retreat = 0.0
+
+    @property
+    def advance(self) -> float:
+        return self.stroke
+
+    def elevation(self, x: float, t: float) -> float:
+        """The target wave at ``x`` (m from the paddle's rest position) and ``t``."""
+        return self.height / math.cosh(self.kappa * (self.celerity * (t - self.crest_time) - x)) ** 2
+
+    def _paddle_speed(self, x: float, t: float) -> float:
+        eta = self.elevation(x, t)
+        return self.celerity * eta / (self.depth + eta)
+
+    def arrival(self, x: float) -> float:
+        """When the target crest passes ``x``, s."""
+        return self.crest_time + x / self.celerity
+
+    def displacement(self, t: float) -> float:
+        """X(t) by cubic Hermite interpolation of the integrated trajectory and its speed at the nodes
+        (so it and :meth:`velocity` agree to the integration's accuracy)."""
+        if t <= 0.0:
+            return 0.0
+        if t >= self.duration:
+            return self.stroke
+        h = self._t[1] - self._t[0]
+        i = min(int(t / h), self._t.size - 2)
+        s = (t - self._t[i]) / h
+        x0, x1, v0, v1 = self._x[i], self._x[i + 1], self._v[i] * h, self._v[i + 1] * h
+        return float((2 * s ** 3 - 3 * s ** 2 + 1) * x0 + (s ** 3 - 2 * s ** 2 + s) * v0
+                     + (-2 * s ** 3 + 3 * s ** 2) * x1 + (s ** 3 - s ** 2) * v1)
+
+    def velocity(self, t: float) -> float:
+        if t <= 0.0 or t >= self.duration:
+            return 0.0
+        return self._paddle_speed(self.displacement(t), t)
+
+
+def synolakis_runup(height: float, depth: float, slope: float) -> dict:
+    """Synolakis's (1987) runup of a non-breaking solitary wave on a plane beach of ``slope`` (rise over
+    run) from a constant depth: ``R / h = 2.831 sqrt(cot beta) (H / h)^(5/4)``, with his breaking
+    criterion ``H / h < 0.818 (cot beta)^(-10/9)`` (the law holds below it)."""
+    cot = 1.0 / slope
+    limit = 0.818 * cot ** (-10.0 / 9.0)
+    return {"runup": depth * 2.831 * math.sqrt(cot) * (height / depth) ** 1.25,
+            "breaking_limit_height_ratio": limit, "breaks": height / depth >= limit}
+
+
 def paddle_motion(scene) -> PistonMotion:
-    """The wave-maker motion of a scene (``wavemaker.type``: piston or flap)."""
+    """The wave-maker motion of a scene (``wavemaker.type``: piston or flap; ``wavemaker.wave: solitary``
+    a :class:`SolitaryMotion`)."""
     w = scene.wavemaker
+    if w.wave == "solitary":
+        return SolitaryMotion(w.height, scene.water.depth, scene.physics.gravity)
+    if w.period is None:
+        raise ValueError("regular waves need wavemaker.period")
     if w.type == "flap":
         return FlapMotion(w.period, w.height, scene.water.depth, w.ramp_periods, scene.physics.gravity,
                           w.hinge_height)

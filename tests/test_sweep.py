@@ -138,3 +138,26 @@ def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, mon
     assert (tmp_path / "rao_cylinder_heave.png").stat().st_size > 10_000
     assert len(drawn) == 60 + 120                           # open water and the tank, both drawn
     assert not (tmp_path / "rao_cylinder.png").exists()
+
+
+def test_a_solitary_wave_height_sweep_gathers_the_runup_against_synolakis(tmp_path, monkeypatch):
+    """``wavemaker.height`` swept for ``scenes/solitary_runup.yaml``: the table takes each gauge's crest
+    and the highest edge with Synolakis's runup, and ``runup_edge.png`` plots them (analysis stubbed)."""
+    import taichi_mps.analysis
+    from taichi_mps.sweep import gather
+    from taichi_mps.wavemaker import synolakis_runup
+
+    results = {H: {"gauges": {"g100": {"crest": 1.05 * H}},
+                   "runup": {"edge": {"highest": 0.7 * synolakis_runup(H, 0.2, 1 / 3)["runup"],
+                                      "theory": synolakis_runup(H, 0.2, 1 / 3)}}}
+               for H in (0.02, 0.03, 0.04)}
+    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+    outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
+    rows = gather(tmp_path, str(ROOT / "scenes" / "solitary_runup.yaml"), "wavemaker.height", list(results), {},
+                  outcomes)["variants"]
+    assert [r["g100.crest"] for r in rows] == pytest.approx([0.021, 0.0315, 0.042])
+    assert rows[2]["edge.runup_synolakis"] == pytest.approx(0.2 * 2.831 * 3 ** 0.5 * 0.2 ** 1.25)
+    assert rows[2]["edge.highest"] == pytest.approx(0.7 * rows[2]["edge.runup_synolakis"])
+    assert not any(k.endswith((".height", ".period")) for r in rows for k in r)
+    assert (tmp_path / "runup_edge.png").stat().st_size > 10_000

@@ -186,3 +186,28 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
         assert abs(g["period_error"]) < 0.02 and abs(g["height_error"]) < 0.15
         assert abs(g["phase_lag_periods"]) < 0.1
 
+
+
+def test_a_solitary_wave_from_gorings_piston_keeps_its_height_and_speed(tmp_path):
+    """One solitary wave, H = 0.03 m in h = 0.1 m, from Goring's piston at dp = 0.01 (H/dp = 3): at 0.8
+    and 1.6 m the crest within 15 % of H and 0.12 s of Boussinesq's arrival, and the celerity between
+    them within 8 % of sqrt(g (h + H)) = 1.129 m/s (measured when written: +9.4 / -5.9 %, +40 / +73 ms,
+    -4.5 %).  The wave's speed over the linear sqrt(g h) is 14 % here, so a wave travelling at the
+    linear speed, a linear piston's stroke or a wave that lost its form fails it."""
+    from taichi_mps.analysis import analyze_run
+
+    scene = load_scene({"name": "solitary", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 2.4},
+                        "solver": {"preconditioner": "multigrid"}, "tank": {"length": 3.0, "height": 0.4},
+                        "water": {"depth": 0.1}, "wavemaker": {"wave": "solitary", "height": 0.03},
+                        "gauges": [{"name": "g080", "type": "elevation", "x": 0.8},
+                                   {"name": "g160", "type": "elevation", "x": 1.6}]})
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    assert sim.run() == "completed"
+    sim.close()
+    assert sim.model.piston.displacement(sim.model.time) == sim.model.piston.stroke
+    result = analyze_run(tmp_path / "run", scene)
+    for name in ("g080", "g160"):
+        g = result["gauges"][name]
+        assert abs(g["height_error"]) < 0.15 and abs(g["arrival_error"]) < 0.12 and "reflection_note" not in g, g
+    assert abs(result["celerity"]["error"]) < 0.08, result["celerity"]
+    assert (tmp_path / "run" / "gauges_theory.png").exists()

@@ -288,3 +288,67 @@ def test_the_reflection_pair_has_open_water_between_its_gauges():
     assert reflection_gauge_pairs(cylinder.gauges, cylinder.bodies) == []
     assert any("a body lies between every two elevation gauges" in w for w in scene_warnings(cylinder))
     assert not any("reflection coefficient" in w for w in scene_warnings(biw))
+
+
+def test_goring_piston_moves_with_the_solitary_wave_at_its_face():
+    """Goring's piston: its speed is the target wave's depth-averaged velocity c eta / (h + eta) at its
+    own face, the integrated displacement has that derivative, it starts and ends at 0.2 % of its peak
+    speed, and its stroke is within 1 % of 4 sqrt(H h / 3) (the small-amplitude limit; the exact integral
+    is smaller by the h + eta in the denominator)."""
+    from taichi_mps.wavemaker import SolitaryMotion
+
+    m = SolitaryMotion(0.04, 0.2, 9.81)
+    assert m.celerity == pytest.approx(math.sqrt(9.81 * 0.24)) and m.kappa == pytest.approx(math.sqrt(3 * 0.04 / (4 * 0.008)))
+    for t in (0.5, 1.0, m.crest_time, 1.8):
+        x = m.displacement(t)
+        eta = 0.04 / math.cosh(m.kappa * (m.celerity * (t - m.crest_time) - x)) ** 2
+        assert m.velocity(t) == pytest.approx(m.celerity * eta / (0.2 + eta), rel=1e-12)
+        assert (m.displacement(t + 1e-4) - m.displacement(t - 1e-4)) / 2e-4 == pytest.approx(m.velocity(t), rel=1e-5)
+    peak = m.velocity(m.crest_time)
+    assert m.velocity(1e-9) < 0.003 * peak and m.velocity(m.duration - 1e-9) < 0.003 * peak
+    assert m.velocity(m.duration + 1.0) == 0.0 and m.displacement(m.duration + 1.0) == m.stroke
+    assert 0.99 < m.stroke / (4 * math.sqrt(0.04 * 0.2 / 3)) < 1.0
+    assert m.retreat == 0.0 and m.advance == m.stroke
+    assert m.arrival(1.53) == pytest.approx(m.crest_time + 1.53 / m.celerity)
+
+
+def test_synolakis_runup_law_and_breaking_criterion():
+    """R / h = 2.831 sqrt(cot b) (H / h)^(5/4): on a 1:3 beach, H/h = 0.2 runs up 0.6558 h; the criterion
+    0.818 (cot b)^(-10/9) is 0.2413 there, and on Synolakis's 1:19.85 beach 0.0296."""
+    from taichi_mps.wavemaker import synolakis_runup
+
+    law = synolakis_runup(0.04, 0.2, 1 / 3)
+    assert law["runup"] == pytest.approx(0.2 * 2.831 * math.sqrt(3) * 0.2 ** 1.25, rel=1e-12)
+    assert law["runup"] / 0.2 == pytest.approx(0.6558, abs=1e-4)
+    assert law["breaking_limit_height_ratio"] == pytest.approx(0.2413, abs=1e-4) and not law["breaks"]
+    assert synolakis_runup(0.05, 0.2, 1 / 3)["breaks"]
+    assert synolakis_runup(0.01, 1.0, 1 / 19.85)["breaking_limit_height_ratio"] == pytest.approx(0.0296, abs=1e-4)
+
+
+@pytest.mark.parametrize("wavemaker, key, words", [
+    ({"type": "piston", "wave": "solitary", "height": 0.04, "period": 1.0}, "wavemaker.period", "no period"),
+    ({"type": "flap", "wave": "solitary", "height": 0.04}, "wavemaker.type", "piston"),
+    ({"type": "piston", "wave": "solitary", "height": 0.16}, "wavemaker.height", "limit"),
+    ({"type": "piston", "height": 0.04}, "wavemaker.period", "regular waves need a period"),
+])
+def test_a_solitary_wave_scene_is_checked(wavemaker, key, words):
+    from taichi_mps.config import ConfigError, load_scene
+
+    with pytest.raises(ConfigError) as err:
+        load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 1.0},
+                    "tank": {"length": 3.0, "height": 0.5}, "water": {"depth": 0.2}, "wavemaker": wavemaker})
+    assert any(k == key and words in msg for k, _, msg in err.value.problems), err.value.problems
+
+
+def test_check_warns_of_a_solitary_wave_that_breaks_on_the_beach_or_a_run_too_short():
+    from taichi_mps.config import load_scene, scene_warnings
+
+    base = {"name": "s", "discretisation": {"spacing": 0.005}, "time": {"dt": 0.0005, "end": 4.5},
+            "tank": {"length": 4.3, "height": 0.6}, "water": {"depth": 0.2},
+            "wavemaker": {"wave": "solitary", "height": 0.04}, "beach": {"start": 3.0, "slope": 1 / 3},
+            "gauges": [{"name": "g", "type": "elevation", "x": 2.0}]}
+    assert not scene_warnings(load_scene(base))
+    steep = scene_warnings(load_scene({**base, "wavemaker": {"wave": "solitary", "height": 0.05}}))
+    assert any("Synolakis's breaking criterion 0.241" in w for w in steep), steep
+    short = scene_warnings(load_scene({**base, "time": {"dt": 0.0005, "end": 2.0}}))
+    assert any(w.startswith("time.end = 2.0: the crest reaches x = 3 m only at about 3.3 s") for w in short), short
