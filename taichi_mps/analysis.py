@@ -297,6 +297,15 @@ def _analyze_solitary(result, scene, t, rows, start, end):
 
 def _plot_solitary(run_dir, t, rows, gauges, motion):
     """``gauges_theory.png`` for a solitary wave: each elevation gauge against Boussinesq's wave."""
+    _plot_gauges(run_dir, t, {g.name: _column(rows, g.name) for g in gauges}, gauges,
+                 lambda x: [motion.elevation(x, s) for s in t], "Boussinesq's solitary wave (target)",
+                 f"solitary wave: H = {motion.height} m in h = {motion.depth} m, c = {motion.celerity:.3g} m/s")
+
+
+def _plot_gauges(run_dir, t, series, gauges, theory, theory_label, title, covered=None):
+    """``gauges_theory.png``: each elevation gauge's record (``series``, by name) against ``theory(x)``
+    (the theory's elevation at the gauge on the times ``t``), the times a body lay over it (``covered``:
+    gauge name to {body: [first, last]}) shaded."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -304,14 +313,15 @@ def _plot_solitary(run_dir, t, rows, gauges, motion):
 
     fig, axes = plt.subplots(len(gauges), 1, figsize=(9, 2.3 * len(gauges) + 0.6), sharex=True, squeeze=False)
     for ax, g in zip(axes[:, 0], gauges):
-        ax.plot(t, _column(rows, g.name) * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
-        ax.plot(t, [motion.elevation(g.x, s) * 1000 for s in t], "k--", lw=0.9,
-                label="Boussinesq's solitary wave (target)")
+        ax.plot(t, np.asarray(series[g.name]) * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
+        ax.plot(t, np.asarray(theory(g.x)) * 1000, "k--", lw=0.9, label=theory_label)
+        for body, (first, last) in (covered or {}).get(g.name, {}).items():
+            ax.axvspan(first, last, color="0.85", label=f"{body} over the gauge")
         ax.set_ylabel("elevation (mm)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("t (s)")
-    fig.suptitle(f"solitary wave: H = {motion.height} m in h = {motion.depth} m, c = {motion.celerity:.3g} m/s")
+    fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(run_dir / "gauges_theory.png", dpi=110)
     plt.close(fig)
@@ -518,23 +528,6 @@ def _bodies_against_measured_waves(result, scene, piston):
 def _plot_against_theory(run_dir, t, series, gauges, piston, covered=None):
     """``gauges_theory.png``: each elevation gauge against linear theory, the times a body lay over it
     (``covered``: gauge name to {body: [first, last]}) shaded."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(len(gauges), 1, figsize=(9, 2.3 * len(gauges) + 0.6), sharex=True, squeeze=False)
-    for ax, g in zip(axes[:, 0], gauges):
-        theory = np.array([piston.linear_elevation(g.x, s) for s in t])
-        ax.plot(t, series[g.name] * 1000, lw=1.2, label=f"{g.name} (x = {g.x} m)")
-        ax.plot(t, theory * 1000, "k--", lw=0.9, label="linear theory (no ramp)")
-        for body, (first, last) in (covered or {}).get(g.name, {}).items():
-            ax.axvspan(first, last, color="0.85", label=f"{body} over the gauge")
-        ax.set_ylabel("elevation (mm)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="upper left")
-    axes[-1, 0].set_xlabel("t (s)")
-    fig.suptitle(f"wave gauges against linear theory: T = {piston.period} s, H = {piston.height} m")
-    fig.tight_layout()
-    fig.savefig(run_dir / "gauges_theory.png", dpi=110)
-    plt.close(fig)
+    _plot_gauges(run_dir, t, series, gauges, lambda x: [piston.linear_elevation(x, s) for s in t],
+                 "linear theory (no ramp)",
+                 f"wave gauges against linear theory: T = {piston.period} s, H = {piston.height} m", covered)
