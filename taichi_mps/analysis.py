@@ -234,13 +234,14 @@ def crest_centroid(t, eta, i, level: float = 0.8) -> float:
 SOLITARY_LEAD = 3.8
 
 
-def _analyze_solitary(result, scene, t, rows, start, end):
+def _analyze_solitary(result, scene, t, rows, start, end, records=None):
     """A solitary wave's crest at each elevation gauge: its height, and its arrival by
     :func:`crest_centroid`, against Boussinesq's wave of the target height and ``c = sqrt(g (h + H))``,
     within :func:`solitary_window`; over the beach only as measured, since the wave shoals there; a note
     where the reflected front is already back as the crest passes (the mirrored wave ``sech^2(2 kappa
-    (x_far - x))`` over 2 % of H).  The celerity from the first and last gauges over the constant depth
-    with no such note, and each runup gauge's highest edge against Synolakis's law."""
+    (x_far - x))`` over 2 % of H), and the bodies that lay over a gauge (``covered_by``).  The celerity
+    from the first and last gauges over the constant depth with neither, and each runup gauge's highest
+    edge against Synolakis's law."""
     from .wavemaker import paddle_motion, synolakis_runup
 
     motion = paddle_motion(scene)
@@ -270,8 +271,9 @@ def _analyze_solitary(result, scene, t, rows, start, end):
                 entry["over_beach"] = True
             else:
                 entry["height_error"] = entry["crest"] / w.height - 1.0
-                if "reflection_note" not in entry:
-                    crests.append((g.x, entry["crest_time"]))
+            _flag_covered(entry, scene, records or {}, g.x, t0, t1)
+            if "height_error" in entry and not {"reflection_note", "covered_by"} & set(entry):
+                crests.append((g.x, entry["crest_time"]))
         result["gauges"][g.name] = entry
     if len(crests) >= 2:
         (x0, c0), (x1, c1) = min(crests), max(crests)
@@ -389,6 +391,17 @@ def gauge_covered(body, rec, x, t0=None, t1=None):
     return float(t[over][0]), float(t[over][-1])
 
 
+def _flag_covered(entry, scene, records, x, t0, t1):
+    """Mark a gauge's analysis ``entry`` with the bodies that lay over ``x`` within ``[t0, t1]`` (their
+    records from ``bodies.csv``): ``covered_by`` {body: [first, last]} and a ``covered_note``."""
+    for b in scene.bodies:
+        over = gauge_covered(b, records[b.name], x, t0, t1) if b.name in records else None
+        if over is not None:
+            entry.setdefault("covered_by", {})[b.name] = list(over)
+            entry["covered_note"] = (f"body {b.name} lay over this gauge from {over[0]:.3g} to {over[1]:.3g} s of "
+                                     "the window: there it read the water under the body, not the free surface")
+
+
 def reflection_gauge_pairs(gauges, bodies=(), spans=None) -> list:
     """The pairs of gauges (each with an ``x``) with no body between them.  The two-gauge method splits the
     elevation at two points into one wave each way along open water; a body between the gauges (the
@@ -440,7 +453,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         write_json_atomic(run_dir / "analysis.json", result)
         return json.loads(json.dumps(result))
     if scene.wavemaker.wave == "solitary":
-        _analyze_solitary(result, scene, t, rows, start, end)
+        _analyze_solitary(result, scene, t, rows, start, end, records)
         write_json_atomic(run_dir / "analysis.json", result)
         if gauges:
             _plot_solitary(run_dir, t, rows, gauges, paddle_motion(scene))
@@ -464,12 +477,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         if stats["waves"]:
             theory = np.array([piston.linear_elevation(g.x, s) for s in t])
             entry["phase_lag_periods"] = phase_lag(t, eta, theory, piston.omega, t0, t_end)
-        for b in scene.bodies:
-            over = gauge_covered(b, records[b.name], g.x, t0, t_end) if b.name in records else None
-            if over is not None:
-                entry.setdefault("covered_by", {})[b.name] = list(over)
-                entry["covered_note"] = (f"body {b.name} lay over this gauge from {over[0]:.3g} to {over[1]:.3g} s of the "
-                                 f"window: there it read the water under the body, not the free surface")
+        _flag_covered(entry, scene, records, g.x, t0, t_end)
         result["gauges"][g.name] = entry
     if len(gauges) >= 2:
         quarter = 0.25 * 2 * math.pi / piston.k

@@ -344,8 +344,9 @@ def _print_solitary(result) -> None:
         else:
             line += ", over the beach, where the wave shoals"
         print(line)
-        if "reflection_note" in g:
-            print(f"{name}: {g['reflection_note']}")
+        for key in ("reflection_note", "covered_note"):
+            if key in g:
+                print(f"{name}: {g[key]}")
     if "celerity" in result:
         c = result["celerity"]
         print(f"celerity {c['measured']:.4g} m/s between x = {c['between'][0]:g} and {c['between'][1]:g} m "

@@ -352,3 +352,48 @@ def test_check_warns_of_a_solitary_wave_that_breaks_on_the_beach_or_a_run_too_sh
     assert any("Synolakis's breaking criterion 0.241" in w for w in steep), steep
     short = scene_warnings(load_scene({**base, "time": {"dt": 0.0005, "end": 2.0}}))
     assert any(w.startswith("time.end = 2.0: the crest reaches x = 3 m only at about 3.3 s") for w in short), short
+
+
+def test_analyze_a_solitary_wave_record_against_boussinesq_and_synolakis(tmp_path):
+    """A record of Boussinesq's own wave at the three gauges of ``scenes/solitary_runup.yaml`` and an edge
+    that peaks at 0.1 m: crests and arrivals come back (the crest's centroid is exact for a symmetric
+    crest), the celerity from the open gauges is c within 0.5 %, the runup is 0.76 of Synolakis's; with
+    a box held over the 2.0-m gauge that gauge is flagged and the celerity taken from the other two."""
+    import csv
+
+    from taichi_mps.analysis import analyze_run
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.wavemaker import paddle_motion
+
+    scene = load_scene("scenes/solitary_runup.yaml")
+    motion = paddle_motion(scene)
+    t = np.arange(0.0, 4.5, 0.01)
+    edge = 0.1 * np.exp(-((t - 4.0) / 0.2) ** 2)
+    names = [g.name for g in scene.gauges]
+    with open(tmp_path / "gauges.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["t"] + names)
+        for k, s in enumerate(t):
+            out.writerow([s] + [motion.elevation(g.x, s) if g.type == "elevation" else edge[k] for g in scene.gauges])
+    r = analyze_run(tmp_path, scene)
+    for name in ("g100", "g200", "g280"):
+        g = r["gauges"][name]
+        assert abs(g["height_error"]) < 1e-3 and abs(g["arrival_error"]) < 2e-3, (name, g)
+        assert "covered_by" not in g and "reflection_note" not in g
+    assert r["celerity"]["between"] == [1.0, 2.8] and abs(r["celerity"]["error"]) < 0.005
+    assert r["runup"]["edge"]["ratio"] == pytest.approx(0.1 / 0.13117, rel=1e-3)
+    assert r["theory"]["wave"] == "solitary" and (tmp_path / "gauges_theory.png").exists()
+
+    boxed = load_scene("scenes/solitary_runup.yaml", {"bodies": [{"name": "box", "size": [0.2, 0.06],
+                                                                  "center": [2.0, 0.2], "density": 500.0,
+                                                                  "free": ["heave"]}]})
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for s in t:
+            out.writerow([s, "box", 2.0, 0.2, 0.0, 0, 0, 0, 0, 0, 0])
+    r = analyze_run(tmp_path, boxed)
+    assert "box" in r["gauges"]["g200"]["covered_by"] and "covered_by" not in r["gauges"]["g100"]
+    assert r["celerity"]["between"] == [1.0, 2.8]
+    assert "solitary wave passes" in r["bodies"]["box"]["waves_note"]
