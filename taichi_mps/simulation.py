@@ -567,7 +567,11 @@ class Simulation:
                         f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
                 if self.model.last_courant > courant_warning and not self._courant_warned:
                     self._courant_warned = True
-                    self._warn(f"t = {self.time:.4g} s: Courant number {self.model.last_courant:.3g} above {courant_warning:.3g}")
+                    c = self.model.last_courant
+                    below = dt * courant_warning / c
+                    below = math.floor(below / 10 ** math.floor(math.log10(below) - 1)) * 10 ** math.floor(math.log10(below) - 1)
+                    advice = ("" if self.adaptive else f": time.dt = {below:.2g} s, or time.adaptive: true, keeps it under")
+                    self._warn(f"t = {self.time:.4g} s: Courant number {c:.4g} above {courant_warning:.3g}{advice}")
                 if self.model.last_floating_groups:
                     self._warn_each_step(
                         "pinned PPE groups",
