@@ -66,3 +66,35 @@ def test_mutated_valid_scene(data):
         assert result.spacing > 0 and result.time.dt > 0
         if result.water.depth is not None:
             assert result.water.depth <= result.tank.height
+
+
+WAVES = {"name": "w", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
+         "tank": {"length": 3.0, "height": 0.6}, "water": {"depth": 0.2},
+         "wavemaker": {"type": "piston", "wave": "solitary", "height": 0.05},
+         "beach": {"start": 2.0, "slope": 0.3},
+         "bodies": [{"name": "box", "size": [0.2, 0.06], "center": [1.0, 0.2], "density": 500.0, "free": ["heave"]}],
+         "gauges": [{"name": "g", "type": "elevation", "x": 0.5}, {"name": "edge", "type": "runup"}]}
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_wave_scene(data):
+    """The same on a solitary-wave tank with a beach and a floating body (the wave-maker's keys, the
+    solitary wave's Goring trajectory and the body's clearance from the paddle are reached)."""
+    scene = copy.deepcopy(WAVES)
+    paths = [p for p in _paths(scene) if p]
+    path = data.draw(st.sampled_from(paths))
+    parent = scene
+    for key in path[:-1]:
+        parent = parent[key]
+    choice = data.draw(st.sampled_from(["junk", "number", "delete", "regular"]))
+    if choice == "junk":
+        parent[path[-1]] = data.draw(junk)
+    elif choice == "number":
+        parent[path[-1]] = data.draw(st.floats(-1e6, 1e6) | st.integers(-10, 10))
+    elif choice == "delete":
+        del parent[path[-1]]
+    else:
+        scene["wavemaker"] = {"type": data.draw(st.sampled_from(["piston", "flap"])),
+                              "period": data.draw(st.floats(0.05, 20)), "height": data.draw(st.floats(0.001, 0.3))}
+    _load(scene)
