@@ -424,7 +424,7 @@ def phases_image(run_dir: Path, scene, period: Optional[float] = None, t0: Optio
     if period is None:
         period = scene.wavemaker.period if scene.wavemaker is not None else None
     if period is None:
-        raise ValueError("no wave period: give --period")
+        raise ValueError("no wave period (no regular wave-maker): give --period")
     spec = None
     if scene.bodies:
         spec = next((b for b in scene.bodies if b.name == body), scene.bodies[0]) if body else scene.bodies[0]
