@@ -384,6 +384,16 @@ def _print_bodies(result, scene) -> None:
                      f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
             print(f"{name}: over the record, " + ", ".join(parts) + (" (surge and heave from the start)"
                                                                     if set(b["extremes"]) - {"roll"} else ""))
+        if "wave_loads" in b:
+            for column, r in b["wave_loads"].items():
+                if column == "window":
+                    continue
+                line = f"{name}: wave {column} amplitude {r['amplitude']:.3g}, phase {r['phase_periods']:+.3f} T"
+                for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):
+                    th = b.get(key, {}).get("exciting", {}).get(column)
+                    if th is not None:
+                        line += f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
+                print(line + (" (N/m)" if column != "M_B" else " (N m/m)"))
         if "window_end_note" in b:
             print(f"{name}: {b['window_end_note']}")
         if "encounter" in b and "waves_note" not in b:

@@ -522,7 +522,8 @@ def loads_at_row_times(t, load) -> np.ndarray:
 def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
     ``roll_<body>.png`` (roll and M_B against time, with theory; not for a body that moves but never
-    rolls), in waves ``moment_<body>.png`` (M_B over one wave period, the paper's Fig. 7) and, where
+    rolls, nor for one held in waves, which gets ``loads_<body>.png``), in waves ``moment_<body>.png`` (M_B
+    over one wave period, the paper's Fig. 7) and, where
     surge or heave is free, ``motion_<body>.png`` (also, as a plain track, for a free translation that no
     decay or wave analysis covers); ``heave_<body>.png`` for a free heave decay.  Every body with a free
     degree of freedom gets its ``extremes`` (:func:`motion_extremes`)."""
@@ -668,6 +669,9 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
+        if (not spec.free and spec.motion is None and scene.wavemaker is not None
+                and scene.wavemaker.wave == "regular"):
+            _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
         if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
             entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
         if spec.free:
@@ -697,6 +701,53 @@ def open_tank_left(spec, rec, scene):
         if first is None or t < first[1]:
             first = (what, t)
     return first
+
+
+LOADS = (("Fx", "surge"), ("Fy", "heave"), ("M_B", "roll"))
+"""The ``bodies.csv`` load columns and the potential-flow modes they answer to."""
+
+
+def _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro):
+    """A body held in regular waves: the wave loads on it, ``wave_loads`` {Fx, Fy, M_B: amplitude (N/m or
+    N m/m), mean and phase against the linear incident wave at G, in periods}, from a harmonic fit over
+    the window from the wave's arrival at G plus a period; beside them potential flow's exciting loads
+    (``potential_flow["exciting"]``, open water, and ``potential_flow_tank["exciting"]`` where the tank
+    form applies: the diffraction loads on the held hull, REFERENCE.md 4's wave moment for the box)."""
+    from .wavemaker import group_velocity, paddle_motion
+
+    w = scene.wavemaker
+    piston = paddle_motion(scene)
+    x = spec.gravity_centre[0]
+    t0 = start if start is not None else (piston.ramp_time + x / group_velocity(w.period, scene.water.depth,
+                                                                                 scene.physics.gravity) + w.period)
+    if t0 >= t1 - w.period:
+        entry["waves_note"] = (f"no steady wave loads: the window would start at {t0:.3g} s (the wave's arrival "
+                               f"at x = {x:.3g} m plus a period) and the record ends at {t1:.3g} s")
+        return
+    a = 0.5 * w.height
+    t = rec["t"]
+    incident = np.array([piston.linear_elevation(x, s) for s in t])
+    loads = {}
+    for column, _ in LOADS:
+        r = response_in_waves(t, rec[column], piston.omega, piston.k, a, t0, t1, incident)
+        loads[column] = {"amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "phase_periods": r["phase_periods"],
+                         "per_wave_amplitude": r["amplitude_deg"] / a}
+    entry["wave_loads"] = {"window": [float(t0), float(t1)], **loads}
+    if not hydro:
+        return
+    from .potential_flow import MODES
+
+    for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
+        box = body_theory(spec, scene, tank=tank)
+        if box is None:
+            continue
+        c = box.coefficients(piston.omega)
+        theory = {}
+        for column, mode in LOADS:
+            v = c.exciting[MODES.index(mode)] * a
+            lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)
+            theory[column] = {"amplitude": float(abs(v)), "phase_periods": float(-lag + math.floor(lag + 0.5))}
+        entry.setdefault(key, {})["exciting"] = theory
 
 
 def motion_extremes(spec, rec) -> dict:
@@ -806,6 +857,10 @@ def _plot_body(run_dir, spec, rec, entry, scene):
         _plot_track(run_dir, spec, rec)
     if "heave_decay" in entry:
         _plot_heave(run_dir, spec, rec, entry["heave_decay"], scene)
+    if "wave_loads" in entry:
+        _plot_loads(run_dir, spec, rec, entry, scene)
+        (run_dir / f"roll_{spec.name}.png").unlink(missing_ok=True)   # held in waves: its roll is its placement
+        return
     rolls = "roll" in spec.free or (spec.motion is not None and spec.motion.dof == "roll")
     if not rolls and (spec.free or spec.motion is not None):
         (run_dir / f"roll_{spec.name}.png").unlink(missing_ok=True)   # an earlier analysis's, if any
@@ -919,6 +974,43 @@ def _plot_translations(run_dir, spec, rec, entry, scene):
     fig.suptitle(title + ")")
     fig.tight_layout()
     fig.savefig(run_dir / f"motion_{spec.name}.png", dpi=110)
+    plt.close(fig)
+
+
+def _plot_loads(run_dir, spec, rec, entry, scene):
+    """``loads_<body>.png`` for a body held in waves: Fx, Fy and M_B, the harmonic fitted over the window
+    and potential flow's exciting-load amplitudes about the fitted mean."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = rec["t"]
+    w0, w1 = entry["wave_loads"]["window"]
+    omega = 2 * math.pi / scene.wavemaker.period
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.6), sharex=True)
+    units = {"Fx": "N / m", "Fy": "N / m", "M_B": "N m / m"}
+    for ax, (column, _) in zip(axes, LOADS):
+        r = entry["wave_loads"][column]
+        ax.plot(t, rec[column], lw=1.0, label=f"{spec.name}: {column}")
+        tw = t[(t >= w0) & (t <= w1)]
+        p, q, c = harmonic_coefficients(tw, rec[column][(t >= w0) & (t <= w1)], omega)
+        ax.plot(tw, p * np.sin(omega * tw) + q * np.cos(omega * tw) + c, "k", lw=0.7,
+                label=f"harmonic fit, +-{r['amplitude']:.3g}")
+        for key, style, what in (("potential_flow", "--", "potential flow"),
+                                 ("potential_flow_tank", ":", "potential flow in this tank")):
+            th = entry.get(key, {}).get("exciting", {}).get(column)
+            if th is not None:
+                ax.hlines([r["mean"] + th["amplitude"], r["mean"] - th["amplitude"]], w0, w1, colors="k",
+                          linestyles=style, lw=0.8, label=f"{what} +-{th['amplitude']:.3g}")
+        ax.axvline(w0, color="0.6", lw=0.8)
+        ax.set_ylabel(f"{column} ({units[column]})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle(f"{spec.name}: wave loads, held (T = {scene.wavemaker.period:.3g} s)")
+    fig.tight_layout()
+    fig.savefig(run_dir / f"loads_{spec.name}.png", dpi=110)
     plt.close(fig)
 
 

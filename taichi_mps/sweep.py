@@ -146,6 +146,13 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                     row[f"{name}.{dof}_rao"] = r["rao"]
                     if f"{dof}_rao" in b.get("potential_flow", {}):
                         row[f"{name}.{dof}_rao_potential_flow"] = b["potential_flow"][f"{dof}_rao"]
+                for column, r in b.get("wave_loads", {}).items():       # a body held in the waves
+                    if column != "window":
+                        row[f"{name}.{column}_amplitude"] = r["amplitude"]
+                        for theory, suffix in (("potential_flow", "potential_flow"), ("potential_flow_tank", "tank")):
+                            th = b.get(theory, {}).get("exciting", {}).get(column)
+                            if th is not None:
+                                row[f"{name}.{column}_amplitude_{suffix}"] = th["amplitude"]
                 if "decay" in b:
                     row[f"{name}.period"] = b["decay"]["period"]
                 if "forced" in b:

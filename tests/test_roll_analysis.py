@@ -578,3 +578,42 @@ def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
     assert e["roll"]["min"] == pytest.approx(-22.0, abs=0.5)
     assert "roll_note" in entry
     assert (tmp_path / "motion_box.png").stat().st_size > 10_000
+
+
+def test_a_body_held_in_waves_gets_its_wave_loads_against_the_exciting_loads(tmp_path):
+    """The paper's box held in its waves (``free: []``): Fx, Fy and M_B fitted at the wave frequency over
+    the window (amplitudes and means back within 0.5 %, phase against the incident wave at G), potential
+    flow's exciting loads beside them in open water and in the tank, and ``loads_box.png`` instead of a
+    flat roll plot (one left from an earlier analysis is removed).  (A run at dp = 0.02, T = 1.2 s, H = 0.06 m gave Fx / Fy / M_B 12.5 /
+    36.8 / 1.00 against the tank theory's 11.6 / 38.1 / 0.922, phases within 0.01 T.)"""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies, body_theory
+    from taichi_mps.wavemaker import paddle_motion
+
+    scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": []})
+    piston = paddle_motion(scene)
+    t = np.arange(0, 10, 0.01)
+    fx = 3.0 * np.sin(piston.omega * t + 0.3)
+    fy = 147.0 + 20.0 * np.sin(piston.omega * t - 1.1)
+    mb = 0.5 + 1.2 * np.cos(piston.omega * t)
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 1.05, 0.9, 0.0, 0, 0, 0, fx[k], fy[k], mb[k]])
+    (tmp_path / "roll_box.png").write_bytes(b"stale")
+    entry = analyze_bodies(tmp_path, scene)["box"]
+    loads = entry["wave_loads"]
+    assert loads["Fx"]["amplitude"] == pytest.approx(3.0, rel=0.005)
+    assert loads["Fy"]["amplitude"] == pytest.approx(20.0, rel=0.005) and loads["Fy"]["mean"] == pytest.approx(147.0, rel=1e-3)
+    assert loads["M_B"]["amplitude"] == pytest.approx(1.2, rel=0.005) and loads["M_B"]["mean"] == pytest.approx(0.5, abs=0.01)
+    box = body_theory(scene.bodies[0], scene)
+    a = 0.5 * scene.wavemaker.height
+    assert entry["potential_flow"]["exciting"]["M_B"]["amplitude"] == pytest.approx(
+        abs(box.coefficients(piston.omega).exciting[2]) * a, rel=1e-9)
+    assert set(entry["potential_flow_tank"]["exciting"]) == {"Fx", "Fy", "M_B"}
+    assert (tmp_path / "loads_box.png").stat().st_size > 10_000
+    assert not (tmp_path / "roll_box.png").exists()

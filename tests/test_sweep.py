@@ -161,3 +161,21 @@ def test_a_solitary_wave_height_sweep_gathers_the_runup_against_synolakis(tmp_pa
     assert rows[2]["edge.highest"] == pytest.approx(0.7 * rows[2]["edge.runup_synolakis"])
     assert not any(k.endswith((".height", ".period")) for r in rows for k in r)
     assert (tmp_path / "runup_edge.png").stat().st_size > 10_000
+
+
+def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
+    """A body held in the waves: the sweep's table takes each load's amplitude and both theories'."""
+    import taichi_mps.analysis
+    from taichi_mps.sweep import gather
+
+    results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0], "M_B": {"amplitude": T}},
+                                      "potential_flow": {"exciting": {"M_B": {"amplitude": 2 * T}}},
+                                      "potential_flow_tank": {"exciting": {"M_B": {"amplitude": 3 * T}}}}}}
+               for T in (0.8, 1.2)}
+    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+    outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
+    rows = gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "bodies[0].inertia", list(results), {},
+                  outcomes)["variants"]
+    assert [r["box.M_B_amplitude"] for r in rows] == [0.8, 1.2]
+    assert rows[1]["box.M_B_amplitude_potential_flow"] == 2.4 and rows[1]["box.M_B_amplitude_tank"] == pytest.approx(3.6)
