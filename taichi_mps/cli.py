@@ -392,7 +392,8 @@ def _print_bodies(result, scene) -> None:
                 for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):
                     th = b.get(key, {}).get("exciting", {}).get(column)
                     if th is not None:
-                        line += f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
+                        line += (f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
+                                 if th["phase_periods"] is not None else f"; {what} 0")
                 print(line + (" (N/m)" if column != "M_B" else " (N m/m)"))
         if "window_end_note" in b:
             print(f"{name}: {b['window_end_note']}")

@@ -742,9 +742,13 @@ def _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro):
         if box is None:
             continue
         c = box.coefficients(piston.omega)
+        scale = max(abs(c.exciting[0]), abs(c.exciting[1])) * max(spec.extent) * a
         theory = {}
         for column, mode in LOADS:
             v = c.exciting[MODES.index(mode)] * a
+            if abs(v) <= 1e-9 * scale:            # a circle's moment about its centre: none, and no phase
+                theory[column] = {"amplitude": 0.0, "phase_periods": None}
+                continue
             lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)
             theory[column] = {"amplitude": float(abs(v)), "phase_periods": float(-lag + math.floor(lag + 0.5))}
         entry.setdefault(key, {})["exciting"] = theory
