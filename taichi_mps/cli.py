@@ -196,7 +196,7 @@ LINEAR_ROLL_LIMIT_DEG = 10.0
 def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     """What linear potential flow expects of the body: its natural heave period (heave free), its natural
     roll period (G held; where it has a roll stiffness) and, in the scene's waves, the amplitudes of its
-    free degrees of freedom, in open water and in this tank."""
+    free degrees of freedom, or held the wave loads on it, in open water and in this tank."""
     from .roll_analysis import body_theory, potential_flow_decay, potential_flow_response
     from .wavemaker import wavenumber
 
@@ -238,6 +238,17 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
                      for dof, v in xi.items()]
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
                          + ", ".join(parts))
+    elif w is not None and w.wave == "regular" and not body.free and body.motion is None:
+        from .potential_flow import MODES
+
+        omega = 2 * math.pi / w.period
+        for label, theory in (("potential flow, held in these waves", box),
+                              ("  in this tank", body_theory(body, scene, tank=True))):
+            if theory is None:
+                continue
+            x = theory.coefficients(omega).exciting * 0.5 * w.height
+            lines.append(f"{label}: wave loads Fx {abs(x[MODES.index('surge')]):.3g} N/m, Fy "
+                         f"{abs(x[MODES.index('heave')]):.3g} N/m, M_B {abs(x[MODES.index('roll')]):.3g} N m/m")
     elif w is None and body.free and body.motion is None and "roll" in body.free and rolls:
         tank = body_theory(body, scene, tank=True)
         if tank is not None:

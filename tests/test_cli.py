@@ -77,6 +77,19 @@ def test_check_previews_the_potential_flow_response_of_a_body():
     assert abs(float(line.split("roll")[1].split()[0]) - 2.36) < 0.01
 
 
+def test_check_previews_the_wave_loads_on_a_held_body():
+    """The paper's box held in its waves: the wave moment on it is REFERENCE.md 4's 49.45 N m per metre
+    of wave amplitude at T = 0.8 s, 0.717 N m/m for a = 0.0145 m, printed within 1 %, and the tank's
+    loads beside it."""
+    r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml",
+                        "--set", "bodies[0].free=[]"],
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+    assert r.returncode == 0, r.stderr
+    line = next(x for x in r.stdout.splitlines() if "held in these waves" in x)
+    assert abs(float(line.split("M_B")[1].split()[0]) / (49.45 * 0.0145) - 1) < 0.01, line
+    assert any("in this tank: wave loads Fx" in x for x in r.stdout.splitlines())
+
+
 def test_check_previews_a_circles_heave_and_skips_the_roll_it_has_no_stiffness_for():
     """The half-immersed cylinder in waves: G at its centre gives no roll stiffness, so no roll line; its
     heave by the boundary elements, in open water and in this tank."""
