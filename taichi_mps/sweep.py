@@ -149,6 +149,8 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                 for column, r in b.get("wave_loads", {}).items():       # a body held in the waves
                     if column != "window":
                         row[f"{name}.{column}_amplitude"] = r["amplitude"]
+                        if "per_wave_amplitude" in r:
+                            row[f"{name}.{column}_per_wave"] = r["per_wave_amplitude"]
                         for theory, suffix in (("potential_flow", "potential_flow"), ("potential_flow_tank", "tank")):
                             th = b.get(theory, {}).get("exciting", {}).get(column)
                             if th is not None:
@@ -183,7 +185,51 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
     _plot_rao(out, key, rows, scene_path, overrides)
     _plot_translation_rao(out, key, rows, scene_path, overrides)
     _plot_solitary_runup(out, key, rows)
+    _plot_wave_loads(out, key, rows, scene_path, overrides)
     return summary
+
+
+def _plot_wave_loads(out: Path, key: str, rows: list[dict], scene_path: str, overrides: dict):
+    """``loads_<body>.png`` for each body held in the sweep's waves: Fx, Fy and M_B per unit wave
+    amplitude against potential flow's exciting loads (open water, and the tank where that form
+    applies)."""
+    from .roll_analysis import LOADS
+
+    names = sorted({k.split(".")[0] for row in rows for k in row if k.endswith("_per_wave")})
+    if not names:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .potential_flow import MODES
+
+    scene = load_scene(scene_path, overrides)
+    for name in names:
+        spec = next(b for b in scene.bodies if b.name == name)
+        values = sorted({r["value"] for r in rows if any(k.startswith(f"{name}.") and k.endswith("_per_wave") for k in r)})
+        curves = list(_theory_curves(spec, scene, key, values,
+                                     lambda box, T, h: np.abs(box.coefficients(2 * math.pi / T).exciting)))
+        fig, axes = plt.subplots(3, 1, figsize=(6.5, 8), sharex=True)
+        for ax, (column, mode) in zip(axes, LOADS):
+            pts = [(r["value"], r[f"{name}.{column}_per_wave"]) for r in rows if f"{name}.{column}_per_wave" in r]
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label="MPS")
+            top = max([p[1] for p in pts] + [0.0])
+            for tank, style, label, grid, loads in curves:
+                ax.plot(grid, [v[MODES.index(mode)] for v in loads], style, lw=0.9, label=label)
+                if not tank:
+                    top = max([top] + [v[MODES.index(mode)] for v in loads])
+            if curves and ax.get_ylim()[1] > 2.0 * top > 0:
+                ax.set_ylim(0, 2.0 * top)        # a cavity resonance of the tank theory would flatten the rest
+            ax.set_ylabel(f"{column} / a ({'N m' if column == 'M_B' else 'N'} / m per m)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[-1].set_xlabel("wave period T (s)" if key == "wavemaker.period" else key)
+        fig.suptitle(f"{name}: wave loads, held")
+        fig.tight_layout()
+        fig.savefig(out / f"loads_{name}.png", dpi=110)
+        plt.close(fig)
 
 
 def _plot_solitary_runup(out: Path, key: str, rows: list[dict]):

@@ -164,11 +164,14 @@ def test_a_solitary_wave_height_sweep_gathers_the_runup_against_synolakis(tmp_pa
 
 
 def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
-    """A body held in the waves: the sweep's table takes each load's amplitude and both theories'."""
+    """A body held in the waves: the sweep's table takes each load's amplitude and both theories', and
+    ``loads_box.png`` plots them per unit wave amplitude (a swept key other than the period draws no
+    theory curve, which keeps the test short)."""
     import taichi_mps.analysis
     from taichi_mps.sweep import gather
 
-    results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0], "M_B": {"amplitude": T}},
+    results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0],
+                                                     "M_B": {"amplitude": T, "per_wave_amplitude": T / 0.0145}},
                                       "potential_flow": {"exciting": {"M_B": {"amplitude": 2 * T}}},
                                       "potential_flow_tank": {"exciting": {"M_B": {"amplitude": 3 * T}}}}}}
                for T in (0.8, 1.2)}
@@ -179,3 +182,28 @@ def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
                   outcomes)["variants"]
     assert [r["box.M_B_amplitude"] for r in rows] == [0.8, 1.2]
     assert rows[1]["box.M_B_amplitude_potential_flow"] == 2.4 and rows[1]["box.M_B_amplitude_tank"] == pytest.approx(3.6)
+    assert (tmp_path / "loads_box.png").stat().st_size > 10_000
+
+
+def test_a_held_body_period_sweep_draws_the_exciting_loads(tmp_path, monkeypatch):
+    """Swept over the period, the loads plot draws potential flow's exciting loads in open water and in
+    the tank (the box's eigenfunction expansion, cheap enough to draw whole)."""
+    import taichi_mps.analysis
+    import taichi_mps.potential_flow
+    from taichi_mps.sweep import gather
+
+    calls = []
+    real = taichi_mps.potential_flow.FloatingBox.coefficients
+    monkeypatch.setattr(taichi_mps.potential_flow.FloatingBox, "coefficients",
+                        lambda self, omega: calls.append(omega) or real(self, omega))
+    results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0],
+                                                     **{c: {"amplitude": 1.0, "per_wave_amplitude": 50.0}
+                                                        for c in ("Fx", "Fy", "M_B")}}}}}
+               for T in (0.8, 1.2)}
+    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+    outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
+    gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "wavemaker.period", list(results),
+           {"bodies[0].free": []}, outcomes)
+    assert len(calls) == 60 + 120                          # open water and the tank, all three loads at once
+    assert (tmp_path / "loads_box.png").stat().st_size > 10_000
