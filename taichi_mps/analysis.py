@@ -239,7 +239,8 @@ def _analyze_solitary(result, scene, t, rows, start, end, records=None):
     :func:`crest_centroid`, against Boussinesq's wave of the target height and ``c = sqrt(g (h + H))``,
     within :func:`solitary_window`; over the beach only as measured, since the wave shoals there; a note
     where the reflected front is already back as the crest passes (the mirrored wave ``sech^2(2 kappa
-    (x_far - x))`` over 2 % of H), and the bodies that lay over a gauge (``covered_by``).  The celerity
+    (x_far - x))`` over 2 % of H, ``x_far`` the far end or the nearer upstream face of a body beyond the
+    gauge), and the bodies that lay over a gauge (``covered_by``).  The celerity
     from the first and last gauges over the constant depth with neither, and each runup gauge's highest
     edge against Synolakis's law."""
     from .wavemaker import paddle_motion, synolakis_runup
@@ -252,14 +253,16 @@ def _analyze_solitary(result, scene, t, rows, start, end, records=None):
     crests = []
     for g in (g for g in scene.gauges if g.type == "elevation"):
         eta = _column(rows, g.name)
-        t0, t1 = solitary_window(motion, g.x, far)
+        # the nearest reflector down the tank: the far end, or the upstream face of a body beyond the gauge
+        ahead = min([far] + [b.x_range[0] for b in scene.bodies if b.x_range[0] > g.x])
+        t0, t1 = solitary_window(motion, g.x, ahead)
         t0, t1 = (start if start is not None else t0), (end if end is not None else t1)
         tw, ew = _window(t, eta, t0, t1)
         entry = {"x": g.x, "window": [t0, t1], "arrival_theory": motion.arrival(g.x), "height_theory": w.height}
-        share = 1.0 / math.cosh(2.0 * motion.kappa * max(far - g.x, 0.0)) ** 2
+        share = 1.0 / math.cosh(2.0 * motion.kappa * max(ahead - g.x, 0.0)) ** 2
         if share > 0.02 and not (scene.beach is not None and g.x > scene.beach.start):
-            entry["reflection_note"] = (f"the wave's front, reflected from x = {far:g} m, is back here as its crest "
-                                        f"passes: Boussinesq's wave gives it {share:.0%} of H at that time")
+            entry["reflection_note"] = (f"the wave's front, reflected from x = {ahead:.4g} m, is back here as its "
+                                        f"crest passes: Boussinesq's wave gives it {share:.0%} of H at that time")
         if tw.size < 3 or t[-1] < motion.arrival(g.x):
             entry["note"] = (f"the crest reaches x = {g.x:g} m at about {motion.arrival(g.x):.3g} s, and the record "
                              f"ends at {t[-1]:.3g} s")

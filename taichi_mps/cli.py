@@ -395,6 +395,11 @@ def _print_bodies(result, scene) -> None:
                      f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
             print(f"{name}: over the record, " + ", ".join(parts) + (" (surge and heave from the start)"
                                                                     if set(b["extremes"]) - {"roll"} else ""))
+        if "peak_loads" in b:
+            for column, r in b["peak_loads"].items():
+                print(f"{name}: {column} from its level before the wave, {r['level']:.4g}: up {r['rise']:.3g} at "
+                      f"{r['t_rise']:.3g} s, down {-r['fall']:.3g} at {r['t_fall']:.3g} s"
+                      + (" (N/m)" if column != "M_B" else " (N m/m)"))
         if "wave_loads" in b:
             for column, r in b["wave_loads"].items():
                 if column == "window":

@@ -669,9 +669,11 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
-        if (not spec.free and spec.motion is None and scene.wavemaker is not None
-                and scene.wavemaker.wave == "regular"):
-            _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
+        if not spec.free and spec.motion is None and scene.wavemaker is not None:
+            if scene.wavemaker.wave == "regular":
+                _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
+            else:
+                entry["peak_loads"] = solitary_peak_loads(spec, scene, rec)
         if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
             entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
         if spec.free:
@@ -752,6 +754,28 @@ def _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro):
             lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)
             theory[column] = {"amplitude": float(abs(v)), "phase_periods": float(-lag + math.floor(lag + 0.5))}
         entry.setdefault(key, {})["exciting"] = theory
+
+
+def solitary_peak_loads(spec, scene, rec) -> dict:
+    """A held body's loads as a solitary wave passes: per load (Fx, Fy, M_B) the largest rise and fall
+    from its level before the wave (the median over the record from 0.2 s, past the start-up, to the
+    arrival of the wave's front at G: 3.8 / kappa ahead of the crest), with their times (from 0.2 s), and
+    that level."""
+    from .wavemaker import SOLITARY_START, paddle_motion
+
+    motion = paddle_motion(scene)
+    t = rec["t"]
+    front = motion.arrival(spec.gravity_centre[0]) - SOLITARY_START / (motion.kappa * motion.celerity)
+    before = (t >= 0.2) & (t < front)
+    out = {}
+    for column, _ in LOADS:
+        y = rec[column]
+        level = float(np.median(y[before])) if before.any() else float(y[0])
+        d = np.where(t >= 0.2, y - level, 0.0)            # the first 0.2 s are the start-up's
+        hi, lo = int(np.argmax(d)), int(np.argmin(d))
+        out[column] = {"level": level, "rise": float(d[hi]), "t_rise": float(t[hi]),
+                       "fall": float(d[lo]), "t_fall": float(t[lo])}
+    return out
 
 
 def motion_extremes(spec, rec) -> dict:

@@ -617,3 +617,34 @@ def test_a_body_held_in_waves_gets_its_wave_loads_against_the_exciting_loads(tmp
     assert set(entry["potential_flow_tank"]["exciting"]) == {"Fx", "Fy", "M_B"}
     assert (tmp_path / "loads_box.png").stat().st_size > 10_000
     assert not (tmp_path / "roll_box.png").exists()
+
+
+def test_a_body_held_in_a_solitary_wave_gets_its_peak_loads(tmp_path):
+    """A box held at 2.0 m as a solitary wave passes (a run at dp = 0.01 rose 13.6 N/m in Fx and 58.4 N/m
+    in Fy from 61.2): each load's largest rise and fall from its level before the wave, and when."""
+    import csv
+
+    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.config import load_scene
+    from taichi_mps.roll_analysis import analyze_bodies
+
+    scene = load_scene("scenes/solitary_runup.yaml", {"bodies": [{"name": "box", "size": [0.2, 0.06],
+                                                                  "center": [2.0, 0.2], "density": 500.0}]})
+    t = np.arange(0, 3.5, 0.01)
+    bump = np.exp(-((t - 2.6) / 0.2) ** 2)
+    fx = 13.0 * np.exp(-((t - 2.5) / 0.15) ** 2) - 10.0 * np.exp(-((t - 3.0) / 0.15) ** 2)
+    fy = np.where(t > 0.05, 61.0 + 58.0 * bump, 0.0)                # the first output row carries no load
+    with open(tmp_path / "bodies.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(BODY_COLUMNS)
+        for k in range(t.size):
+            out.writerow([t[k], "box", 2.0, 0.2, 0.0, 0, 0, 0, fx[k], fy[k], 0.0])
+    peaks = analyze_bodies(tmp_path, scene)["box"]["peak_loads"]
+    assert peaks["Fy"]["level"] == pytest.approx(61.0, abs=0.01)
+    # bodies.csv holds each load as its mean over the output interval: read back at the rows' times, a
+    # peak moves by up to one interval and loses a little of its top
+    assert peaks["Fy"]["rise"] == pytest.approx(58.0, rel=0.005) and peaks["Fy"]["t_rise"] == pytest.approx(2.6, abs=0.011)
+    assert peaks["Fy"]["fall"] == pytest.approx(0.0, abs=0.01)            # not the empty first row
+    assert peaks["Fx"]["rise"] == pytest.approx(13.0, rel=0.005) and peaks["Fx"]["t_rise"] == pytest.approx(2.5, abs=0.011)
+    assert peaks["Fx"]["fall"] == pytest.approx(-10.0, rel=0.005) and peaks["Fx"]["t_fall"] == pytest.approx(3.0, abs=0.011)
+    assert "wave_loads" not in analyze_bodies(tmp_path, scene)["box"]
