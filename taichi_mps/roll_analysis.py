@@ -599,13 +599,12 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             entry["waves_note"] = ("a solitary wave passes: there is no steady response, and the extremes are "
                                    "the record's")
         elif spec.free and scene.wavemaker is not None:
-            from .wavemaker import group_velocity, paddle_motion
+            from .wavemaker import paddle_motion
 
             w = scene.wavemaker
             piston = paddle_motion(scene)
             x = spec.gravity_centre[0]
-            arrival = piston.ramp_time + x / group_velocity(w.period, scene.water.depth, scene.physics.gravity)
-            t0 = start if start is not None else arrival + w.period
+            t0 = steady_window_start(spec, scene, start)
             left = open_tank_left(spec, rec, scene)
             if end is None and left is not None and left[1] < t1:
                 t1 = left[1]
@@ -709,19 +708,31 @@ LOADS = (("Fx", "surge"), ("Fy", "heave"), ("M_B", "roll"))
 """The ``bodies.csv`` load columns and the potential-flow modes they answer to."""
 
 
+def steady_window_start(spec, scene, start=None) -> float:
+    """Where a body's steady window in regular waves starts: ``start`` where given, else the wave's
+    arrival at G (the ramp, then the group velocity from the paddle) plus a period."""
+    from .wavemaker import group_velocity, paddle_motion
+
+    if start is not None:
+        return start
+    w = scene.wavemaker
+    arrival = paddle_motion(scene).ramp_time + spec.gravity_centre[0] / group_velocity(
+        w.period, scene.water.depth, scene.physics.gravity)
+    return arrival + w.period
+
+
 def _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro):
     """A body held in regular waves: the wave loads on it, ``wave_loads`` {Fx, Fy, M_B: amplitude (N/m or
     N m/m), mean and phase against the linear incident wave at G, in periods}, from a harmonic fit over
     the window from the wave's arrival at G plus a period; beside them potential flow's exciting loads
     (``potential_flow["exciting"]``, open water, and ``potential_flow_tank["exciting"]`` where the tank
     form applies: the diffraction loads on the held hull, REFERENCE.md 4's wave moment for the box)."""
-    from .wavemaker import group_velocity, paddle_motion
+    from .wavemaker import paddle_motion
 
     w = scene.wavemaker
     piston = paddle_motion(scene)
     x = spec.gravity_centre[0]
-    t0 = start if start is not None else (piston.ramp_time + x / group_velocity(w.period, scene.water.depth,
-                                                                                 scene.physics.gravity) + w.period)
+    t0 = steady_window_start(spec, scene, start)
     if t0 >= t1 - w.period:
         entry["waves_note"] = (f"no steady wave loads: the window would start at {t0:.3g} s (the wave's arrival "
                                f"at x = {x:.3g} m plus a period) and the record ends at {t1:.3g} s")

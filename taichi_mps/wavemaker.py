@@ -16,6 +16,7 @@
 """
 from __future__ import annotations
 
+import functools
 import math
 
 
@@ -241,12 +242,19 @@ def synolakis_runup(height: float, depth: float, slope: float) -> dict:
             "breaking_limit_height_ratio": limit, "breaks": height / depth >= limit}
 
 
+@functools.lru_cache(maxsize=16)
+def _solitary_motion(height: float, depth: float, gravity: float) -> SolitaryMotion:
+    """One :class:`SolitaryMotion` per wave (its trajectory is integrated once; check, the solver and
+    analyze ask for it several times, and nothing changes it after it is made)."""
+    return SolitaryMotion(height, depth, gravity)
+
+
 def paddle_motion(scene) -> PistonMotion:
     """The wave-maker motion of a scene (``wavemaker.type``: piston or flap; ``wavemaker.wave: solitary``
     a :class:`SolitaryMotion`)."""
     w = scene.wavemaker
     if w.wave == "solitary":
-        return SolitaryMotion(w.height, scene.water.depth, scene.physics.gravity)
+        return _solitary_motion(w.height, scene.water.depth, scene.physics.gravity)
     if w.period is None:
         raise ValueError("regular waves need wavemaker.period")
     if w.type == "flap":
