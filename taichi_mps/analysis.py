@@ -212,7 +212,7 @@ def solitary_window(motion, x, far_end) -> tuple[float, float]:
     c = motion.celerity
     arrive = motion.arrival(x)
     back = motion.crest_time + (2.0 * far_end - x) / c
-    return arrive - SOLITARY_LEAD / (motion.kappa * c), 0.5 * (arrive + back)
+    return motion.front_arrival(x), 0.5 * (arrive + back)
 
 
 def crest_centroid(t, eta, i, level: float = 0.8) -> float:
@@ -229,9 +229,6 @@ def crest_centroid(t, eta, i, level: float = 0.8) -> float:
     w = eta[lo:hi + 1] - half
     return float(np.sum(t[lo:hi + 1] * w) / np.sum(w)) if np.sum(w) > 0 else float(t[i])
 
-
-#: kappa times the lead, ahead of the crest, from which a gauge's solitary-wave window starts
-SOLITARY_LEAD = 3.8
 
 
 def _analyze_solitary(result, scene, t, rows, start, end, records=None):

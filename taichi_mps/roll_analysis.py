@@ -772,11 +772,11 @@ def solitary_peak_loads(spec, scene, rec) -> dict:
     from its level before the wave (the median over the record from 0.2 s, past the start-up, to the
     arrival of the wave's front at G: 3.8 / kappa ahead of the crest), with their times (from 0.2 s), and
     that level."""
-    from .wavemaker import SOLITARY_START, paddle_motion
+    from .wavemaker import paddle_motion
 
     motion = paddle_motion(scene)
     t = rec["t"]
-    front = motion.arrival(spec.gravity_centre[0]) - SOLITARY_START / (motion.kappa * motion.celerity)
+    front = motion.front_arrival(spec.gravity_centre[0])
     before = (t >= 0.2) & (t < front)
     out = {}
     for column, _ in LOADS:

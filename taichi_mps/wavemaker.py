@@ -212,6 +212,11 @@ class SolitaryMotion:
         """When the target crest passes ``x``, s."""
         return self.crest_time + x / self.celerity
 
+    def front_arrival(self, x: float) -> float:
+        """When the wave's front, ``SOLITARY_START / kappa`` ahead of its crest (sech^2 = 0.002), passes
+        ``x``, s."""
+        return self.arrival(x) - SOLITARY_START / (self.kappa * self.celerity)
+
     def displacement(self, t: float) -> float:
         """X(t) by cubic Hermite interpolation of the integrated trajectory and its speed at the nodes
         (so it and :meth:`velocity` agree to the integration's accuracy)."""
