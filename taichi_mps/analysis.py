@@ -297,6 +297,180 @@ def _analyze_solitary(result, scene, t, rows, start, end, records=None):
                         "stroke": motion.stroke, "crest_time": motion.crest_time}
 
 
+#: an irregular sea's spectra: Welch segments of this many peak periods (a resolution of an eighth of the
+#: peak frequency), half overlapping, Hann-windowed
+WELCH_PEAK_PERIODS = 8
+
+
+def irregular_arrival(motion, x: float) -> float:
+    """When an irregular sea is established at ``x``: the ramp, the travel at the group velocity of the
+    frequency below which 90 % of the target's variance lies (the slower, shorter components carry the
+    last tenth), and one peak period."""
+    cumulative = np.cumsum(motion.amplitudes ** 2)
+    f90 = float(motion.frequencies[int(np.searchsorted(cumulative, 0.9 * cumulative[-1]))])
+    from .wavemaker import group_velocity
+
+    cg = group_velocity(1.0 / f90, motion.depth, motion.gravity)
+    return motion.ramp_time + x / cg + motion.period
+
+
+def welch_cross_spectrum(t, a, b, segment: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided cross-spectral density ``S_ab`` (units of a times b per Hz) of two records on the same
+    uniform times by Welch's method: segments of ``segment`` seconds (or the record, if shorter), half
+    overlapping, each without its mean and Hann-windowed, ``conj(A) B`` averaged.  ``S_aa`` is real, and
+    its integral is the record's variance."""
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    dt = float(np.median(np.diff(t)))
+    n = max(8, min(a.size, int(round(segment / dt))))
+    step = max(1, n // 2)
+    window = np.hanning(n)
+    norm = dt / np.sum(window ** 2)
+    starts = list(range(0, a.size - n + 1, step)) or [0]
+    csd = np.zeros(n // 2 + 1, dtype=complex)
+    for s in starts:
+        fa = np.fft.rfft((a[s:s + n] - a[s:s + n].mean()) * window)
+        fb = np.fft.rfft((b[s:s + n] - b[s:s + n].mean()) * window)
+        csd += np.conj(fa) * fb
+    csd *= norm / len(starts)
+    csd[1:-1 if n % 2 == 0 else None] *= 2.0
+    return np.fft.rfftfreq(n, dt), csd
+
+
+def welch_spectrum(t, eta, segment: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided spectral density (m^2/Hz) of a uniformly sampled record by Welch's method
+    (:func:`welch_cross_spectrum` of the record with itself).  Its integral is the record's variance."""
+    f, s = welch_cross_spectrum(t, eta, eta, segment)
+    return f, s.real
+
+
+def spectral_peak_period(f, psd) -> float:
+    """1 / the peak frequency, refined by a parabola through the largest value and its neighbours."""
+    i = int(np.argmax(psd))
+    fp = f[i]
+    if 0 < i < f.size - 1:
+        a, b, c = psd[i - 1], psd[i], psd[i + 1]
+        den = a - 2 * b + c
+        if den < 0:
+            fp = f[i] + 0.5 * (a - c) / den * (f[1] - f[0])
+    return 1.0 / fp if fp > 0 else math.nan
+
+
+def zero_down_crossing_heights(t, eta) -> np.ndarray:
+    """The heights (crest minus trough) of the zero-down-crossing waves of a record without its mean."""
+    eta = np.asarray(eta, dtype=float) - np.mean(eta)
+    downs = np.flatnonzero((eta[:-1] >= 0) & (eta[1:] < 0))
+    return np.array([eta[a:b + 1].max() - eta[a:b + 1].min() for a, b in zip(downs[:-1], downs[1:])])
+
+
+def irregular_statistics(t, eta, theory, motion) -> dict:
+    """A gauge's record of an irregular sea against linear theory's on the same times: the significant
+    height ``H_m0 = 4 sqrt(m0)`` (m0 the record's variance) of both, the peak period and mean period
+    ``T_m01 = m0 / m1`` of their Welch spectra, the zero-down-crossing H_1/3 and H_max, and the
+    correlation of the two records (1 where each wave arrives when and as high as theory says)."""
+    f, psd = welch_spectrum(t, eta, WELCH_PEAK_PERIODS * motion.period)
+    _, psd_theory = welch_spectrum(t, theory, WELCH_PEAK_PERIODS * motion.period)
+    band = (f >= motion.frequencies[0] - motion.df) & (f <= motion.frequencies[-1] + motion.df)
+    df = f[1] - f[0]
+
+    def mean_period(p):
+        m0, m1 = np.sum(p[band]) * df, np.sum(f[band] * p[band]) * df
+        return float(m0 / m1) if m1 > 0 else math.nan
+
+    heights = np.sort(zero_down_crossing_heights(t, eta))[::-1]
+    third = heights[:max(1, heights.size // 3)] if heights.size else heights
+    hm0 = 4.0 * float(np.std(eta))
+    hm0_theory = 4.0 * float(np.std(theory))
+    corr = float(np.corrcoef(eta - np.mean(eta), theory - np.mean(theory))[0, 1]) if np.std(theory) > 0 else math.nan
+    return {"Hm0": hm0, "Hm0_theory": hm0_theory, "Hm0_error": hm0 / hm0_theory - 1.0 if hm0_theory > 0 else None,
+            "Tp": spectral_peak_period(f[band], psd[band]), "Tp_theory": spectral_peak_period(f[band], psd_theory[band]),
+            "Tm01": mean_period(psd), "Tm01_theory": mean_period(psd_theory),
+            "H_one_third": float(np.mean(third)) if heights.size else math.nan,
+            "H_max": float(heights[0]) if heights.size else math.nan, "waves": int(heights.size),
+            "correlation": corr, "spectrum": {"f": f, "measured": psd, "theory": psd_theory}}
+
+
+def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None):
+    """Each elevation gauge's record of an irregular sea, from when the sea is established there
+    (:func:`irregular_arrival`) to the end, against linear theory's superposition at the gauge on the
+    same times (the same components and phases, so the comparison is wave by wave, not only
+    statistical) and the target spectrum.  The spectra go to ``spectra.csv``."""
+    from .wavemaker import paddle_motion
+
+    motion = paddle_motion(scene)
+    t_end = end if end is not None else float(t[-1])
+    spectra = {}
+    for g in gauges:
+        t0 = start if start is not None else irregular_arrival(motion, g.x)
+        tw, eta = _window(t, _column(rows, g.name), t0, t_end)
+        entry = {"x": g.x, "window": [t0, t_end]}
+        if tw.size < 16 or tw[-1] - tw[0] < 2 * motion.period:
+            entry["note"] = (f"no record of the established sea: it reaches x = {g.x:g} m at about {t0:.3g} s and "
+                             f"the window ends at {t_end:.3g} s")
+        else:
+            stats = irregular_statistics(tw, eta, motion.linear_elevation(g.x, tw), motion)
+            spectra[g.name] = stats.pop("spectrum")
+            entry.update(stats, Hm0_target=motion.height, Tp_target=motion.period,
+                         record_peak_periods=float((tw[-1] - tw[0]) / motion.period))
+        _flag_covered(entry, scene, records, g.x, t0, t_end)
+        result["gauges"][g.name] = entry
+    fs = np.asarray(motion.frequencies)
+    m0 = float(np.sum(motion.amplitudes ** 2) / 2)
+    result["theory"] = {"wave": "irregular", "spectrum": "JONSWAP", "Hm0": motion.height, "Tp": motion.period,
+                        "gamma": motion.gamma, "components": int(fs.size), "band_hz": [float(fs[0]), float(fs[-1])],
+                        "seed": motion.seed, "repeat_period": motion.repeat_period, "m0": m0,
+                        "Tm01": float(m0 / (np.sum(fs * motion.amplitudes ** 2) / 2)),
+                        "advance": motion.advance, "retreat": motion.retreat, "k_peak": motion.k, "kh_peak": motion.kh}
+    return motion, spectra
+
+
+def _write_spectra(run_dir, motion, spectra):
+    """``spectra.csv`` (frequency, the target density, then each gauge's measured and linear-theory Welch
+    densities, m^2/Hz, on the first gauge's frequencies: a gauge whose window differs is interpolated onto
+    them) and ``spectra.png``."""
+    import csv
+    import os
+
+    if not spectra:
+        return
+    names = list(spectra)
+    f = spectra[names[0]]["f"]
+    columns = [motion.spectrum(f)] + [np.interp(f, spectra[n]["f"], spectra[n][kind])
+                                      for n in names for kind in ("measured", "theory")]
+    path = run_dir / "spectra.csv"
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["f", "target"] + [f"{n}_{kind}" for n in names for kind in ("measured", "theory")])
+        for i in range(f.size):
+            w.writerow([repr(float(f[i]))] + [repr(float(c[i])) for c in columns])
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.4 * len(names) + 0.6), sharex=True, squeeze=False)
+    fine = np.linspace(0.0, motion.frequencies[-1] * 1.2, 600)
+    for ax, n in zip(axes[:, 0], names):
+        s = spectra[n]
+        ax.plot(s["f"], s["measured"] * 1e6, lw=1.3, label=f"{n}: measured")
+        ax.plot(s["f"], s["theory"] * 1e6, "k--", lw=0.9, label="linear theory, same window")
+        ax.plot(fine, motion.spectrum(fine) * 1e6, color="0.5", lw=0.9, label="target JONSWAP")
+        ax.set_ylabel("S (mm$^2$/Hz)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlim(0.0, motion.frequencies[-1] * 1.2)
+    axes[-1, 0].set_xlabel("f (Hz)")
+    fig.suptitle(f"spectra: JONSWAP H_m0 = {motion.height} m, T_p = {motion.period} s, gamma = {motion.gamma:g}")
+    fig.tight_layout()
+    fig.savefig(run_dir / "spectra.png", dpi=110)
+    plt.close(fig)
+
+
 def _plot_solitary(run_dir, t, rows, gauges, motion):
     """``gauges_theory.png`` for a solitary wave: each elevation gauge against Boussinesq's wave."""
     _plot_gauges(run_dir, t, {g.name: _column(rows, g.name) for g in gauges}, gauges,
@@ -451,6 +625,16 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
                 result["runup"][g.name] = {"highest": float(edge[i]), "time_of_highest": float(tw[i])}
     if scene.wavemaker is None or not (gauges or runup):
         write_json_atomic(run_dir / "analysis.json", result)
+        return json.loads(json.dumps(result))
+    if scene.wavemaker.wave == "irregular":
+        motion, spectra = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)
+        write_json_atomic(run_dir / "analysis.json", result)
+        if gauges:
+            _write_spectra(run_dir, motion, spectra)
+            _plot_gauges(run_dir, t, {g.name: _column(rows, g.name) for g in gauges}, gauges,
+                         lambda x: motion.linear_elevation(x, t), "linear theory (no ramp)",
+                         f"irregular sea against linear theory: JONSWAP H_m0 = {motion.height} m, "
+                         f"T_p = {motion.period} s", {n: e.get("covered_by", {}) for n, e in result["gauges"].items()})
         return json.loads(json.dumps(result))
     if scene.wavemaker.wave == "solitary":
         _analyze_solitary(result, scene, t, rows, start, end, records)

@@ -114,6 +114,27 @@ def cmd_check(args) -> int:
                   f"beach (R/h = 2.831 sqrt(cot b) (H/h)^1.25; non-breaking below H/h = "
                   f"{law['breaking_limit_height_ratio']:.3g}); the crest reaches its toe at "
                   f"{p.arrival(scene.beach.start):.3g} s")
+    elif scene.wavemaker is not None and scene.wavemaker.wave == "irregular":
+        from .analysis import irregular_arrival
+        from .wavemaker import paddle_motion
+
+        w = scene.wavemaker
+        p = paddle_motion(scene)
+        wl = 2 * math.pi / p.k
+        shortest = 2 * math.pi / float(p.wavenumbers[-1])
+        print(f"  irregular sea    JONSWAP H_m0 = {w.height} m, T_p = {w.period} s, gamma = {w.gamma:g}; L_p = {wl:.4g} m, "
+              f"kh_p = {p.kh:.3g}, H_m0/L_p = {w.height / wl:.3g}, H_m0/dp = {w.height / dp:.3g}")
+        print(f"  components       {w.components} at f = {p.frequencies[0]:.4g}-{p.frequencies[-1]:.4g} Hz "
+              f"({w.band[0]:g}-{w.band[1]:g} f_p, every {p.df:.4g} Hz), seed {w.seed}; the motion repeats every "
+              f"{p.repeat_period:.4g} s; the shortest waves {shortest:.3g} m ({shortest / dp:.3g} spacings)")
+        print(f"  {w.type + ' stroke':17s}{p.retreat * 1000:.4g} mm back to {p.advance * 1000:.4g} mm forward at the still water "
+              f"level (the furthest over a repeat period)")
+        far = [g for g in scene.gauges if g.type == "elevation" and g.x is not None]
+        if far:
+            g = max(far, key=lambda g: g.x)
+            print(f"  record           the sea is established at x = {g.x:g} m ({g.name}) from about "
+                  f"{irregular_arrival(p, g.x):.3g} s: {(scene.time.end - irregular_arrival(p, g.x)) / w.period:.3g} "
+                  f"peak periods to t = {scene.time.end:g} s")
     elif scene.wavemaker is not None:
         from .wavemaker import paddle_motion
 
@@ -238,6 +259,19 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
                      for dof, v in xi.items()]
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
                          + ", ".join(parts))
+    elif w is not None and w.wave == "irregular" and body.free and body.motion is None:
+        from .roll_analysis import significant_response
+        from .wavemaker import paddle_motion
+
+        motion = paddle_motion(scene)
+        for label, theory in (("potential flow in this sea: significant", box),
+                              ("  in this tank", body_theory(body, scene, tank=True))):
+            if theory is None:
+                continue
+            sig = significant_response(theory, motion, body.free, body.body_mass, body.body_inertia, hydro["C44"])
+            lines.append(f"{label} " + ", ".join(f"roll {v:.3g} deg" if dof == "roll" else f"{dof} {v * 1000:.3g} mm"
+                                                 for dof, v in sig.items())
+                         + (" (twice the standard deviation, over the band)" if theory is box else ""))
     elif w is not None and w.wave == "regular" and not body.free and body.motion is None:
         from .potential_flow import MODES
 
@@ -372,6 +406,21 @@ def _print_solitary(result) -> None:
               + ("; the wave breaks on this beach (his law is for non-breaking waves)" if law["breaks"] else ""))
 
 
+def _print_irregular(result) -> None:
+    th = result["theory"]
+    for name, g in result["gauges"].items():
+        if "note" in g:
+            print(f"{name}: {g['note']}")
+            continue
+        print(f"{name}: H_m0 = {g['Hm0'] * 1000:.4g} mm (linear theory on the same window {g['Hm0_theory'] * 1000:.4g} mm, "
+              f"{g['Hm0_error']:+.1%}; target {th['Hm0'] * 1000:.4g} mm), T_p = {g['Tp']:.3g} s (theory {g['Tp_theory']:.3g}, "
+              f"target {th['Tp']:.3g}), T_m01 = {g['Tm01']:.3g} s (theory {g['Tm01_theory']:.3g}); H_1/3 = "
+              f"{g['H_one_third'] * 1000:.4g} mm, H_max = {g['H_max'] * 1000:.4g} mm over {g['waves']} waves; "
+              f"correlation with theory {g['correlation']:.3f} over {g['record_peak_periods']:.3g} peak periods")
+        if "covered_note" in g:
+            print(f"{name}: {g['covered_note']}")
+
+
 def _print_bodies(result, scene) -> None:
     for name, b in result.get("bodies", {}).items():
         if "decay" in b:
@@ -411,6 +460,23 @@ def _print_bodies(result, scene) -> None:
                         line += (f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
                                  if th["phase_periods"] is not None else f"; {what} 0")
                 print(line + (" (N/m)" if column != "M_B" else " (N m/m)"))
+        if "irregular" in b:
+            r = b["irregular"]
+            if "note" in r:
+                print(f"{name}: {r['note']}")
+            for dof in ("surge", "heave", "roll"):
+                if dof not in r:
+                    continue
+                e = r[dof]
+                scale, unit = (1.0, "deg") if dof == "roll" else (1000.0, "mm")
+                line = (f"{name}: significant {dof} {e['significant_amplitude'] * scale:.3g} {unit} (twice its standard "
+                        f"deviation) in H_m0 = {r['significant_height_incident'] * 1000:.3g} mm at G")
+                for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):
+                    if key in e:
+                        line += f"; {what} {e[key]['significant_amplitude'] * scale:.3g} {unit}"
+                print(line)
+                gains = ", ".join(f"{fj:.3g} Hz {g:.3g}" for fj, g in zip(r["frequencies"], e["transfer"]))
+                print(f"{name}: {dof} transfer function ({e['transfer_unit']}): {gains}")
         if "window_end_note" in b:
             print(f"{name}: {b['window_end_note']}")
         if "encounter" in b and "waves_note" not in b:
@@ -521,6 +587,10 @@ def cmd_analyze(args) -> int:
     result = analyze_run(run_dir, scene, args.start, args.end)
     if result.get("theory", {}).get("wave") == "solitary":
         _print_solitary(result)
+        _print_bodies(result, scene)
+        return 0
+    if result.get("theory", {}).get("wave") == "irregular":
+        _print_irregular(result)
         _print_bodies(result, scene)
         return 0
     for name, g in result["gauges"].items():

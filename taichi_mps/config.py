@@ -125,15 +125,31 @@ class Water(_Section):
         return self
 
 
+#: the keys only irregular waves take
+IRREGULAR_KEYS = ("gamma", "components", "band", "seed")
+
+
 class Wavemaker(_Section):
-    """A regular wave of ``period`` and ``height`` (piston or flap), or with ``wave: solitary`` one
-    solitary wave of ``height`` from a piston (Goring's motion, ``wavemaker.SolitaryMotion``; no period)."""
+    """A regular wave of ``period`` and ``height`` (piston or flap); with ``wave: solitary`` one
+    solitary wave of ``height`` from a piston (Goring's motion, ``wavemaker.SolitaryMotion``; no period);
+    with ``wave: irregular`` a JONSWAP sea of significant height ``height`` (H_m0) and peak period
+    ``period`` (T_p), ``components`` linear waves over ``band`` times the peak frequency with random
+    phases from ``seed`` (``wavemaker.IrregularMotion``)."""
     type: Literal["piston", "flap"] = "piston"
-    wave: Literal["regular", "solitary"] = Field("regular", description="regular waves, or one solitary wave")
-    period: Optional[float] = Field(None, gt=0, description="target wave period, s (regular waves)")
-    height: float = Field(gt=0, description="target wave height, m")
+    wave: Literal["regular", "solitary", "irregular"] = Field(
+        "regular", description="regular waves, one solitary wave, or an irregular (JONSWAP) sea")
+    period: Optional[float] = Field(None, gt=0, description="target wave period, s (regular waves; the peak "
+                                    "period T_p of irregular ones)")
+    height: float = Field(gt=0, description="target wave height, m (the significant height H_m0 of irregular "
+                          "waves)")
     ramp_periods: float = Field(2.0, ge=0, description="periods over which the stroke ramps up")
     hinge_height: float = Field(0.0, ge=0, description="flap: its hinge above the bottom, m (0: bottom-hinged)")
+    gamma: float = Field(3.3, ge=1.0, le=20.0, description="irregular: JONSWAP peak enhancement (1: "
+                         "Pierson-Moskowitz)")
+    components: int = Field(128, ge=8, le=4096, description="irregular: frequency components")
+    band: tuple[float, float] = Field((0.5, 2.5), description="irregular: lowest and highest component "
+                                      "frequency, multiples of the peak frequency")
+    seed: int = Field(1, ge=0, description="irregular: seed of the components' random phases")
 
 
 class Beach(_Section):
@@ -463,17 +479,28 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append(("wavemaker.height", w.height, f"less than two spacings ({2 * dp} m): "
                                  "the wave would not be resolved"))
         elif w.period is None:
-            problems.append(("wavemaker.period", None, "required key is missing (regular waves need a period; "
-                             "wave: solitary makes one solitary wave)"))
+            problems.append(("wavemaker.period", None, "required key is missing (regular waves need a period, "
+                             "irregular ones a peak period; wave: solitary makes one solitary wave)"))
         else:
             k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
             limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k     # Miche's breaking limit
             if w.height >= limit:
+                what = "period" if w.wave == "regular" else "peak period"
                 problems.append(("wavemaker.height", w.height, f"at or above the breaking limit {limit:.4g} m "
-                                 f"(H/L = 0.142 tanh kh) for period {w.period} s at depth {scene.water.depth} m"))
+                                 f"(H/L = 0.142 tanh kh) for {what} {w.period} s at depth {scene.water.depth} m"))
             if w.height < 2 * dp:
                 problems.append(("wavemaker.height", w.height, f"less than two spacings ({2 * dp} m): "
                                  "the wave would not be resolved"))
+    if scene.wavemaker is not None:
+        w = scene.wavemaker
+        if w.wave != "irregular":
+            for key in IRREGULAR_KEYS:      # a resolved scene (summary.json) holds the defaults too
+                if key in w.model_fields_set and getattr(w, key) != Wavemaker.model_fields[key].default:
+                    problems.append((f"wavemaker.{key}", getattr(w, key), f"only irregular waves take it "
+                                     f"(wavemaker.wave: irregular; this is {w.wave})"))
+        elif not 0.0 < w.band[0] < 1.0 < w.band[1]:
+            problems.append(("wavemaker.band", list(w.band), "must satisfy 0 < lowest < 1 < highest (multiples "
+                             "of the peak frequency)"))
     if scene.beach is not None:
         if not 0.0 < scene.beach.start < L:
             problems.append(("beach.start", scene.beach.start, f"must lie inside the tank, 0 < start < {L}"))
@@ -784,8 +811,11 @@ def scene_warnings(scene: Scene) -> list[str]:
         w = scene.wavemaker
         k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
         limit = 0.142 * math.tanh(k * scene.water.depth) * 2 * math.pi / k
-        if w.height > 0.8 * limit:
+        if w.wave == "regular" and w.height > 0.8 * limit:
             out.append(f"wavemaker.height = {w.height}: {w.height / limit:.0%} of the breaking limit {limit:.4g} m")
+        elif w.wave == "irregular" and 2 * w.height > 0.8 * limit:
+            out.append(f"wavemaker.height = {w.height}: the sea's highest waves, about 2 H_m0, reach "
+                       f"{2 * w.height / limit:.0%} of the breaking limit {limit:.4g} m at the peak period")
         wavelength = 2 * math.pi / k
         ursell = w.height * wavelength ** 2 / scene.water.depth ** 3
         if ursell > 26:
@@ -796,8 +826,10 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"wavemaker.height = {w.height}: only {w.height / dp:.3g} spacings high (5 or more resolve it)")
         if 2 * math.pi / k < 20 * dp:
             out.append(f"wavemaker.period = {w.period}: the wavelength is only {2 * math.pi / k / dp:.3g} spacings")
+        if w.wave == "irregular":
+            out.extend(_irregular_warnings(scene))
         elevation = [g for g in scene.gauges if g.type == "elevation" and g.x is not None]
-        if len(elevation) >= 2:
+        if len(elevation) >= 2 and w.wave == "regular":
             from .analysis import GODA_SUZUKI_RANGE, reflection_gauge_pairs
 
             pairs = reflection_gauge_pairs(elevation, scene.bodies)
@@ -830,6 +862,34 @@ def scene_warnings(scene: Scene) -> list[str]:
             out.append(f"time.dt = {scene.time.dt}: long-wave Courant number {courant:.3g} above 0.5")
         out.extend(_floating_body_warnings(scene))
     out.extend(_gauge_placement_warnings(scene))
+    return out
+
+
+#: an irregular sea's record after the waves reach the farthest gauge, in peak periods, below which its
+#: spectrum is a rough estimate (Welch segments of 8 peak periods, half overlapping: three of them)
+IRREGULAR_RECORD_PERIODS = 16
+
+
+def _irregular_warnings(scene: Scene) -> list[str]:
+    """An irregular sea whose band's shortest components are under ten spacings long (MPS damps them),
+    and a record too short after the waves reach the farthest gauge for a spectral estimate."""
+    from .analysis import irregular_arrival
+    from .wavemaker import paddle_motion
+
+    w, dp = scene.wavemaker, scene.spacing
+    motion = paddle_motion(scene)
+    out = []
+    shortest = 2 * math.pi / float(motion.wavenumbers[-1])
+    if shortest < 10 * dp:
+        out.append(f"wavemaker.band = {list(w.band)}: its shortest components (f = {motion.frequencies[-1]:.3g} Hz) "
+                   f"are only {shortest / dp:.3g} spacings long, and MPS damps waves that short")
+    far = [g.x for g in scene.gauges if g.type == "elevation" and g.x is not None]
+    if far:
+        record = scene.time.end - irregular_arrival(motion, max(far))
+        if record < IRREGULAR_RECORD_PERIODS * w.period:
+            out.append(f"time.end = {scene.time.end}: {max(0.0, record):.3g} s of record after the waves reach "
+                       f"x = {max(far):g} m, {max(0.0, record) / w.period:.2g} peak periods; the spectra want "
+                       f"{IRREGULAR_RECORD_PERIODS} or more")
     return out
 
 

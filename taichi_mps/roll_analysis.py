@@ -595,6 +595,12 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 tank_box = body_theory(spec, scene, tank=True)
                 if tank_box is not None:
                     entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
+        elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "irregular":
+            left = open_tank_left(spec, rec, scene)
+            if end is None and left is not None and left[1] < t1:
+                t1 = left[1]
+                entry["window_end_note"] = f"the body reached the {left[0]} at {t1:.3g} s: the window ends there"
+            entry["irregular"] = irregular_response(spec, scene, rec, start, t1, hydro, inertia)
         elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
             entry["waves_note"] = ("a solitary wave passes: there is no steady response, and the extremes are "
                                    "the record's")
@@ -680,6 +686,121 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
+
+
+#: the Welch bins an irregular-sea transfer function is given at: inside the band, where the incident
+#: wave's density is at least this fraction of its peak
+IRREGULAR_BIN_FRACTION = 0.02
+
+
+def irregular_response(spec, scene, rec, start, t1, hydro, inertia) -> dict:
+    """A free body in an irregular sea: per free degree of freedom its significant amplitude (twice the
+    standard deviation: roll in degrees, surge and heave in m, surge without its linear drift) and its
+    transfer function ``H(f) = S_{eta y}(f) / S_{eta eta}(f)`` against linear theory's incident wave at G
+    (the paddle's components travelled to x_G, so no reflection from the body or the tank is in it), with
+    the coherence ``|S_{eta y}|^2 / (S_{eta eta} S_{yy})`` of each Welch bin (segments of eight peak
+    periods, :data:`analysis.WELCH_PEAK_PERIODS`) in the band where the incident density is at least
+    :data:`IRREGULAR_BIN_FRACTION` of its peak.  Beside them potential flow's ``|xi| / a`` at the same
+    frequencies (open water, and in the tank where that form applies) and the significant amplitude it
+    gives in the same incident wave, ``2 sqrt(sum |xi/a|^2 S_{eta eta} df)`` over those bins.  The window runs from
+    the sea's arrival at G (:func:`analysis.irregular_arrival`) to ``t1``."""
+    from .analysis import WELCH_PEAK_PERIODS, irregular_arrival, welch_cross_spectrum
+    from .wavemaker import paddle_motion
+
+    motion = paddle_motion(scene)
+    x = spec.gravity_centre[0]
+    t = rec["t"]
+    t0 = start if start is not None else irregular_arrival(motion, x)
+    win = (t >= t0) & (t <= t1)
+    out = {"window": [float(t0), float(t1)]}
+    if win.sum() < 16 or t1 - t0 < 4 * motion.period:
+        out["note"] = (f"no record of the established sea at G: it arrives at about {t0:.3g} s and the window "
+                       f"ends at {t1:.3g} s")
+        return out
+    ts = t[win]
+    incident = motion.linear_elevation(x, ts)
+    segment = WELCH_PEAK_PERIODS * motion.period
+    f, s_ee = welch_cross_spectrum(ts, incident, incident, segment)
+    s_ee = s_ee.real
+    band = (f >= motion.frequencies[0] - motion.df) & (f <= motion.frequencies[-1] + motion.df)
+    bins = band & (s_ee >= IRREGULAR_BIN_FRACTION * s_ee[band].max())
+    out["frequencies"] = f[bins].tolist()
+    out["incident_density"] = s_ee[bins].tolist()
+    out["significant_height_incident"] = 4.0 * float(np.std(incident))
+    columns = {"roll": "theta_deg", "surge": "x", "heave": "y"}
+    forms = {}
+    for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
+        box = body_theory(spec, scene, tank=tank) if hydro else None
+        if box is not None:
+            xis = [potential_flow_response(box, 2 * math.pi * fj, spec.free, spec.body_mass, inertia,
+                                           hydro["C44"], 1.0) for fj in f[bins]]
+            forms[key] = xis
+    df = f[1] - f[0]
+    for dof in ("surge", "heave", "roll"):
+        if dof not in spec.free:
+            continue
+        y = np.asarray(rec[columns[dof]], float)[win]
+        if dof == "surge":
+            y = y - np.polyval(np.polyfit(ts, y, 1), ts)
+        _, s_ey = welch_cross_spectrum(ts, incident, y, segment)
+        _, s_yy = welch_cross_spectrum(ts, y, y, segment)
+        h = s_ey[bins] / s_ee[bins]
+        coherence = np.abs(s_ey[bins]) ** 2 / (s_ee[bins] * s_yy.real[bins])
+        unit = "deg per m" if dof == "roll" else "m per m"
+        entry = {"significant_amplitude": 2.0 * float(np.std(y)), "transfer": np.abs(h).tolist(),
+                 "transfer_unit": unit, "coherence": coherence.tolist()}
+        for key, xis in forms.items():
+            gain = np.array([abs(xi[dof]) for xi in xis]) * (180.0 / math.pi if dof == "roll" else 1.0)
+            entry[key] = {"transfer": gain.tolist(),
+                          "significant_amplitude": 2.0 * float(np.sqrt(np.sum(gain ** 2 * s_ee[bins]) * df))}
+        out[dof] = entry
+    return out
+
+
+def significant_response(box, motion, free, mass, inertia, c44, points: int = 16) -> dict:
+    """Potential flow's significant amplitude (twice the standard deviation) of each free degree of freedom
+    in an irregular sea's target spectrum: ``2 sqrt(sum |xi(f)/a|^2 S(f) df)`` on ``points`` frequencies
+    evenly over the sea's band (roll in degrees, surge and heave in m)."""
+    f = np.linspace(motion.frequencies[0], motion.frequencies[-1], points)
+    df = f[1] - f[0]
+    density = motion.spectrum(f)
+    sums: dict = {}
+    for fj, sj in zip(f, density):
+        for dof, v in potential_flow_response(box, 2 * math.pi * fj, free, mass, inertia, c44, 1.0).items():
+            gain = abs(v) * (180.0 / math.pi if dof == "roll" else 1.0)
+            sums[dof] = sums.get(dof, 0.0) + gain ** 2 * sj * df
+    return {dof: 2.0 * math.sqrt(v) for dof, v in sums.items()}
+
+
+def _plot_transfer(run_dir, spec, r):
+    """``transfer_<body>.png``: each free motion's transfer function in an irregular sea (the marker's
+    shade its coherence) against potential flow's, open water and in the tank."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    dofs = [d for d in ("surge", "heave", "roll") if d in r]
+    fig, axes = plt.subplots(len(dofs), 1, figsize=(7.5, 2.6 * len(dofs) + 0.6), sharex=True, squeeze=False)
+    f = np.asarray(r["frequencies"])
+    for ax, dof in zip(axes[:, 0], dofs):
+        e = r[dof]
+        ax.plot(f, e["transfer"], color="C0", lw=1.0)
+        ax.scatter(f, e["transfer"], c=e["coherence"], cmap="Blues", vmin=0.0, vmax=1.0, edgecolors="C0",
+                   zorder=3, label=f"{spec.name}: measured (shade: coherence)")
+        for key, style, what in (("potential_flow", "k--", "potential flow, open water"),
+                                 ("potential_flow_tank", "k:", "potential flow, this tank")):
+            if key in e:
+                ax.plot(f, e[key]["transfer"], style, lw=1.0, label=what)
+        ax.set_ylabel(f"{dof} ({e['transfer_unit']})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("f (Hz)")
+    fig.suptitle(f"{spec.name} in an irregular sea: transfer functions, window "
+                 f"{r['window'][0]:.3g}-{r['window'][1]:.3g} s")
+    fig.tight_layout()
+    fig.savefig(run_dir / f"transfer_{spec.name}.png", dpi=110)
+    plt.close(fig)
 
 
 def open_tank_left(spec, rec, scene):
@@ -890,6 +1011,8 @@ def _plot_body(run_dir, spec, rec, entry, scene):
     import matplotlib.pyplot as plt
 
     t = rec["t"]
+    if "frequencies" in entry.get("irregular", {}):
+        _plot_transfer(run_dir, spec, entry["irregular"])
     if "waves_translation" in entry:
         _plot_translations(run_dir, spec, rec, entry, scene)
     elif "heave_decay" not in entry and {"surge", "heave"} & set(spec.free):

@@ -155,6 +155,12 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                             th = b.get(theory, {}).get("exciting", {}).get(column)
                             if th is not None:
                                 row[f"{name}.{column}_amplitude_{suffix}"] = th["amplitude"]
+                for dof, r in b.get("irregular", {}).items():             # free in an irregular sea
+                    if isinstance(r, dict) and "significant_amplitude" in r:
+                        row[f"{name}.{dof}_significant"] = r["significant_amplitude"]
+                        for theory, suffix in (("potential_flow", "potential_flow"), ("potential_flow_tank", "tank")):
+                            if theory in r:
+                                row[f"{name}.{dof}_significant_{suffix}"] = r[theory]["significant_amplitude"]
                 if "decay" in b:
                     row[f"{name}.period"] = b["decay"]["period"]
                 if "forced" in b:
@@ -163,6 +169,10 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
             for name, g in result.get("gauges", {}).items():
                 if "crest" in g:            # a solitary wave's crest
                     row[f"{name}.crest"] = g["crest"]
+                    continue
+                if "Hm0" in g:              # an irregular sea
+                    for k in ("Hm0", "Hm0_theory", "Tp", "Tm01", "correlation"):
+                        row[f"{name}.{k}"] = g[k]
                     continue
                 row[f"{name}.height"] = g.get("height")
                 row[f"{name}.period"] = g.get("period")

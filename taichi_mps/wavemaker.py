@@ -9,6 +9,11 @@
 * paddle motion ``X(t) = r(t) S/2 sin(omega t)`` at the still water level with a smooth ramp ``r`` over
   ``ramp_periods`` periods (``r = (1 - cos(pi t / t_ramp)) / 2``, so displacement, velocity and
   acceleration start from zero); a flap turns about its hinge by ``atan(X / (h - l))``.
+* **irregular waves** (``wavemaker.wave: irregular``, piston or flap): a JONSWAP spectrum of significant
+  height ``H_m0`` and peak period ``T_p`` as ``components`` linear waves on a uniform frequency grid over
+  ``band`` (multiples of the peak frequency), with deterministic amplitudes and seeded random phases
+  (the random-phase method), each made by the paddle through its own transfer function
+  (:class:`IrregularMotion`);
 * a **solitary wave** (``wavemaker.wave: solitary``, a piston): Boussinesq's wave ``eta = H sech^2(kappa
   (c (t - t_c) - x))``, ``kappa = sqrt(3 H / (4 h^3))``, ``c = sqrt(g (h + H))``, made by Goring's (1978)
   piston, which moves with the wave's depth-averaged velocity at its own face, ``dX/dt = c eta(X, t) /
@@ -147,6 +152,140 @@ class FlapMotion(PistonMotion):
         return self.velocity(t) / arm / (1.0 + x * x)
 
 
+def jonswap(f, peak_frequency: float, gamma: float = 3.3):
+    """The JONSWAP spectrum's shape at frequencies ``f`` (Hz), unnormalised (Hasselmann et al. 1973):
+    ``f^-5 exp(-5/4 (f_p / f)^4) gamma^exp(-(f - f_p)^2 / (2 sigma^2 f_p^2))``, sigma 0.07 at and below the
+    peak, 0.09 above.  gamma = 1 is the Pierson-Moskowitz spectrum."""
+    import numpy as np
+
+    f = np.asarray(f, dtype=float)
+    out = np.zeros_like(f)
+    ok = f > 0
+    fo = f[ok]
+    sigma = np.where(fo <= peak_frequency, 0.07, 0.09)
+    peak = np.exp(-((fo - peak_frequency) ** 2) / (2.0 * sigma ** 2 * peak_frequency ** 2))
+    out[ok] = fo ** -5.0 * np.exp(-1.25 * (peak_frequency / fo) ** 4) * gamma ** peak
+    return out
+
+
+class IrregularMotion:
+    """A paddle making a JONSWAP sea by the random-phase method.
+
+    The frequencies are the multiples ``f_i = i df`` of ``df = (band[1] - band[0]) f_p / components`` from
+    the first at or above ``band[0] f_p`` (``components`` of them), so the paddle's motion repeats exactly
+    every ``1 / df`` (``repeat_period``).  Component i has the amplitude ``a_i = sqrt(2 S(f_i) df)``, with
+    the JONSWAP shape S scaled so that the components carry the target ``m0 = (H_m0 / 4)^2`` (what is left
+    out of the band is left out of the target, not lost from it), and a phase ``phi_i`` drawn uniformly
+    from ``numpy.random.default_rng(seed)``.  The paddle's motion at the still water level is
+    ``X(t) = r(t) sum_i (a_i / R_i) sin(omega_i t + phi_i)``, with ``R_i`` the transfer function H/S of
+    component i (Biesel's for a piston, the flap's for a flap, as for regular waves) and r the regular
+    wave's half-cosine ramp over ``ramp_periods`` peak periods.  Linear theory's wave is then
+    ``eta(x, t) = sum_i a_i cos(k_i x - omega_i t - phi_i)`` (:meth:`linear_elevation`), each component
+    the regular wave of its own stroke."""
+
+    wave = "irregular"
+
+    def __init__(self, significant_height: float, peak_period: float, depth: float, gamma: float = 3.3,
+                 components: int = 128, band: tuple = (0.5, 2.5), seed: int = 1, ramp_periods: float = 2.0,
+                 gravity: float = 9.81, kind: str = "piston", hinge_height: float = 0.0):
+        import numpy as np
+
+        lo, hi = band
+        if not (significant_height > 0 and peak_period > 0 and depth > 0 and 0 < lo < 1 < hi and components >= 2):
+            raise ValueError("irregular waves need positive H_m0, T_p and depth, band[0] < 1 < band[1] and at "
+                             "least two components")
+        self.kind, self.hinge_height = kind, hinge_height
+        self.height, self.period, self.depth, self.gamma = significant_height, peak_period, depth, gamma
+        self.seed, self.band, self.gravity = seed, (lo, hi), gravity
+        fp = 1.0 / peak_period
+        self.peak_frequency = fp
+        self.df = (hi - lo) * fp / components
+        first = max(1, int(math.ceil(lo * fp / self.df - 1e-9)))
+        self.frequencies = self.df * np.arange(first, first + components)
+        self.repeat_period = 1.0 / self.df
+        shape = jonswap(self.frequencies, fp, gamma)
+        m0 = (significant_height / 4.0) ** 2
+        #: S(f) / shape(f): the spectrum's scale, so that the components' variance is m0
+        self.scale = m0 / float(np.sum(shape) * self.df)
+        self.amplitudes = np.sqrt(2.0 * self.scale * shape * self.df)
+        self.phases = np.random.default_rng(seed).uniform(0.0, 2.0 * math.pi, components)
+        self.omegas = 2.0 * math.pi * self.frequencies
+        self.wavenumbers = np.array([wavenumber(1.0 / f, depth, gravity) for f in self.frequencies])
+        if kind == "flap":
+            ratios = np.array([flap_ratio(k, depth, hinge_height) for k in self.wavenumbers])
+        else:
+            ratios = np.array([biesel_ratio(k * depth) for k in self.wavenumbers])
+        #: each component's stroke amplitude at the still water level (half its stroke), m
+        self.stroke_amplitudes = self.amplitudes / ratios
+        self.omega = 2.0 * math.pi * fp
+        self.k = wavenumber(peak_period, depth, gravity)
+        self.kh = self.k * depth
+        self.ramp_time = ramp_periods * peak_period
+        # the paddle's furthest excursions over one repeat period, 32 samples a period of the highest component
+        ts = np.linspace(0.0, self.repeat_period, 32 * (first + components) + 1)
+        x = np.sin(np.outer(ts, self.omegas) + self.phases) @ self.stroke_amplitudes
+        self._advance, self._retreat = max(0.0, float(x.max())), max(0.0, float(-x.min()))
+        #: the paddle's largest excursion range over a repeat period, m
+        self.stroke = self._advance + self._retreat
+
+    @property
+    def advance(self) -> float:
+        """The paddle's largest excursion ahead of its rest position over a repeat period, m."""
+        return self._advance
+
+    @property
+    def retreat(self) -> float:
+        """The paddle's largest excursion behind its rest position over a repeat period, m."""
+        return self._retreat
+
+    def spectrum(self, f):
+        """The target spectral density S(f), m^2/Hz, zero outside the band."""
+        import numpy as np
+
+        f = np.asarray(f, dtype=float)
+        lo, hi = self.band
+        inside = (f >= lo * self.peak_frequency - 0.5 * self.df) & (f <= hi * self.peak_frequency + 0.5 * self.df)
+        return np.where(inside, self.scale * jonswap(f, self.peak_frequency, self.gamma), 0.0)
+
+    def _ramp(self, t: float) -> tuple[float, float]:
+        return PistonMotion._ramp(self, t)
+
+    def displacement(self, t: float) -> float:
+        import numpy as np
+
+        r, _ = self._ramp(t)
+        if r == 0.0:
+            return 0.0
+        return r * float(np.dot(self.stroke_amplitudes, np.sin(self.omegas * t + self.phases)))
+
+    def velocity(self, t: float) -> float:
+        import numpy as np
+
+        r, dr = self._ramp(t)
+        if r == 0.0 and dr == 0.0:
+            return 0.0
+        arg = self.omegas * t + self.phases
+        x = float(np.dot(self.stroke_amplitudes, np.sin(arg)))
+        v = float(np.dot(self.stroke_amplitudes * self.omegas, np.cos(arg)))
+        return dr * x + r * v
+
+    def angle(self, t: float) -> float:
+        return FlapMotion.angle(self, t)
+
+    def angular_velocity(self, t: float) -> float:
+        return FlapMotion.angular_velocity(self, t)
+
+    def linear_elevation(self, x: float, t):
+        """Linear theory's wave at ``x`` (m from the paddle's rest position) and time(s) ``t``: the sum of the
+        components' progressive waves, no ramp, no evanescent modes."""
+        import numpy as np
+
+        t = np.asarray(t, dtype=float)
+        arg = np.multiply.outer(t, -self.omegas) + (self.wavenumbers * x - self.phases)
+        eta = np.cos(arg) @ self.amplitudes
+        return float(eta) if eta.ndim == 0 else eta
+
+
 #: kappa times the distance of the solitary wave's crest from the paddle when the paddle starts
 #: (sech^2(3.8) = 0.002: the paddle starts and ends at 0.2 % of its peak speed)
 SOLITARY_START = 3.8
@@ -254,12 +393,23 @@ def _solitary_motion(height: float, depth: float, gravity: float) -> SolitaryMot
     return SolitaryMotion(height, depth, gravity)
 
 
+@functools.lru_cache(maxsize=16)
+def _irregular_motion(*args) -> IrregularMotion:
+    """One :class:`IrregularMotion` per sea (its excursions are sampled once)."""
+    return IrregularMotion(*args)
+
+
 def paddle_motion(scene) -> PistonMotion:
     """The wave-maker motion of a scene (``wavemaker.type``: piston or flap; ``wavemaker.wave: solitary``
-    a :class:`SolitaryMotion`)."""
+    a :class:`SolitaryMotion`, ``irregular`` an :class:`IrregularMotion`)."""
     w = scene.wavemaker
     if w.wave == "solitary":
         return _solitary_motion(w.height, scene.water.depth, scene.physics.gravity)
+    if w.wave == "irregular":
+        if w.period is None:
+            raise ValueError("irregular waves need wavemaker.period (the peak period)")
+        return _irregular_motion(w.height, w.period, scene.water.depth, w.gamma, w.components, tuple(w.band),
+                                 w.seed, w.ramp_periods, scene.physics.gravity, w.type, w.hinge_height)
     if w.period is None:
         raise ValueError("regular waves need wavemaker.period")
     if w.type == "flap":
