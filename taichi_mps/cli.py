@@ -464,11 +464,12 @@ def _print_bodies(result, scene) -> None:
             r = b["irregular"]
             if "note" in r:
                 print(f"{name}: {r['note']}")
-            for dof in ("surge", "heave", "roll"):
+            for dof in ("surge", "heave", "roll", "Fx", "Fy", "M_B"):
                 if dof not in r:
                     continue
                 e = r[dof]
-                scale, unit = (1.0, "deg") if dof == "roll" else (1000.0, "mm")
+                scale, unit = {"roll": (1.0, "deg"), "Fx": (1.0, "N/m"), "Fy": (1.0, "N/m"),
+                               "M_B": (1.0, "N m/m")}.get(dof, (1000.0, "mm"))
                 line = (f"{name}: significant {dof} {e['significant_amplitude'] * scale:.3g} {unit} (twice its standard "
                         f"deviation) in H_m0 = {r['significant_height_incident'] * 1000:.3g} mm at G")
                 for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):

@@ -677,6 +677,8 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
         if not spec.free and spec.motion is None and scene.wavemaker is not None:
             if scene.wavemaker.wave == "regular":
                 _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
+            elif scene.wavemaker.wave == "irregular":
+                entry["irregular"] = irregular_response(spec, scene, rec, start, t1, hydro, inertia)
             else:
                 entry["peak_loads"] = solitary_peak_loads(spec, scene, rec)
         if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
@@ -693,18 +695,22 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
 IRREGULAR_BIN_FRACTION = 0.02
 
 
-def irregular_response(spec, scene, rec, start, t1, hydro, inertia) -> dict:
-    """A free body in an irregular sea: per free degree of freedom its significant amplitude (twice the
-    standard deviation: roll in degrees, surge and heave in m, surge without its linear drift) and its
-    transfer function ``H(f) = S_{eta y}(f) / S_{eta eta}(f)`` against linear theory's incident wave at G
-    (the paddle's components travelled to x_G, so no reflection from the body or the tank is in it), with
-    the coherence ``|S_{eta y}|^2 / (S_{eta eta} S_{yy})`` of each Welch bin (segments of eight peak
-    periods, :data:`analysis.WELCH_PEAK_PERIODS`) in the band where the incident density is at least
-    :data:`IRREGULAR_BIN_FRACTION` of its peak.  Beside them potential flow's ``|xi| / a`` at the same
-    frequencies (open water, and in the tank where that form applies) and the significant amplitude it
-    gives in the same incident wave, ``2 sqrt(sum |xi/a|^2 S_{eta eta} df)`` over those bins.  The window runs from
-    the sea's arrival at G (:func:`analysis.irregular_arrival`) to ``t1``."""
+def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points: int = 32) -> dict:
+    """A body in an irregular sea: per free degree of freedom (for a held body: per load, Fx, Fy, M_B) its
+    significant amplitude (twice the standard deviation: roll in degrees, surge and heave in m, surge
+    without its linear drift, loads in N/m and N m/m) and its transfer function ``H(f) = S_{eta y}(f) /
+    S_{eta eta}(f)`` against linear theory's incident wave at G (the paddle's components travelled to
+    x_G, so no reflection from the body or the tank is in it), with the coherence ``|S_{eta y}|^2 /
+    (S_{eta eta} S_{yy})`` of each Welch bin (segments of eight peak periods,
+    :data:`analysis.WELCH_PEAK_PERIODS`) in the band where the incident density is at least
+    :data:`IRREGULAR_BIN_FRACTION` of its peak.  Beside them potential flow's ``|xi| / a`` (a held body:
+    its exciting loads per unit wave amplitude) at the same frequencies, open water and in the tank where
+    that form applies, and the significant amplitude it gives in the same incident wave,
+    ``2 sqrt(sum |xi/a|^2 S_{eta eta} df)`` over those bins, and its gains on ``curve_points``
+    frequencies evenly over the bins' range (``curve``, for the plot: a resonance is narrower than a Welch
+    bin).  The window runs from the sea's arrival at G (:func:`analysis.irregular_arrival`) to ``t1``."""
     from .analysis import WELCH_PEAK_PERIODS, irregular_arrival, welch_cross_spectrum
+    from .potential_flow import MODES
     from .wavemaker import paddle_motion
 
     motion = paddle_motion(scene)
@@ -727,33 +733,44 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia) -> dict:
     out["frequencies"] = f[bins].tolist()
     out["incident_density"] = s_ee[bins].tolist()
     out["significant_height_incident"] = 4.0 * float(np.std(incident))
-    columns = {"roll": "theta_deg", "surge": "x", "heave": "y"}
-    forms = {}
+    if spec.free:
+        series = {dof: (column, "deg per m" if dof == "roll" else "m per m")
+                  for dof, column in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")) if dof in spec.free}
+    else:
+        series = {column: (column, "N m/m per m" if column == "M_B" else "N/m per m") for column, _ in LOADS}
+    def gains(box, frequencies):
+        if spec.free:
+            return [{dof: abs(v) * (180.0 / math.pi if dof == "roll" else 1.0) for dof, v in
+                     potential_flow_response(box, 2 * math.pi * fj, spec.free, spec.body_mass, inertia,
+                                             hydro["C44"], 1.0).items()} for fj in frequencies]
+        exciting = [box.coefficients(2 * math.pi * fj).exciting for fj in frequencies]
+        return [{column: abs(x[MODES.index(dof)]) for column, dof in LOADS} for x in exciting]
+
+    forms, curves = {}, {}
+    fine = np.linspace(f[bins][0], f[bins][-1], curve_points) if curve_points > 1 else np.zeros(0)
     for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
         box = body_theory(spec, scene, tank=tank) if hydro else None
         if box is not None:
-            xis = [potential_flow_response(box, 2 * math.pi * fj, spec.free, spec.body_mass, inertia,
-                                           hydro["C44"], 1.0) for fj in f[bins]]
-            forms[key] = xis
+            forms[key] = gains(box, f[bins])
+            curves[key] = gains(box, fine)
     df = f[1] - f[0]
-    for dof in ("surge", "heave", "roll"):
-        if dof not in spec.free:
-            continue
-        y = np.asarray(rec[columns[dof]], float)[win]
-        if dof == "surge":
+    for name, (column, unit) in series.items():
+        y = np.asarray(rec[column], float)[win]
+        if name == "surge":
             y = y - np.polyval(np.polyfit(ts, y, 1), ts)
         _, s_ey = welch_cross_spectrum(ts, incident, y, segment)
         _, s_yy = welch_cross_spectrum(ts, y, y, segment)
         h = s_ey[bins] / s_ee[bins]
-        coherence = np.abs(s_ey[bins]) ** 2 / (s_ee[bins] * s_yy.real[bins])
-        unit = "deg per m" if dof == "roll" else "m per m"
         entry = {"significant_amplitude": 2.0 * float(np.std(y)), "transfer": np.abs(h).tolist(),
-                 "transfer_unit": unit, "coherence": coherence.tolist()}
-        for key, xis in forms.items():
-            gain = np.array([abs(xi[dof]) for xi in xis]) * (180.0 / math.pi if dof == "roll" else 1.0)
+                 "transfer_unit": unit,
+                 "coherence": (np.abs(s_ey[bins]) ** 2 / (s_ee[bins] * s_yy.real[bins])).tolist()}
+        for key, form in forms.items():
+            gain = np.array([g[name] for g in form])
             entry[key] = {"transfer": gain.tolist(),
                           "significant_amplitude": 2.0 * float(np.sqrt(np.sum(gain ** 2 * s_ee[bins]) * df))}
-        out[dof] = entry
+            if fine.size:
+                entry[key]["curve"] = {"f": fine.tolist(), "transfer": [g[name] for g in curves[key]]}
+        out[name] = entry
     return out
 
 
@@ -780,7 +797,7 @@ def _plot_transfer(run_dir, spec, r):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    dofs = [d for d in ("surge", "heave", "roll") if d in r]
+    dofs = [d for d in ("surge", "heave", "roll", "Fx", "Fy", "M_B") if d in r]
     fig, axes = plt.subplots(len(dofs), 1, figsize=(7.5, 2.6 * len(dofs) + 0.6), sharex=True, squeeze=False)
     f = np.asarray(r["frequencies"])
     for ax, dof in zip(axes[:, 0], dofs):
@@ -788,10 +805,17 @@ def _plot_transfer(run_dir, spec, r):
         ax.plot(f, e["transfer"], color="C0", lw=1.0)
         ax.scatter(f, e["transfer"], c=e["coherence"], cmap="Blues", vmin=0.0, vmax=1.0, edgecolors="C0",
                    zorder=3, label=f"{spec.name}: measured (shade: coherence)")
+        top = max(e["transfer"])
         for key, style, what in (("potential_flow", "k--", "potential flow, open water"),
                                  ("potential_flow_tank", "k:", "potential flow, this tank")):
             if key in e:
-                ax.plot(f, e[key]["transfer"], style, lw=1.0, label=what)
+                curve = e[key].get("curve", {"f": f, "transfer": e[key]["transfer"]})
+                if key == "potential_flow":
+                    top = max(top, max(curve["transfer"]))
+                elif max(curve["transfer"]) > 1.2 * top:
+                    what += " (clipped: its radiation-damped resonances)"
+                ax.plot(curve["f"], curve["transfer"], style, lw=1.0, label=what)
+        ax.set_ylim(0.0, 1.2 * top if top > 0 else None)
         ax.set_ylabel(f"{dof} ({e['transfer_unit']})")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

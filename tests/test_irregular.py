@@ -139,7 +139,7 @@ def test_a_bodys_transfer_function_in_an_irregular_sea_is_read_from_its_record()
     x = spec.gravity_centre[0]
     rec = {"t": t, "theta_deg": 8.0 * motion.linear_elevation(x, t - 0.1), "x": np.full_like(t, x),
            "y": np.full_like(t, 0.9)}
-    r = irregular_response(spec, scene, rec, None, 40.0, hydrostatics(spec, scene), spec.body_inertia)
+    r = irregular_response(spec, scene, rec, None, 40.0, hydrostatics(spec, scene), spec.body_inertia, curve_points=3)
     roll = r["roll"]
     assert len(r["frequencies"]) >= 8
     assert np.allclose(roll["transfer"], 8.0, rtol=0.03) and min(roll["coherence"]) > 0.99
@@ -147,8 +147,19 @@ def test_a_bodys_transfer_function_in_an_irregular_sea_is_read_from_its_record()
     for key in ("potential_flow", "potential_flow_tank"):
         pf = roll[key]
         assert len(pf["transfer"]) == len(r["frequencies"]) and pf["significant_amplitude"] > 0
+        assert len(pf["curve"]["f"]) == 3 and pf["curve"]["transfer"][0] == pytest.approx(pf["transfer"][0])
     short = irregular_response(spec, scene, rec, None, 6.0, hydrostatics(spec, scene), spec.body_inertia)
     assert "note" in short and "roll" not in short
+    # held: the loads' transfer functions, against potential flow's exciting loads
+    held = load_scene("scenes/box_in_waves.yaml", {"wavemaker.wave": "irregular", "wavemaker.period": 1.0,
+                                                   "wavemaker.height": 0.03, "time.end": 40.0, "bodies[0].free": []})
+    spec = held.bodies[0]
+    eta = motion.linear_elevation(x, t)
+    rec.update(Fx=300.0 * eta, Fy=147.0 + 900.0 * eta, M_B=20.0 * eta)
+    r = irregular_response(spec, held, rec, None, 40.0, hydrostatics(spec, held), spec.body_inertia, curve_points=0)
+    assert "roll" not in r and np.allclose(r["Fy"]["transfer"], 900.0, rtol=0.03)
+    assert np.allclose(r["M_B"]["transfer"], 20.0, rtol=0.03) and r["M_B"]["transfer_unit"] == "N m/m per m"
+    assert len(r["Fx"]["potential_flow"]["transfer"]) == len(r["frequencies"])
 
 
 def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path):
