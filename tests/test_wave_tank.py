@@ -12,6 +12,8 @@ with the multigrid preconditioner used here since: T = 0.998 / 1.002 s, H = 0.03
 the sponge fix (the carried velocity damped, not gravity's increment): T = 0.989 / 0.990 s,
 H = 0.0369 / 0.0399 m, phase +0.003 / -0.011 T, reflection 0.069.  With ``free_surface: half_row``
 and the 5-s record: T = 1.005 / 1.000 s, H = 0.0385 / 0.0403 m, phase +0.010 / -0.004 T, reflection 0.045.
+Since 2026-12-24 with dt = 2 ms (half the steps, for the suite's ten minutes; the long-wave Courant
+number 0.34): T = 1.007 / 0.999 s, H = 0.0394 / 0.0411 m, phase +0.008 / +0.004 T, reflection 0.018.
 """
 import numpy as np
 import pytest
@@ -21,7 +23,7 @@ from taichi_mps.config import load_scene
 from taichi_mps.scene import FLUID, PISTON
 from taichi_mps.simulation import Simulation
 
-SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 5.0},
+SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.002, "end": 5.0},
          "solver": {"preconditioner": "multigrid"},
          "tank": {"length": 1.6, "height": 0.45}, "water": {"depth": 0.3},
          "wavemaker": {"period": 1.0, "height": 0.04, "ramp_periods": 1},
