@@ -395,15 +395,17 @@ def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None)
     """Each elevation gauge's record of an irregular sea, from when the sea is established there
     (:func:`irregular_arrival`) to the end, against linear theory's superposition at the gauge on the
     same times (the same components and phases, so the comparison is wave by wave, not only
-    statistical) and the target spectrum.  The spectra go to ``spectra.csv``."""
+    statistical) and the target spectrum.  Returns the motion, the spectra (for ``spectra.csv``) and the
+    gauges' records."""
     from .wavemaker import paddle_motion
 
     motion = paddle_motion(scene)
     t_end = end if end is not None else float(t[-1])
     spectra = {}
+    series = {g.name: _column(rows, g.name) for g in gauges}
     for g in gauges:
         t0 = start if start is not None else irregular_arrival(motion, g.x)
-        tw, eta = _window(t, _column(rows, g.name), t0, t_end)
+        tw, eta = _window(t, series[g.name], t0, t_end)
         entry = {"x": g.x, "window": [t0, t_end]}
         if tw.size < 16 or tw[-1] - tw[0] < 2 * motion.period:
             entry["note"] = (f"no record of the established sea: it reaches x = {g.x:g} m at about {t0:.3g} s and "
@@ -422,7 +424,7 @@ def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None)
                         "seed": motion.seed, "repeat_period": motion.repeat_period, "m0": m0,
                         "Tm01": float(m0 / (np.sum(fs * motion.amplitudes ** 2) / 2)),
                         "advance": motion.advance, "retreat": motion.retreat, "k_peak": motion.k, "kh_peak": motion.kh}
-    return motion, spectra
+    return motion, spectra, series
 
 
 def _write_spectra(run_dir, motion, spectra):
@@ -627,11 +629,11 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         write_json_atomic(run_dir / "analysis.json", result)
         return json.loads(json.dumps(result))
     if scene.wavemaker.wave == "irregular":
-        motion, spectra = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)
+        motion, spectra, series = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)
         write_json_atomic(run_dir / "analysis.json", result)
         if gauges:
             _write_spectra(run_dir, motion, spectra)
-            _plot_gauges(run_dir, t, {g.name: _column(rows, g.name) for g in gauges}, gauges,
+            _plot_gauges(run_dir, t, series, gauges,
                          lambda x: motion.linear_elevation(x, t), "linear theory (no ramp)",
                          f"irregular sea against linear theory: JONSWAP H_m0 = {motion.height} m, "
                          f"T_p = {motion.period} s", {n: e.get("covered_by", {}) for n, e in result["gauges"].items()})

@@ -596,10 +596,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 if tank_box is not None:
                     entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
         elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "irregular":
-            left = open_tank_left(spec, rec, scene)
-            if end is None and left is not None and left[1] < t1:
-                t1 = left[1]
-                entry["window_end_note"] = f"the body reached the {left[0]} at {t1:.3g} s: the window ends there"
+            t1 = _window_end_in_open_tank(entry, spec, rec, scene, end, t1)
             entry["irregular"] = irregular_response(spec, scene, rec, start, t1, hydro, inertia)
         elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
             entry["waves_note"] = ("a solitary wave passes: there is no steady response, and the extremes are "
@@ -611,12 +608,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
             piston = paddle_motion(scene)
             x = spec.gravity_centre[0]
             t0 = steady_window_start(spec, scene, start)
-            left = open_tank_left(spec, rec, scene)
-            if end is None and left is not None and left[1] < t1:
-                t1 = left[1]
-                where = ("the beach's toe, where the depth starts to change" if left[0] == "beach" else
-                         f"the {left[0]}, where the water it moves in is damped")
-                entry["window_end_note"] = f"the body reached {where}, at {t1:.3g} s: the steady window ends there"
+            t1 = _window_end_in_open_tank(entry, spec, rec, scene, end, t1)
             if t0 >= t1 - w.period:
                 entry["waves_note"] = (f"no steady response: the window would start at {t0:.3g} s (the wave's "
                                        f"arrival at x = {x:.3g} m plus a period) and the record ends at {t1:.3g} s")
@@ -690,6 +682,26 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     return results
 
 
+def _window_end_in_open_tank(entry, spec, rec, scene, end, t1) -> float:
+    """The end of a body's window in waves: ``t1``, or, where no ``end`` was asked for, when the body reached
+    the beach's toe or a sponge (:func:`open_tank_left`), with a ``window_end_note`` saying so."""
+    left = open_tank_left(spec, rec, scene)
+    if end is None and left is not None and left[1] < t1:
+        t1 = left[1]
+        where = ("the beach's toe, where the depth starts to change" if left[0] == "beach" else
+                 f"the {left[0]}, where the water it moves in is damped")
+        entry["window_end_note"] = f"the body reached {where}, at {t1:.3g} s: the steady window ends there"
+    return t1
+
+
+def _potential_flow_gains(box, frequencies, free, mass, inertia, c44) -> list:
+    """Per frequency (Hz), potential flow's ``|xi| / a`` of each free degree of freedom (roll in degrees per
+    m of wave amplitude, surge and heave in m per m)."""
+    return [{dof: abs(v) * (180.0 / math.pi if dof == "roll" else 1.0)
+             for dof, v in potential_flow_response(box, 2 * math.pi * fj, free, mass, inertia, c44, 1.0).items()}
+            for fj in frequencies]
+
+
 #: the Welch bins an irregular-sea transfer function is given at: inside the band, where the incident
 #: wave's density is at least this fraction of its peak
 IRREGULAR_BIN_FRACTION = 0.02
@@ -740,9 +752,7 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points
         series = {column: (column, "N m/m per m" if column == "M_B" else "N/m per m") for column, _ in LOADS}
     def gains(box, frequencies):
         if spec.free:
-            return [{dof: abs(v) * (180.0 / math.pi if dof == "roll" else 1.0) for dof, v in
-                     potential_flow_response(box, 2 * math.pi * fj, spec.free, spec.body_mass, inertia,
-                                             hydro["C44"], 1.0).items()} for fj in frequencies]
+            return _potential_flow_gains(box, frequencies, spec.free, spec.body_mass, inertia, hydro["C44"])
         exciting = [box.coefficients(2 * math.pi * fj).exciting for fj in frequencies]
         return [{column: abs(x[MODES.index(dof)]) for column, dof in LOADS} for x in exciting]
 
@@ -779,14 +789,9 @@ def significant_response(box, motion, free, mass, inertia, c44, points: int = 16
     in an irregular sea's target spectrum: ``2 sqrt(sum |xi(f)/a|^2 S(f) df)`` on ``points`` frequencies
     evenly over the sea's band (roll in degrees, surge and heave in m)."""
     f = np.linspace(motion.frequencies[0], motion.frequencies[-1], points)
-    df = f[1] - f[0]
-    density = motion.spectrum(f)
-    sums: dict = {}
-    for fj, sj in zip(f, density):
-        for dof, v in potential_flow_response(box, 2 * math.pi * fj, free, mass, inertia, c44, 1.0).items():
-            gain = abs(v) * (180.0 / math.pi if dof == "roll" else 1.0)
-            sums[dof] = sums.get(dof, 0.0) + gain ** 2 * sj * df
-    return {dof: 2.0 * math.sqrt(v) for dof, v in sums.items()}
+    weights = motion.spectrum(f) * (f[1] - f[0])
+    gains = _potential_flow_gains(box, f, free, mass, inertia, c44)
+    return {dof: 2.0 * math.sqrt(sum(g[dof] ** 2 * w for g, w in zip(gains, weights))) for dof in gains[0]}
 
 
 def _plot_transfer(run_dir, spec, r):
