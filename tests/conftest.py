@@ -9,7 +9,15 @@ test, the two workers end within a test of each other; per file (``--dist loadfi
 The longest files go first; every other file follows in its usual order.  A file missing from the list
 only changes where it runs, never whether it runs.
 """
-import pytest
+import os
+
+# numpy's and scipy's OpenBLAS start a thread a core and keep it spinning after each call; beside the
+# other worker's kernels that spin takes a core from it (a potential-flow plot: 3.7 s alone, 25 s in the
+# suite).  Set before numpy loads; the workers, started after this file is read, inherit it.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import pytest  # noqa: E402
 
 #: the files holding the slowest tests of a serial ``pytest --durations=25`` run (2026-12-18; 664 s in
 #: all), the file with the most of them first
