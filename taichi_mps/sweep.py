@@ -70,7 +70,12 @@ def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, r
         cmd += ["--resume", out_dir]
     else:
         cmd += ["--out", out_dir]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    # BLAS gets the variant's cores too: OpenBLAS's idle threads spin, and beside the other variants'
+    # kernels that spin takes their cores (the test suite's two workers: a plot 3.7 s alone, 25 s beside)
+    env = {**os.environ}
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.setdefault(var, str(threads))
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     status = {0: "completed", 3: "diverged", 130: "interrupted"}.get(proc.returncode, f"failed ({proc.returncode})")
     return {"run_dir": out_dir, "status": status, "skipped": False, "stderr_tail": proc.stderr[-2000:]}
 

@@ -218,8 +218,13 @@ def test_body_input_errors_name_the_key():
 
 def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     """Forced roll 5 deg at T = 0.8 s about G in 0.9 m of water (the BEM table's case), dp = 0.02,
-    fitted over 1.6-6 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping above the
-    radiation value (eddies shed at the sharp corners, which potential flow has not).
+    dt = 4 ms, fitted over 1.6-8 s: added inertia within issue 4's 15 % of the BEM 0.1152 kg m^2, damping
+    above the radiation value (eddies shed at the sharp corners, which potential flow has not).
+
+    The step (2026-12-24; 2 ms and 6 s until then, 3,000 steps against 2,000 now): at 4 ms over 1.6-8 s
+    the tolerance at 2e-8 / 1e-8 / 5e-9 / 3e-9 gives +1.6 / +5.2 / +6.5 / +8.4 % (damping 0.41-0.47);
+    over 1.6-6 s +2.2 / +7.0 / +11.0 / +9.2 %, a wider spread, so the run goes on to 8 s.  At 2 ms the
+    same tolerances over 1.6-6 s gave +5.9 / +7.1 / +7.0 / +6.2 % (below).
 
     The window: a particle run is chaotic, and changes at the level of the CG tolerance move the
     estimate by a few per cent.  Before the fluid rows' divergence counted the body particles' velocities
@@ -241,7 +246,7 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     from taichi_mps.roll_analysis import analyze_bodies
 
     period = 0.8
-    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 6.0},
+    scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.004, "end": 8.0},
                         "tank": {"length": 2.1, "height": 1.2}, "water": {"depth": 0.9},
                         "sponges": [{"side": "left", "length": 0.5, "strength": 10},
                                     {"side": "right", "length": 0.5, "strength": 10}],
