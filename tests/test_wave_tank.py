@@ -154,8 +154,9 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
     gauges (measured when written, over 3.5 s: H = 0.0373 / 0.0397 m, T = 0.992 / 0.995 s, phase +0.005 /
     -0.014 T; at dp = 0.01 0.0373 / 0.0418 m, 0.982 / 0.993 s; bottom-hinged at 0.01: 0.0377 / 0.0389 m,
     0.997 / 0.996 s; with ``free_surface: half_row`` over the 5 s of the tank above: 0.0390 / 0.0393 m,
-    0.992 / 0.996 s, phase +0.012 / -0.001 T, where 3.5 s read 0.971 / 0.980 s).  The paddle turns rigidly
-    about its hinge and the wall below stays put."""
+    0.992 / 0.996 s, phase +0.012 / -0.001 T, where 3.5 s read 0.971 / 0.980 s; with dt = 2.5 ms instead of
+    1.25 ms, half the steps, since 2026-12-24: 0.0383 / 0.0408 m, 0.993 / 0.997 s, phase +0.017 / +0.013 T).
+    The paddle turns rigidly about its hinge and the wall below stays put."""
     import copy
 
     from taichi_mps.analysis import analyze_run
@@ -164,7 +165,7 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
     scene_data = copy.deepcopy(SCENE)
     scene_data["wavemaker"].update(type="flap", hinge_height=0.1)
     scene_data["discretisation"]["spacing"] = 0.0125
-    scene_data["time"]["dt"] = 0.00125
+    scene_data["time"]["dt"] = 0.0025
     scene = load_scene(scene_data)
     sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
     rest = sim.state()["position"]
