@@ -4,7 +4,8 @@
 # 5.0 m with a 2.0 m sponge (about a peak wavelength, L_p = 2.04 m) takes the waves out. analyze compares
 # each gauge with linear theory's superposition of the same components at the gauge (H_m0, T_p, T_m01,
 # the Welch spectrum and the wave-by-wave correlation) and with the target spectrum: spectra.csv,
-# spectra.png, gauges_theory.png.
+# spectra.png, gauges_theory.png. The gauges at 1.0 and 1.5 m, a quarter of L_p apart, split the incident
+# and reflected seas (Goda-Suzuki frequency by frequency; 94 % of the target's variance lies where they do).
 name: irregular_waves
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.01}
@@ -18,6 +19,7 @@ beach: {start: 5.0, slope: 0.5}
 sponges: [{side: right, length: 2.0, strength: 10.0}]
 gauges:
   - {name: g100, type: elevation, x: 1.0}
+  - {name: g150, type: elevation, x: 1.5}
   - {name: g200, type: elevation, x: 2.0}
   - {name: g300, type: elevation, x: 3.0}
 output: {interval: 0.02, frames: {interval: 0.1, width: 1280}, checkpoint_interval: 5.0}

@@ -314,28 +314,32 @@ def irregular_arrival(motion, x: float) -> float:
     return motion.ramp_time + x / cg + motion.period
 
 
-def welch_cross_spectrum(t, a, b, segment: float) -> tuple[np.ndarray, np.ndarray]:
-    """One-sided cross-spectral density ``S_ab`` (units of a times b per Hz) of two records on the same
-    uniform times by Welch's method: segments of ``segment`` seconds (or the record, if shorter), half
-    overlapping, each without its mean and Hann-windowed, ``conj(A) B`` averaged.  ``S_aa`` is real, and
-    its integral is the record's variance."""
+def _welch_transforms(t, records, segment: float):
+    """Welch's segments of records on the same uniform times: segments of ``segment`` seconds (or the
+    record, if shorter), half overlapping, each without its mean and Hann-windowed.  Returns the
+    frequencies, the factor that turns ``conj(A) B`` into a one-sided density (per Hz, the average over
+    segments still to take) and the transforms, shaped (segments, records, frequencies)."""
     t = np.asarray(t, dtype=float)
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
+    records = [np.asarray(r, dtype=float) for r in records]
+    size = records[0].size
     dt = float(np.median(np.diff(t)))
-    n = max(8, min(a.size, int(round(segment / dt))))
+    n = max(8, min(size, int(round(segment / dt))))
     step = max(1, n // 2)
     window = np.hanning(n)
-    norm = dt / np.sum(window ** 2)
-    starts = list(range(0, a.size - n + 1, step)) or [0]
-    csd = np.zeros(n // 2 + 1, dtype=complex)
-    for s in starts:
-        fa = np.fft.rfft((a[s:s + n] - a[s:s + n].mean()) * window)
-        fb = np.fft.rfft((b[s:s + n] - b[s:s + n].mean()) * window)
-        csd += np.conj(fa) * fb
-    csd *= norm / len(starts)
-    csd[1:-1 if n % 2 == 0 else None] *= 2.0
-    return np.fft.rfftfreq(n, dt), csd
+    scale = np.full(n // 2 + 1, dt / np.sum(window ** 2))
+    scale[1:-1 if n % 2 == 0 else None] *= 2.0
+    starts = list(range(0, size - n + 1, step)) or [0]
+    transforms = np.array([[np.fft.rfft((r[s:s + n] - r[s:s + n].mean()) * window) for r in records]
+                           for s in starts])
+    return np.fft.rfftfreq(n, dt), scale, transforms
+
+
+def welch_cross_spectrum(t, a, b, segment: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided cross-spectral density ``S_ab`` (units of a times b per Hz) of two records on the same
+    uniform times by Welch's method (:func:`_welch_transforms`), ``conj(A) B`` averaged over the segments.
+    ``S_aa`` is real, and its integral is the record's variance."""
+    f, scale, tr = _welch_transforms(t, [a, b], segment)
+    return f, scale * np.mean(np.conj(tr[:, 0]) * tr[:, 1], axis=0)
 
 
 def welch_spectrum(t, eta, segment: float) -> tuple[np.ndarray, np.ndarray]:
@@ -391,12 +395,87 @@ def irregular_statistics(t, eta, theory, motion) -> dict:
             "correlation": corr, "spectrum": {"f": f, "measured": psd, "theory": psd_theory}}
 
 
+def goda_suzuki_resolved(spacing: float, wavenumbers) -> np.ndarray:
+    """Where two gauges ``spacing`` m apart separate incident and reflected waves of these wavenumbers:
+    ``GODA_SUZUKI_RANGE`` of a wavelength apart, modulo a half."""
+    apart = (abs(spacing) * np.asarray(wavenumbers, dtype=float) / (2 * math.pi)) % 0.5
+    return (apart >= GODA_SUZUKI_RANGE[0]) & (apart <= GODA_SUZUKI_RANGE[1])
+
+
+def resolved_variance_fraction(spacing: float, motion) -> float:
+    """The share of an irregular sea's target variance in the components that gauges ``spacing`` m apart
+    separate (:func:`goda_suzuki_resolved`)."""
+    energy = np.asarray(motion.amplitudes, dtype=float) ** 2
+    return float(np.sum(energy[goda_suzuki_resolved(spacing, motion.wavenumbers)]) / np.sum(energy))
+
+
+def reflection_irregular(t, eta1, eta2, x1, x2, motion, theory=None) -> dict:
+    """Goda & Suzuki's (1976) two-gauge separation of an irregular sea, frequency by frequency: the two
+    records' transforms over the whole window (one Hann-windowed segment, the finest resolution the
+    record gives), ``c_j = a_I e^{-i k x_j} + a_R e^{+i k x_j}``, are solved bin by bin for the incident
+    and reflected ``a_I``, ``a_R`` with k from the dispersion relation at the bin's frequency.  The whole
+    window, not Welch's segments: the waves within a bin's leakage (two bins either side under Hann's
+    window) travel with other wavenumbers, and over the gauges' spacing that mismatch leaks incident
+    waves into the reflected ones (synthetic K_r = 0.3 read as 0.338 from 8-peak-period segments).  Bins
+    outside the sea's band, or where the gauges are not ``GODA_SUZUKI_RANGE`` of a wavelength apart
+    (modulo a half; the system is singular at half-wavelength multiples), are left out.  The variances
+    are Hann-weighted, so the window's middle counts most: over a short window the incident and
+    reflected seas hold different wave groups, and K_r is theirs under that weighting (synthetic, K_r =
+    0.3 from a wall: 0.212 against the records' own weighted 0.213 over 25 peak periods, 0.310 / 0.307
+    over 50).  With no reflection the split still reads a floor that grows with the spacing and falls
+    with the record: 0.022 / 0.036 / 0.090 / 0.173 for 0.3 / 0.5 / 1 / 2 m apart over 25 peak periods,
+    0.007 / 0.012 / 0.038 / 0.067 over 100 (T_p = 1.2 s, h = 0.5 m, L_p = 2.05 m).  Returns the
+    incident and reflected ``H_m0`` over the bins kept, the bulk reflection coefficient
+    ``sqrt(m0_R / m0_I)``, the share of the target's variance those frequencies hold, given linear
+    theory's record at ``x1`` on the same times (``theory``) its ``H_m0`` over the same bins, so the
+    incident sea compares with what the paddle should have made, and the two spectra averaged onto the
+    gauges' Welch bins (NaN where no bin was kept)."""
+    from .wavemaker import wavenumber
+
+    t = np.asarray(t, dtype=float)
+    f, scale, tr = _welch_transforms(t, [eta1, eta2], t[-1] - t[0] + 2 * float(np.median(np.diff(t))))
+    band = (f >= motion.frequencies[0] - motion.df) & (f <= motion.frequencies[-1] + motion.df)
+    k = np.array([wavenumber(1.0 / fi, motion.depth, motion.gravity) if b else 0.0 for fi, b in zip(f, band)])
+    keep = band & goda_suzuki_resolved(x2 - x1, k)
+    if not keep.any():
+        raise ValueError(f"the gauges are {abs(x2 - x1):g} m apart: no frequency of the sea's band lies "
+                         f"{GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} of its wavelength apart (modulo a half)")
+    e1, e2 = np.exp(-1j * k[keep] * x1), np.exp(-1j * k[keep] * x2)
+    c1, c2 = tr[0, 0, keep], tr[0, 1, keep]
+    det = e1 * np.conj(e2) - np.conj(e1) * e2
+    s_i = scale[keep] * np.abs((c1 * np.conj(e2) - np.conj(e1) * c2) / det) ** 2
+    s_r = scale[keep] * np.abs((e1 * c2 - e2 * c1) / det) ** 2
+    df = f[1] - f[0]
+    m0_i, m0_r = float(np.sum(s_i) * df), float(np.sum(s_r) * df)
+    out = {"incident_Hm0": 4.0 * math.sqrt(m0_i), "reflected_Hm0": 4.0 * math.sqrt(m0_r),
+           "reflection_coefficient": math.sqrt(m0_r / m0_i) if m0_i > 0 else math.nan,
+           "resolved_variance_fraction": resolved_variance_fraction(x2 - x1, motion),
+           "spacing_m": abs(x2 - x1), "resolution_hz": float(df)}
+    if theory is not None:
+        _, scale_theory, tr_theory = _welch_transforms(t, [theory], t[-1] - t[0] + 2 * float(np.median(np.diff(t))))
+        hm0_theory = 4.0 * math.sqrt(float(np.sum(scale_theory[keep] * np.abs(tr_theory[0, 0, keep]) ** 2) * df))
+        out.update(incident_Hm0_theory=hm0_theory,
+                   incident_Hm0_error=out["incident_Hm0"] / hm0_theory - 1.0 if hm0_theory > 0 else None)
+    coarse = np.fft.rfftfreq(max(8, min(t.size, int(round(WELCH_PEAK_PERIODS * motion.period / np.median(np.diff(t)))))),
+                             float(np.median(np.diff(t))))
+    width = coarse[1] - coarse[0]
+    fk = f[keep]
+    banded = {"incident": np.full(coarse.size, np.nan), "reflected": np.full(coarse.size, np.nan)}
+    for i, fc in enumerate(coarse):
+        sel = np.abs(fk - fc) <= 0.5 * width
+        if sel.any():
+            banded["incident"][i], banded["reflected"][i] = s_i[sel].mean(), s_r[sel].mean()
+    out["spectrum"] = {"f": coarse, **banded}
+    return out
+
+
 def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None):
     """Each elevation gauge's record of an irregular sea, from when the sea is established there
     (:func:`irregular_arrival`) to the end, against linear theory's superposition at the gauge on the
     same times (the same components and phases, so the comparison is wave by wave, not only
-    statistical) and the target spectrum.  Returns the motion, the spectra (for ``spectra.csv``) and the
-    gauges' records."""
+    statistical) and the target spectrum; with two gauges or more, the incident and reflected seas
+    (:func:`_irregular_reflection`).  Returns the motion, the spectra (for ``spectra.csv``: per gauge, and
+    the separation's under ``"reflection"``) and the gauges' records."""
     from .wavemaker import paddle_motion
 
     motion = paddle_motion(scene)
@@ -417,6 +496,10 @@ def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None)
                          record_peak_periods=float((tw[-1] - tw[0]) / motion.period))
         _flag_covered(entry, scene, records, g.x, t0, t_end)
         result["gauges"][g.name] = entry
+    if len(gauges) >= 2:
+        reflection = _irregular_reflection(result, scene, t, series, gauges, motion, start, t_end, records)
+        if reflection is not None:
+            spectra["reflection"] = reflection
     fs = np.asarray(motion.frequencies)
     m0 = float(np.sum(motion.amplitudes ** 2) / 2)
     result["theory"] = {"wave": "irregular", "spectrum": "JONSWAP", "Hm0": motion.height, "Tp": motion.period,
@@ -427,26 +510,77 @@ def _analyze_irregular(result, scene, t, rows, gauges, start, end, records=None)
     return motion, spectra, series
 
 
-def _write_spectra(run_dir, motion, spectra):
+def _no_open_pair(open_gauges, gauges) -> str:
+    return ("a body lies between every two elevation gauges, and the two-gauge method needs a stretch of open "
+            "water between them" + (" (gauges a body passed over are left out)" if len(open_gauges) < len(gauges)
+                                    else ""))
+
+
+def _irregular_reflection(result, scene, t, series, gauges, motion, start, t_end, records):
+    """``result["reflection"]`` for an irregular sea: of the pairs of open gauges with no body between
+    them, the one whose spacing separates the largest share of the target's variance (the nearer pair on
+    a tie), from when the sea is established at its further gauge (:func:`reflection_irregular`).
+    ``theory_reflection_coefficient`` is what the same separation reads on linear theory's sea at the two
+    gauges on the same times, which holds no reflection: the method's own floor for this window,
+    spacing and spectrum (the waves within a bin's leakage travel with other wavenumbers).  Returns the
+    separated spectra, or None with the reason in ``result["reflection"]["error"]``."""
+    open_gauges = [g for g in gauges if "covered_by" not in result["gauges"][g.name]]
+    t0 = start if start is not None else irregular_arrival(motion, min(g.x for g in gauges))
+    pairs = reflection_gauge_pairs(open_gauges, scene.bodies, swept_x_spans(scene, records, t0, t_end).values())
+    if not pairs:
+        result["reflection"] = {"gauges": [], "error": _no_open_pair(open_gauges, gauges)}
+        return None
+    a, b = max(pairs, key=lambda p: (resolved_variance_fraction(p[1].x - p[0].x, motion), -abs(p[1].x - p[0].x)))
+    t0 = start if start is not None else irregular_arrival(motion, max(a.x, b.x))
+    entry = {"gauges": [a.name, b.name], "window": [t0, t_end]}
+    result["reflection"] = entry
+    t = np.asarray(t, dtype=float)
+    sel = np.isfinite(series[a.name]) & np.isfinite(series[b.name]) & (t >= t0) & (t <= t_end)
+    tw = t[sel]
+    if tw.size < 16 or tw[-1] - tw[0] < 2 * motion.period:
+        entry["error"] = (f"no record of the established sea at both gauges: it reaches x = {max(a.x, b.x):g} m at "
+                          f"about {t0:.3g} s and the window ends at {t_end:.3g} s")
+        return None
+    theory_a = motion.linear_elevation(a.x, tw)
+    try:
+        r = reflection_irregular(tw, series[a.name][sel], series[b.name][sel], a.x, b.x, motion, theory_a)
+        floor = reflection_irregular(tw, theory_a, motion.linear_elevation(b.x, tw), a.x, b.x, motion)
+    except ValueError as exc:
+        entry["error"] = str(exc)
+        return None
+    spectrum = r.pop("spectrum")
+    entry.update(method="Goda-Suzuki, frequency by frequency (the whole window's transform)", **r,
+                 theory_reflection_coefficient=floor["reflection_coefficient"])
+    return spectrum
+
+
+def _write_spectra(run_dir, motion, spectra, pair=None):
     """``spectra.csv`` (frequency, the target density, then each gauge's measured and linear-theory Welch
     densities, m^2/Hz, on the first gauge's frequencies: a gauge whose window differs is interpolated onto
-    them) and ``spectra.png``."""
+    them; with a separation of the incident and reflected seas, ``incident`` and ``reflected``, empty
+    where the gauges do not separate them) and ``spectra.png`` (a panel a gauge, and one for the
+    separation, ``pair`` naming its gauges)."""
     import csv
     import os
 
-    if not spectra:
+    names = [n for n in spectra if n != "reflection"]
+    if not names:
         return
-    names = list(spectra)
     f = spectra[names[0]]["f"]
+    heads = ["f", "target"] + [f"{n}_{kind}" for n in names for kind in ("measured", "theory")]
     columns = [motion.spectrum(f)] + [np.interp(f, spectra[n]["f"], spectra[n][kind])
                                       for n in names for kind in ("measured", "theory")]
+    separated = spectra.get("reflection")
+    if separated is not None:
+        heads += ["incident", "reflected"]
+        columns += [np.interp(f, separated["f"], separated[kind]) for kind in ("incident", "reflected")]
     path = run_dir / "spectra.csv"
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["f", "target"] + [f"{n}_{kind}" for n in names for kind in ("measured", "theory")])
+        w.writerow(heads)
         for i in range(f.size):
-            w.writerow([repr(float(f[i]))] + [repr(float(c[i])) for c in columns])
+            w.writerow([repr(float(f[i]))] + ["" if np.isnan(c[i]) else repr(float(c[i])) for c in columns])
         fh.flush()
         os.fsync(fh.fileno())
     os.replace(tmp, path)
@@ -455,12 +589,23 @@ def _write_spectra(run_dir, motion, spectra):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.4 * len(names) + 0.6), sharex=True, squeeze=False)
+    panels = len(names) + (separated is not None)
+    fig, axes = plt.subplots(panels, 1, figsize=(8, 2.4 * panels + 0.6), sharex=True, squeeze=False)
     fine = np.linspace(0.0, motion.frequencies[-1] * 1.2, 600)
     for ax, n in zip(axes[:, 0], names):
         s = spectra[n]
         ax.plot(s["f"], s["measured"] * 1e6, lw=1.3, label=f"{n}: measured")
         ax.plot(s["f"], s["theory"] * 1e6, "k--", lw=0.9, label="linear theory, same window")
+    if separated is not None:
+        ax = axes[-1, 0]
+        ax.plot(separated["f"], separated["incident"] * 1e6, lw=1.3, label="incident")
+        ax.plot(separated["f"], separated["reflected"] * 1e6, lw=1.3, color="C3", label="reflected")
+        ax.set_title(f"incident and reflected seas, gauges {' and '.join(pair or [])} (gaps: the gauges near a "
+                     "multiple of half a wavelength apart)", fontsize=8)
+        top = np.nanmax(separated["incident"]) * 1e6
+        ax.set_yscale("log")
+        ax.set_ylim(top * 1e-4, top * 3)
+    for ax in axes[:, 0]:
         ax.plot(fine, motion.spectrum(fine) * 1e6, color="0.5", lw=0.9, label="target JONSWAP")
         ax.set_ylabel("S (mm$^2$/Hz)")
         ax.grid(alpha=0.3)
@@ -632,7 +777,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         motion, spectra, series = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)
         write_json_atomic(run_dir / "analysis.json", result)
         if gauges:
-            _write_spectra(run_dir, motion, spectra)
+            _write_spectra(run_dir, motion, spectra, result.get("reflection", {}).get("gauges"))
             _plot_gauges(run_dir, t, series, gauges,
                          lambda x: motion.linear_elevation(x, t), "linear theory (no ramp)",
                          f"irregular sea against linear theory: JONSWAP H_m0 = {motion.height} m, "
@@ -672,10 +817,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         pairs = reflection_gauge_pairs(open_gauges, scene.bodies,
                                        swept_x_spans(scene, records, t0, t_end).values())
         if not pairs:
-            result["reflection"] = {"gauges": [], "error": "a body lies between every two elevation gauges, and the "
-                                    "two-gauge method needs a stretch of open water between them"
-                                    + (" (gauges a body passed over are left out)" if len(open_gauges) < len(gauges)
-                                       else "")}
+            result["reflection"] = {"gauges": [], "error": _no_open_pair(open_gauges, gauges)}
         else:
             a, b = min(pairs, key=lambda p: abs(abs(p[1].x - p[0].x) - quarter))
             t0 = start if start is not None else piston.ramp_time + max(a.x, b.x) / cg + w.period

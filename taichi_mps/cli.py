@@ -419,6 +419,21 @@ def _print_irregular(result) -> None:
               f"correlation with theory {g['correlation']:.3f} over {g['record_peak_periods']:.3g} peak periods")
         if "covered_note" in g:
             print(f"{name}: {g['covered_note']}")
+    r = result.get("reflection")
+    if r is None:
+        return
+    if "reflection_coefficient" not in r:
+        print("no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
+              + f": {r['error']}")
+        return
+    line = (f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])}, "
+            f"{r['spacing_m']:g} m apart, separating {r['resolved_variance_fraction']:.0%} of the target's variance): "
+            f"incident H_m0 = {r['incident_Hm0'] * 1000:.4g} mm")
+    if r.get("incident_Hm0_error") is not None:
+        line += (f" (linear theory over the same frequencies {r['incident_Hm0_theory'] * 1000:.4g} mm, "
+                 f"{r['incident_Hm0_error']:+.1%})")
+    print(line + f", reflected {r['reflected_Hm0'] * 1000:.4g} mm; on linear theory's sea, which reflects nothing, the "
+          f"same split reads {r['theory_reflection_coefficient']:.3f} (the method's floor on this window)")
 
 
 def _print_bodies(result, scene) -> None:

@@ -829,7 +829,7 @@ def scene_warnings(scene: Scene) -> list[str]:
         if w.wave == "irregular":
             out.extend(_irregular_warnings(scene))
         elevation = [g for g in scene.gauges if g.type == "elevation" and g.x is not None]
-        if len(elevation) >= 2 and w.wave == "regular":
+        if len(elevation) >= 2:
             from .analysis import GODA_SUZUKI_RANGE, reflection_gauge_pairs
 
             pairs = reflection_gauge_pairs(elevation, scene.bodies)
@@ -837,6 +837,8 @@ def scene_warnings(scene: Scene) -> list[str]:
             if not pairs:
                 out.append("gauges: a body lies between every two elevation gauges, so analyze gives no "
                            "reflection coefficient (the two-gauge method needs open water between them)")
+            elif w.wave == "irregular":
+                out.extend(_irregular_pair_warning(scene, pairs, wavelength))
             elif not any(GODA_SUZUKI_RANGE[0] <= d % 0.5 <= GODA_SUZUKI_RANGE[1] for d in apart):
                 out.append(f"gauges: no two elevation gauges are {GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} "
                            f"wavelengths apart (modulo a half; the wavelength is {wavelength:.4g} m)"
@@ -891,6 +893,29 @@ def _irregular_warnings(scene: Scene) -> list[str]:
                        f"x = {max(far):g} m, {max(0.0, record) / w.period:.2g} peak periods; the spectra want "
                        f"{IRREGULAR_RECORD_PERIODS} or more")
     return out
+
+
+#: the share of an irregular sea's target variance below which check warns that no gauge pair separates
+#: the incident and reflected seas well
+IRREGULAR_RESOLVED_FRACTION = 0.8
+
+
+def _irregular_pair_warning(scene: Scene, pairs, peak_wavelength: float) -> list[str]:
+    """The best pair of elevation gauges separating under ``IRREGULAR_RESOLVED_FRACTION`` of the target's
+    variance (:func:`analysis.resolved_variance_fraction`): gauges a whole number of half peak
+    wavelengths apart leave the peak out."""
+    from .analysis import resolved_variance_fraction
+    from .wavemaker import paddle_motion
+
+    motion = paddle_motion(scene)
+    a, b = max(pairs, key=lambda p: resolved_variance_fraction(p[1].x - p[0].x, motion))
+    share = resolved_variance_fraction(b.x - a.x, motion)
+    if share >= IRREGULAR_RESOLVED_FRACTION:
+        return []
+    return [f"gauges: the best pair for the reflection, {a.name} and {b.name} ({abs(b.x - a.x):g} m apart, "
+            f"{abs(b.x - a.x) / peak_wavelength:.2g} peak wavelengths), separates only {share:.0%} of the sea's "
+            f"variance; two gauges about a quarter of the peak wavelength ({0.25 * peak_wavelength:.3g} m) apart "
+            "separate most of it"]
 
 
 def _solitary_warnings(scene: Scene) -> list[str]:

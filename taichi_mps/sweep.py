@@ -181,6 +181,8 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                     continue
                 row[f"{name}.height"] = g.get("height")
                 row[f"{name}.period"] = g.get("period")
+            if "reflection_coefficient" in result.get("reflection", {}):   # a beach's or a sponge's sweep
+                row["reflection_coefficient"] = result["reflection"]["reflection_coefficient"]
             for name, r in result.get("runup", {}).items():
                 for k in ("highest", "runup", "rundown", "amplitude", "amplitude_ratio"):
                     if k in r:

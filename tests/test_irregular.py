@@ -124,6 +124,52 @@ def test_irregular_keys_are_checked_and_warned_about():
     assert irregular_arrival(m, 2.0) > m.ramp_time + 2.0 / math.sqrt(9.81 * 0.5) + m.period
 
 
+def _reflected(m, x, t, coefficient, wall):
+    """The sea ``m`` reflected whole by a wall at ``wall`` with ``coefficient``, seen at ``x``."""
+    arg = np.multiply.outer(t, m.omegas) + m.wavenumbers * (x - 2 * wall) + m.phases
+    return coefficient * (np.cos(arg) @ m.amplitudes)
+
+
+def test_the_incident_and_reflected_seas_are_split_frequency_by_frequency():
+    """Linear theory's sea plus its reflection from a wall 6 m away (K_r 0.3, then none), at two gauges a
+    quarter of the peak wavelength apart, 64 peak periods: the bulk K_r within 0.01 of the records' own
+    ratio under the same Hann weighting (over a short window the two seas' variances differ by their
+    groups: 0.213 for 0.3 over 25 peak periods, 0.307 over 50) and under 0.03 with no reflection, the
+    incident H_m0 within 1 % of theory's over the same frequencies (measured: 0.290 against 0.291,
+    0.016, -0.07 %); gauges half a peak wavelength apart leave out the peak (a smaller share separated),
+    and ``check`` says so.  A sign slip in the waves' phases (a_I e^{+ikx}) swaps incident and
+    reflected, K_r above 1."""
+    from taichi_mps.analysis import reflection_irregular, resolved_variance_fraction
+
+    m = IrregularMotion(0.05, 1.2, 0.5, components=128, seed=5)
+    lp = 2 * math.pi / m.k
+    t = np.arange(0.0, 64 * 1.2, 0.02)
+    x1, x2 = 1.0, 1.0 + 0.25 * lp
+    for coefficient in (0.3, 0.0):
+        eta1 = m.linear_elevation(x1, t) + _reflected(m, x1, t, coefficient, 6.0)
+        eta2 = m.linear_elevation(x2, t) + _reflected(m, x2, t, coefficient, 6.0)
+        r = reflection_irregular(t, eta1, eta2, x1, x2, m, m.linear_elevation(x1, t))
+        weight = np.hanning(t.size) ** 2
+        reflected, incident = _reflected(m, x1, t, coefficient, 6.0), m.linear_elevation(x1, t)
+        own = math.sqrt(np.sum(weight * (reflected - reflected.mean()) ** 2)
+                        / np.sum(weight * (incident - incident.mean()) ** 2))
+        assert r["reflection_coefficient"] == pytest.approx(own, abs=0.03 if coefficient == 0 else 0.01)
+        assert coefficient == 0 or own == pytest.approx(coefficient, abs=0.02)
+        assert abs(r["incident_Hm0_error"]) < 0.01, r
+        assert r["resolved_variance_fraction"] > 0.9
+        keep = np.isfinite(r["spectrum"]["incident"])
+        assert keep.sum() > 5 and np.all(r["spectrum"]["reflected"][keep] >= 0)
+    half = resolved_variance_fraction(0.5 * lp, m)
+    assert half < resolved_variance_fraction(0.25 * lp, m) - 0.2
+    base = {"name": "sea", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 60.0},
+            "tank": {"length": 6.0, "height": 1.0}, "water": {"depth": 0.5},
+            "wavemaker": {"wave": "irregular", "period": 1.2, "height": 0.05}, "sponges": [{"side": "right", "length": 2.0, "strength": 10.0}]}
+    gauges = lambda dx: [{"name": "a", "type": "elevation", "x": 1.0}, {"name": "b", "type": "elevation", "x": 1.0 + dx}]
+    assert not any("best pair for the reflection" in w for w in scene_warnings(load_scene({**base, "gauges": gauges(0.25 * lp)})))
+    [warning] = [w for w in scene_warnings(load_scene({**base, "gauges": gauges(0.5 * lp)})) if "best pair" in w]
+    assert f"separates only {half:.0%}" in warning
+
+
 def test_a_bodys_transfer_function_in_an_irregular_sea_is_read_from_its_record():
     """A synthetic roll record, 8 deg per m of the incident wave at G a tenth of a second late, reads
     8 deg/m with a coherence of 1 in every bin; potential flow's open-water and tank gains come beside it
@@ -191,4 +237,6 @@ def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path):
         assert g["correlation"] > 0.9 and abs(g["Hm0_error"]) < 0.2, g
     assert (tmp_path / "run" / "spectra.csv").exists() and (tmp_path / "run" / "spectra.png").exists()
     header = (tmp_path / "run" / "spectra.csv").read_text().splitlines()[0]
-    assert header == "f,target,g05_measured,g05_theory,g09_measured,g09_theory"
+    assert header == "f,target,g05_measured,g05_theory,g09_measured,g09_theory,incident,reflected"
+    r = result["reflection"]          # 4 peak periods of record: the split is rough (test above), so no bound on K_r
+    assert r["gauges"] == ["g05", "g09"] and 0 <= r["reflection_coefficient"] < 1 and abs(r["incident_Hm0_error"]) < 0.2

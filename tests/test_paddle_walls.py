@@ -19,11 +19,12 @@ CORNER = {"name": "piston_corner", "discretisation": {"spacing": 0.02}, "time": 
           "sponges": [{"side": "right", "length": 1.08, "strength": 10}], "output": {"interval": 0.05}}
 
 
-def _closest_approach_at_the_piston(wall_collision_distance):
+def _closest_approach_at_the_piston(wall_collision_distance, end=2.0):
     """(The smallest distance, in spacings, from a fluid particle within four spacings of the piston to
-    any boundary particle, sampled every 0.02 s of a 2-s run; the run's status; its diagnosis)."""
+    any boundary particle, sampled every 0.02 s of a run to ``end``; the run's status; its diagnosis)."""
     data = {**CORNER, "discretisation": {**CORNER["discretisation"],
-                                         "wall_collision_distance": wall_collision_distance}}
+                                         "wall_collision_distance": wall_collision_distance},
+            "time": {**CORNER["time"], "end": end}}
     sim = Simulation(load_scene(data))
     kind = sim.particles.kind
     fluid, boundary = np.flatnonzero(kind == FLUID), np.flatnonzero(kind != FLUID)
@@ -50,10 +51,11 @@ def test_fluid_stays_out_of_the_piston_bottom_corner():
     With them off the corner particle is pushed into the wall layers: to 0.170 spacings by 0.96 s
     (measured before the PPE's row product was split into two sums), or, since that change rounds
     differently, through the piston's layer: the corner particle (#0) at 0.045 spacings, and the escape
-    check stops the run at 0.98 s as that particle leaving the tank."""
+    check stopped the run at 0.98 s as that particle leaving the tank; 2026-12-24, under ``free_surface:
+    half_row``, it comes within 0.5 spacings at 0.90 s and to 0.143 at 0.98 s, so that run stops at 1.2 s."""
     closest, status, _ = _closest_approach_at_the_piston(0.9)
     assert status == "completed" and closest > 0.85
-    closest, status, diagnosis = _closest_approach_at_the_piston(0.0)
+    closest, status, diagnosis = _closest_approach_at_the_piston(0.0, end=1.2)
     if status == "diverged":
         assert "left the tank" in diagnosis
     else:

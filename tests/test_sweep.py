@@ -91,14 +91,16 @@ def test_rao_plot_draws_both_theories_and_the_two_part_fit(tmp_path):
 
 def test_a_variant_with_no_steady_response_says_why_in_the_table(tmp_path, monkeypatch):
     """A variant whose record is too short for a steady roll gets the analysis's reason as a column
-    (``box.note``) instead of blank RAO cells; the other variants' rows are unchanged.  (A swept key
+    (``box.note``) instead of blank RAO cells; the other variants' rows are unchanged.  The reflection
+    coefficient is gathered where the analysis gave one.  (A swept key
     other than the period: the RAO plot then draws no theory, which keeps the test short.)"""
     import taichi_mps.analysis
     from taichi_mps.sweep import gather
 
     note = "no steady response: the window would start at 4.97 s and the record ends at 4 s"
-    results = {0.3: {"bodies": {"box": {"waves": {"amplitude_deg": 2.0, "rao": 0.9}}}},
-               0.4: {"bodies": {"box": {"waves_note": note}}}}
+    results = {0.3: {"bodies": {"box": {"waves": {"amplitude_deg": 2.0, "rao": 0.9}}},
+                     "reflection": {"gauges": ["g1", "g2"], "reflection_coefficient": 0.12}},
+               0.4: {"bodies": {"box": {"waves_note": note}}, "reflection": {"gauges": [], "error": "no pair"}}}
     monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
@@ -107,6 +109,7 @@ def test_a_variant_with_no_steady_response_says_why_in_the_table(tmp_path, monke
     rows = summary["variants"]
     assert rows[0]["box.rao"] == 0.9 and "box.note" not in rows[0]
     assert rows[1]["box.note"] == note and "box.rao" not in rows[1]
+    assert rows[0]["reflection_coefficient"] == 0.12 and "reflection_coefficient" not in rows[1]
     header = (tmp_path / "sweep.csv").read_text().splitlines()[0].split(",")
     assert "box.note" in header
 
