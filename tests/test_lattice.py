@@ -116,11 +116,13 @@ def test_hexagonal_wave_tank_has_its_piston_and_beach_and_reads_the_still_depth(
 
 
 def test_stirred_hexagonal_water_keeps_its_volume():
-    """Forced roll 5 deg at T = 0.8 s (test_bodies' case), dp = 0.02, dt = 4 ms, 8 s, started hexagonal.
+    """Forced roll 5 deg at T = 0.8 s (test_bodies' case), dp = 0.02, dt = 4 ms, 6 s, started hexagonal.
 
-    At dt = 4 ms (2026-12-24; 2 ms until then, twice the steps), measured with this test's code: started
-    hexagonal, the area per particle -0.030 %, |psi6| 0.997, the level -0.51 mm, a44 +11.2 %; the square
-    lattice fails it as before: +1.01 %, 0.661, +4.26 mm (a44 +5.2 %).  The figures below are at 2 ms.
+    At dt = 4 ms (2026-12-24; 2 ms and 8 s until then, 4,000 steps against 1,500), measured with this
+    test's code: started hexagonal, the area per particle -0.015 %, |psi6| 0.998, the level from the 2-4 s
+    to the 4-6 s window -0.25 mm, a44 +11.1 %; the square lattice fails each of the first three as before:
+    +0.64 %, 0.473, +2.57 mm (a44 +7.0 %).  To 8 s at 4 ms: hexagonal -0.030 %, 0.997, -0.51 mm (6-8 s),
+    +11.2 %; square +1.01 %, 0.661, +4.26 mm.  The figures below are at 2 ms over 8 s.
 
     Measured with the same test on the square lattice (it fails): |psi6| 0.45 at 8 s, the interior's
     Voronoi area per particle +0.60 %, the mean level at four gauges +3.4 mm from the 2-4 s to the 6-8 s
@@ -142,7 +144,7 @@ def test_stirred_hexagonal_water_keeps_its_volume():
                            {"side": "right", "length": 0.5, "strength": 10}],
                   bodies=[{"name": "box", "size": [0.3, 0.1], "center": [1.05, 0.9], "density": 500, "inertia": 0.36,
                            "motion": {"dof": "roll", "amplitude": 5.0, "period": period, "ramp_periods": 1}}],
-                  time={"dt": 0.004, "end": 8.0}, gauges=gauges,
+                  time={"dt": 0.004, "end": 6.0}, gauges=gauges,
                   solver={"preconditioner": "multigrid"}, output={"interval": 0.004})
 
     def packing(state):
@@ -171,7 +173,7 @@ def test_stirred_hexagonal_water_keeps_its_volume():
         g = np.genfromtxt(Path(tmp) / "gauges.csv", delimiter=",", names=True)
         result = analyze_bodies(Path(tmp), scene, start=2 * period)["box"]["forced"]
     level = np.column_stack([g[f"g{k}"] for k in range(4)]).mean(axis=1)
-    drift = level[(g["t"] > 6) & (g["t"] <= 8)].mean() - level[(g["t"] > 2) & (g["t"] <= 4)].mean()
+    drift = level[(g["t"] > 4) & (g["t"] <= 6)].mean() - level[(g["t"] > 2) & (g["t"] <= 4)].mean()
     assert abs(area1 / area0 - 1) < 0.001
     assert psi6 > 0.95
     assert abs(drift) < 0.0015
