@@ -314,6 +314,11 @@ def irregular_arrival(motion, x: float) -> float:
     return motion.ramp_time + x / cg + motion.period
 
 
+def _segment_samples(size: int, segment: float, dt: float) -> int:
+    """Samples in a Welch segment of ``segment`` seconds of a record of ``size`` samples ``dt`` apart."""
+    return max(8, min(size, int(round(segment / dt))))
+
+
 def _welch_transforms(t, records, segment: float):
     """Welch's segments of records on the same uniform times: segments of ``segment`` seconds (or the
     record, if shorter), half overlapping, each without its mean and Hann-windowed.  Returns the
@@ -323,7 +328,7 @@ def _welch_transforms(t, records, segment: float):
     records = [np.asarray(r, dtype=float) for r in records]
     size = records[0].size
     dt = float(np.median(np.diff(t)))
-    n = max(8, min(size, int(round(segment / dt))))
+    n = _segment_samples(size, segment, dt)
     step = max(1, n // 2)
     window = np.hanning(n)
     scale = np.full(n // 2 + 1, dt / np.sum(window ** 2))
@@ -433,7 +438,9 @@ def reflection_irregular(t, eta1, eta2, x1, x2, motion, theory=None) -> dict:
     from .wavemaker import wavenumber
 
     t = np.asarray(t, dtype=float)
-    f, scale, tr = _welch_transforms(t, [eta1, eta2], t[-1] - t[0] + 2 * float(np.median(np.diff(t))))
+    dt = float(np.median(np.diff(t)))
+    records = [eta1, eta2] + ([theory] if theory is not None else [])
+    f, scale, tr = _welch_transforms(t, records, t.size * dt)            # one segment: the whole window
     band = (f >= motion.frequencies[0] - motion.df) & (f <= motion.frequencies[-1] + motion.df)
     k = np.array([wavenumber(1.0 / fi, motion.depth, motion.gravity) if b else 0.0 for fi, b in zip(f, band)])
     keep = band & goda_suzuki_resolved(x2 - x1, k)
@@ -452,12 +459,10 @@ def reflection_irregular(t, eta1, eta2, x1, x2, motion, theory=None) -> dict:
            "resolved_variance_fraction": resolved_variance_fraction(x2 - x1, motion),
            "spacing_m": abs(x2 - x1), "resolution_hz": float(df)}
     if theory is not None:
-        _, scale_theory, tr_theory = _welch_transforms(t, [theory], t[-1] - t[0] + 2 * float(np.median(np.diff(t))))
-        hm0_theory = 4.0 * math.sqrt(float(np.sum(scale_theory[keep] * np.abs(tr_theory[0, 0, keep]) ** 2) * df))
+        hm0_theory = 4.0 * math.sqrt(float(np.sum(scale[keep] * np.abs(tr[0, 2, keep]) ** 2) * df))
         out.update(incident_Hm0_theory=hm0_theory,
                    incident_Hm0_error=out["incident_Hm0"] / hm0_theory - 1.0 if hm0_theory > 0 else None)
-    coarse = np.fft.rfftfreq(max(8, min(t.size, int(round(WELCH_PEAK_PERIODS * motion.period / np.median(np.diff(t)))))),
-                             float(np.median(np.diff(t))))
+    coarse = np.fft.rfftfreq(_segment_samples(t.size, WELCH_PEAK_PERIODS * motion.period, dt), dt)
     width = coarse[1] - coarse[0]
     fk = f[keep]
     banded = {"incident": np.full(coarse.size, np.nan), "reflected": np.full(coarse.size, np.nan)}

@@ -908,8 +908,9 @@ def _irregular_pair_warning(scene: Scene, pairs, peak_wavelength: float) -> list
     from .wavemaker import paddle_motion
 
     motion = paddle_motion(scene)
-    a, b = max(pairs, key=lambda p: resolved_variance_fraction(p[1].x - p[0].x, motion))
-    share = resolved_variance_fraction(b.x - a.x, motion)
+    shares = [resolved_variance_fraction(b.x - a.x, motion) for a, b in pairs]
+    share = max(shares)
+    a, b = pairs[shares.index(share)]
     if share >= IRREGULAR_RESOLVED_FRACTION:
         return []
     return [f"gauges: the best pair for the reflection, {a.name} and {b.name} ({abs(b.x - a.x):g} m apart, "
