@@ -2,7 +2,7 @@
 # in a tank 4a long.  Non-dimensional front Z = x/a against T = t sqrt(2 g / a).
 name: dam_break
 discretisation: {spacing: 0.005}
-# A fixed step; for a Courant-limited one (README "Adaptive time step"):
+# A fixed step; for a Courant-limited one (docs/performance.md, "Adaptive time step"):
 #   --set time.adaptive=true --set time.dt=0.002
 time: {dt: 0.0005, end: 0.6}
 tank: {length: 0.4, height: 0.6}

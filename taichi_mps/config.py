@@ -40,7 +40,7 @@ class Discretisation(_Section):
     gamma: float = Field(0.01, ge=0, le=1, description="mixed-source blending parameter of eq. 12")
     lattice: Literal["square", "hexagonal"] = Field(
         "square", description="initial particle lattice of the fluid, tank walls and beach: square (the "
-        "paper's), or hexagonal, the packing a stirred fluid recrystallises into (README, Floating bodies)")
+        "paper's), or hexagonal, the packing a stirred fluid recrystallises into (docs/floating-bodies.md)")
     laplacian: Literal["normalised", "paper"] = Field(
         "normalised", description="PPE Laplacian: exact eq.-9 weight normalised on the lattice, or eq. 10 as printed")
     pressure_gradient: Literal["min_reference", "conservative"] = Field(
@@ -51,7 +51,7 @@ class Discretisation(_Section):
         True, description="correct the gradient with each particle's moment matrix (exact for linear fields)")
     gradient_dry_boundary: bool = Field(
         True, description="dry wall, dummy and body particles (zero pressure: above the free surface) in the "
-        "(P_j - P_hat_i) gradient's sums and moment matrix; false leaves them out (README, Stability, round 5)")
+        "(P_j - P_hat_i) gradient's sums and moment matrix; false leaves them out (docs/stability.md, round 5)")
     collision_distance: float = Field(
         0.98, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
@@ -71,7 +71,7 @@ class Discretisation(_Section):
     free_surface: Literal["particles", "half_row"] = Field(
         "half_row", description="where P = 0 holds: half a row beyond the surface particles, which solve the "
         "PPE with that condition extrapolated into their empty support (the default since 2026-12-23: still "
-        "water stays within 1 % of sqrt(gh); README, Stability, round 10), or at the surface particles "
+        "water stays within 1 % of sqrt(gh); docs/stability.md, round 10), or at the surface particles "
         "themselves, as Dirichlet rows (particles: the paper's, and every figure measured before then)")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")
     surface_beta_low: float = Field(0.8, gt=0, lt=1, description="n < this * n0: surface")
@@ -157,7 +157,7 @@ class Beach(_Section):
     from the lattice's own sites under the line, a staircase one row high; ``plane`` from layers parallel
     to the slope, ``(k + 1/2) dp`` below it (the fluid is the lattice's sites above the line either
     way).  ``steps`` is the default the stored results were made with; ``plane`` reflects a wave the
-    way a plane slope does (README, "Runup on the beach")."""
+    way a plane slope does (docs/wave-tank.md, "Runup on the beach")."""
     start: float = Field(gt=0, description="x where the slope leaves the bottom, m")
     slope: float = Field(gt=0, description="rise over run")
     surface: Literal["steps", "plane"] = Field("steps", description="the lattice's sites under the line "
@@ -801,7 +801,7 @@ def scene_warnings(scene: Scene) -> list[str]:
                    "apart where the pressure cannot (scenes/dam_break.yaml diverges at t = 0.28 s without it)")
     if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
-                   "energy (reflection 0.20 against a plane slope's 0.65, README \"Runup on the beach\"); "
+                   "energy (reflection 0.20 against a plane slope's 0.65, docs/wave-tank.md, \"Runup on the beach\"); "
                    "beach.surface: plane builds the slope from layers parallel to it")
     if scene.wavemaker is not None and scene.water.depth is not None and scene.wavemaker.wave == "solitary":
         out.extend(_solitary_warnings(scene))
@@ -848,7 +848,7 @@ def scene_warnings(scene: Scene) -> list[str]:
             if sp.side == "right" and sp.strength > 0 and sp.length < SPONGE_WAVELENGTHS * wavelength:
                 out.append(f"sponges[{i}].length = {sp.length}: {sp.length / wavelength:.2g} of the wavelength "
                            f"{wavelength:.4g} m; measured, a far-end sponge of 0.68 wavelengths reflected 13 % "
-                           f"of the wave and one of 1.02 wavelengths 7.3 % (README, Wave tank), so under "
+                           f"of the wave and one of 1.02 wavelengths 7.3 % (docs/wave-tank.md), so under "
                            f"{SPONGE_WAVELENGTHS} wavelengths it may reflect more than 10 %")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
             from .wavemaker import group_velocity

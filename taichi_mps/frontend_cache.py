@@ -5,7 +5,7 @@ first call after every ``ti.init`` and for every new instance of a ``data_orient
 cache or not. For each statement and expression node it formats, eagerly, the excerpt an error message
 would show (``ASTTransformerContext.get_pos_info``: the source line wrapped by ``textwrap`` with a
 caret line under the node). That formatting is about 40 % of the frontend's time, and the frontend is
-most of the cost of building a model when the kernel cache is warm (README, Performance, "Building
+most of the cost of building a model when the kernel cache is warm (docs/performance.md, "Building
 a model with the kernel cache warm").
 
 The excerpt depends only on the kernel's source text, where the kernel sits in its file and the node's
