@@ -561,6 +561,11 @@ class RigidBody:
     load_impulse: np.ndarray = field(default_factory=lambda: np.zeros(3))
     load_time: float = 0.0
     rest: np.ndarray = field(default_factory=lambda: np.zeros(3))        # x, y, theta at t = 0
+    #: each mooring line's fairlead relative to G in the upright body frame, and its unstretched length
+    fairlead_offsets: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    mooring_rest_lengths: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: the moorings' load on the body (Fx, Fy, moment about G) in the last step, taken at its start
+    mooring_load: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
     @property
     def name(self) -> str:
@@ -584,13 +589,47 @@ class RigidBody:
             r, dr = 1.0, 0.0
         return amp * r * math.sin(w * t), amp * (dr * math.sin(w * t) + r * w * math.cos(w * t))
 
+    def mooring_lines(self, state: Optional[np.ndarray] = None) -> list[dict]:
+        """Each mooring line in ``state`` (default the body's own): its fairlead, length, tension and
+        the force it puts on the body.  A line is a linear spring between the anchor and the fairlead
+        (which turns with the body about G): ``T = k (l - l0) + c dl/dt`` while stretched and not
+        negative (a line cannot push; ``compression: true``, a spring, may), none when slack; the force
+        on the body is ``T`` along the line towards the anchor."""
+        x, y, th, u, v, om = self.state if state is None else state
+        c, s = math.cos(th), math.sin(th)
+        out = []
+        for line, (ox, oy), rest in zip(self.spec.moorings, self.fairlead_offsets, self.mooring_rest_lengths):
+            rx, ry = c * ox - s * oy, s * ox + c * oy              # fairlead - G in the tank's frame
+            px, py = x + rx, y + ry
+            dx, dy = px - line.anchor[0], py - line.anchor[1]
+            length = math.hypot(dx, dy)
+            ex, ey = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
+            rate = (u - om * ry) * ex + (v + om * rx) * ey         # dl/dt: the fairlead's speed along the line
+            tension = line.stiffness * (length - rest) + line.damping * rate
+            if not line.compression and (length <= rest or tension < 0.0):
+                tension = 0.0
+            fx, fy = -tension * ex, -tension * ey
+            out.append({"fairlead": (px, py), "length": length, "tension": tension, "force": (fx, fy),
+                        "moment": rx * fy - ry * fx})
+        return out
+
+    def mooring_force(self, state: Optional[np.ndarray] = None) -> np.ndarray:
+        """The moorings' (Fx, Fy, moment about G) on the body in ``state`` (default now)."""
+        total = np.zeros(3)
+        for line in self.mooring_lines(state):
+            total += (line["force"][0], line["force"][1], line["moment"])
+        return total
+
     def advance(self, load: np.ndarray, t1: float, dt: float):
-        """One step to ``t1`` under the fluid load (Fx, Fy, M about G) of this step."""
+        """One step to ``t1`` under the fluid load (Fx, Fy, M about G) of this step and the moorings'
+        load at the step's start (explicit: ``check`` keeps ``dt sqrt(k / m)`` small)."""
         self.load = np.asarray(load, dtype=float)
         self.load_impulse += dt * self.load
         self.load_time += dt
         inertia = (self.mass, self.mass, self.inertia)
-        q = (self.load[0], self.load[1] - self.mass * self.gravity, self.load[2])
+        self.mooring_load = self.mooring_force() if self.spec.moorings else np.zeros(3)
+        q = (self.load[0] + self.mooring_load[0], self.load[1] - self.mass * self.gravity + self.mooring_load[1],
+             self.load[2] + self.mooring_load[2])
         for dof in range(3):
             p = self.prescribed(dof, t1)
             if p is not None:
@@ -633,7 +672,42 @@ class RigidBody:
                 "omega": om, "Fx": fx, "Fy": fy, "M_B": mb}
 
 
+    def mooring_rows(self, t: float) -> list[dict]:
+        """The ``moorings.csv`` rows at ``t``: each line's tension, length and force on the body."""
+        return [{"t": t, "body": self.name, "line": j, "tension": line["tension"], "length": line["length"],
+                 "Fx": line["force"][0], "Fy": line["force"][1], "M": line["moment"]}
+                for j, line in enumerate(self.mooring_lines())]
+
+
 BODY_COLUMNS = ["t", "body", "x", "y", "theta_deg", "u", "v", "omega", "Fx", "Fy", "M_B"]
+#: ``moorings.csv``: tension (N/m, per metre of span), length (m), the line's force on the body (N/m) and
+#: its moment about G (N m/m), per line (numbered from 0 in the body's ``moorings``)
+MOORING_COLUMNS = ["t", "body", "line", "tension", "length", "Fx", "Fy", "M"]
+
+
+def mooring_matrices(body: RigidBody, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+    """The moorings' linearised stiffness ``K`` and damping ``B`` (3 x 3 in surge, heave, roll about G)
+    about the body's present state: ``F = F0 - K dq - B dq'`` for small changes of the pose and its
+    rate, by central differences of :meth:`RigidBody.mooring_lines` (a pretension's geometric stiffness
+    included).  A slack line adds nothing."""
+    K = np.zeros((3, 3))
+    B = np.zeros((3, 3))
+    base = body.state.copy()
+    for j in range(3):
+        for matrix, k in ((K, j), (B, 3 + j)):
+            plus, minus = base.copy(), base.copy()
+            plus[k] += step
+            minus[k] -= step
+            matrix[:, j] = -(body.mooring_force(plus) - body.mooring_force(minus)) / (2 * step)
+    return K, B
+
+
+def spec_mooring_matrices(spec: Body, scene: Scene) -> Optional[tuple[np.ndarray, np.ndarray]]:
+    """:func:`mooring_matrices` of a scene's body in its start pose, or None where it has no moorings."""
+    if not spec.moorings:
+        return None
+    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    return mooring_matrices(body)
 
 
 def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:
@@ -651,5 +725,11 @@ def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:
             if p[d] is not None:
                 body.state[d] += p[d][0]
                 body.state[3 + d] = p[d][1]
+        if spec.moorings:
+            body.fairlead_offsets = np.array([(m.fairlead[0] - gx, m.fairlead[1] - gy) for m in spec.moorings])
+            body.mooring_rest_lengths = np.zeros(len(spec.moorings))
+            lengths = [line["length"] for line in body.mooring_lines()]      # at the start pose
+            body.mooring_rest_lengths = np.array([m.rest_length if m.rest_length is not None else l
+                                                  for m, l in zip(spec.moorings, lengths)])
         out.append(body)
     return out

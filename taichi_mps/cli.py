@@ -191,6 +191,8 @@ def cmd_check(args) -> int:
                               f"over the centre of buoyancy upright); {about}")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
+            for line in _mooring_lines(b, scene):
+                print(f"                   {line}")
             for line in _potential_flow_preview(b, scene, h):
                 print(f"                   {line}")
     from .config import scene_warnings
@@ -206,6 +208,27 @@ def cmd_check(args) -> int:
     for w in scene_warnings(scene):
         print(f"  warning: {w}")
     return EXIT_OK
+
+
+def _mooring_lines(body, scene) -> list[str]:
+    """``check``'s lines for a body's moorings: each line's length, rest length and tension at the start,
+    and the linearised stiffness they give (surge, heave, roll about G, at the start pose)."""
+    if not body.moorings:
+        return []
+    from .bodies import make_bodies, mooring_matrices
+
+    [rigid] = make_bodies(scene.model_copy(update={"bodies": [body]}), [(0, 0)])
+    out = []
+    for j, (spec, line) in enumerate(zip(body.moorings, rigid.mooring_lines())):
+        kind = "spring" if spec.compression else "line"
+        out.append(f"mooring {j} ({kind}): anchor ({spec.anchor[0]:g}, {spec.anchor[1]:g}), length "
+                   f"{line['length']:.4g} m (rest {rigid.mooring_rest_lengths[j]:.4g}), tension at the start "
+                   f"{line['tension']:.4g} N/m, stiffness {spec.stiffness:g} N/m")
+    K, _ = mooring_matrices(rigid)
+    out.append(f"moorings' stiffness at the start: surge {K[0, 0]:.4g} N/m, heave {K[1, 1]:.4g} N/m, roll "
+               f"{K[2, 2]:.4g} N m/rad; their pull {', '.join(f'{v:.3g}' for v in rigid.mooring_force())} "
+               "(Fx N/m, Fy N/m, M N m/m)")
+    return out
 
 
 #: A roll the linear theory puts above this is flagged in ``check``: the wall-sided moment differs from
@@ -225,6 +248,18 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     if box is None or not hydro:
         return []
     lines = []
+    mooring = None
+    if body.moorings:
+        from .bodies import spec_mooring_matrices
+
+        mooring = spec_mooring_matrices(body, scene)
+        if "surge" in body.free and body.motion is None and mooring[0][0, 0] > 0:
+            surge = potential_flow_decay(box, mooring[0][0, 0], body.body_mass, dof="surge",
+                                         extra_damping=mooring[1][0, 0])
+            lines.append(f"potential flow: natural surge period on the moorings {surge['period']:.4g} s (a11 "
+                         f"{surge['added_inertia']:.4g} kg/m; surge alone), radiation"
+                         + (" and mooring" if mooring[1][0, 0] > 0 else "") + "-only amplitude ratio "
+                         f"{surge['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
     if "heave" in body.free and body.motion is None:
         stiffness = scene.physics.density * scene.physics.gravity * hydro["waterline"]
         heave = potential_flow_decay(box, stiffness, body.body_mass, dof="heave")
@@ -239,7 +274,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     if w is not None and w.wave == "regular" and body.free and body.motion is None:
         omega = 2 * math.pi / w.period
         xi = potential_flow_response(box, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
-                                     0.5 * w.height)
+                                     0.5 * w.height, mooring=mooring)
         parts = [f"{dof} {abs(v) * 1000:.3g} mm" if dof != "roll" else f"roll {math.degrees(abs(v)):.3g} deg"
                  for dof, v in xi.items()]
         k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)
@@ -254,7 +289,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         tank = body_theory(body, scene, tank=True)
         if tank is not None:
             xi = potential_flow_response(tank, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
-                                         0.5 * w.height)
+                                         0.5 * w.height, mooring=mooring)
             parts = [f"{dof} {abs(v) * 1000:.3g} mm" if dof != "roll" else f"roll {math.degrees(abs(v)):.3g} deg"
                      for dof, v in xi.items()]
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
@@ -268,7 +303,8 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
                               ("  in this tank", body_theory(body, scene, tank=True))):
             if theory is None:
                 continue
-            sig = significant_response(theory, motion, body.free, body.body_mass, body.body_inertia, hydro["C44"])
+            sig = significant_response(theory, motion, body.free, body.body_mass, body.body_inertia, hydro["C44"],
+                                       mooring=mooring)
             lines.append(f"{label} " + ", ".join(f"roll {v:.3g} deg" if dof == "roll" else f"{dof} {v * 1000:.3g} mm"
                                                  for dof, v in sig.items())
                          + (" (twice the standard deviation, over the band)" if theory is box else ""))
@@ -436,6 +472,27 @@ def _print_irregular(result) -> None:
           f"same split reads {r['theory_reflection_coefficient']:.3f} (the method's floor on this window)")
 
 
+def _print_surge_decay(name: str, d: dict) -> None:
+    if "note" in d:
+        print(f"{name}: {d['note']}")
+    elif d.get("released_at_equilibrium"):
+        print(f"{name}: released at the moorings' balance, so no surge decay")
+    elif not d.get("periods"):
+        print(f"{name}: moored surge: too few turning points for a period (released "
+              f"{d['initial_offset'] * 1000:+.3g} mm off the moorings' balance)")
+    else:
+        ratio = d["amplitude_ratio_per_cycle"]
+        line = (f"{name}: moored surge, first swing {d['periods'][0]:.4g} s, mean period {d['period']:.4g} s, "
+                "amplitude ratio per cycle " + (f"{ratio:.3f}" if math.isfinite(ratio) else "(too few turning points)")
+                + f", from {d['initial_offset'] * 1000:+.3g} mm off the moorings' balance")
+        if "potential_flow" in d:
+            pf = d["potential_flow"]
+            line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
+        print(line)
+        if "potential_flow_note" in d:
+            print(f"{name}: {d['potential_flow_note']}")
+
+
 def _print_bodies(result, scene) -> None:
     for name, b in result.get("bodies", {}).items():
         if "decay" in b:
@@ -501,6 +558,14 @@ def _print_bodies(result, scene) -> None:
             print(f"{name}: {b['waves_note']}")
         if "roll_note" in b:
             print(f"{name}: {b['roll_note']}")
+        if "surge_decay" in b:
+            _print_surge_decay(name, b["surge_decay"])
+        for j, m in b.get("moorings", {}).items():
+            line = (f"{name}: mooring {j} tension mean {m['mean']:.4g} N/m, {m['min']:.4g} to {m['max']:.4g}"
+                    + (f", slack {m['slack_fraction']:.0%} of the record" if m["slack_fraction"] > 0 else ""))
+            if "waves" in m:
+                line += f"; in the waves {m['waves']['amplitude']:.3g} N/m about {m['waves']['mean']:.4g}"
+            print(line)
         if "heave_decay" in b:
             h = b["heave_decay"]
             if h["sinks"]:

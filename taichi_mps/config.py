@@ -179,6 +179,29 @@ class BodyMotion(_Section):
     ramp_periods: float = Field(1.0, ge=0)
 
 
+class Mooring(_Section):
+    """A mooring line from a fixed ``anchor`` to a ``fairlead`` on the body (both in the tank's frame, the
+    fairlead in the body's upright pose at its start: it turns and moves with the body), modelled as a
+    massless linear spring along the line (a taut line: the usual model of a model-scale mooring of a
+    floating body in a wave flume).  Tension ``T = stiffness (l - rest_length) + damping dl/dt`` for a
+    stretched line, none for a slack one (``compression: true`` makes it a spring that pushes too);
+    per metre of span, like the body's mass.  ``rest_length`` defaults to the anchor-fairlead distance
+    in the body's start pose (initial roll included): no pretension."""
+    anchor: tuple[float, float]
+    fairlead: tuple[float, float]
+    stiffness: float = Field(gt=0, description="N/m per metre of span (EA / length of the line)")
+    rest_length: Optional[float] = Field(None, gt=0, description="unstretched length, m (default: the start pose's)")
+    damping: float = Field(0.0, ge=0, description="N s/m per metre of span, along the line")
+    compression: bool = Field(False, description="the line pushes when shorter than its rest length (a spring)")
+
+    def start_length(self) -> float:
+        return math.hypot(self.fairlead[0] - self.anchor[0], self.fairlead[1] - self.anchor[1])
+
+    @property
+    def unstretched(self) -> float:
+        return self.rest_length if self.rest_length is not None else self.start_length()
+
+
 class Body(_Section):
     """A rigid body of wall + dummy particles (DESIGN.md 3.5): a box (``size``), a circular cylinder
     (``shape: circle``, ``radius``) or any convex section (``shape: polygon``, ``vertices`` relative to
@@ -202,6 +225,7 @@ class Body(_Section):
     motion: Optional[BodyMotion] = None
     added_mass: Optional[tuple[float, float, float]] = Field(
         None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
+    moorings: list[Mooring] = Field([], description="lines from anchors to the body (linear springs; tension only)")
 
     def polygon(self):
         """A polygon's vertices in the tank's frame (upright pose), counter-clockwise; None otherwise."""
@@ -664,6 +688,7 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
             problems.append((f"{key}.free", list(b.free), "each degree of freedom at most once"))
         if b.motion is not None and b.motion.dof in b.free:
             problems.append((f"{key}.motion.dof", b.motion.dof, "a prescribed degree of freedom cannot also be free"))
+        problems.extend(_mooring_problems(b, key, scene))
         if b.added_mass is not None and any(v < 0 for v in b.added_mass):
             problems.append((f"{key}.added_mass", list(b.added_mass), "estimates must be >= 0"))
         if b.center_of_gravity is not None:
@@ -694,6 +719,39 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                              f"the {b.shape} (initial pose) reaches into the beach (beach.start = {scene.beach.start:g} m, "
                              f"slope {scene.beach.slope:g})"))
     return problems
+
+
+#: the mooring's explicit update is kept well inside its stability limit: dt sqrt(k / m) below this
+MOORING_STEP_LIMIT = 0.5
+
+
+def _mooring_problems(b: Body, key: str, scene: Scene) -> list:
+    """A mooring on a body with no free degree of freedom, a line of no length, or one too stiff or
+    too damped for the explicit update at this time step (``dt sqrt(k / m)`` at most
+    ``MOORING_STEP_LIMIT``, ``dt c / m`` at most 1: the line's force is taken at the start of the step)."""
+    out = []
+    if b.moorings and not b.free:
+        out.append((f"{key}.moorings", len(b.moorings), "a mooring acts only on free degrees of freedom, and "
+                    f"{key}.free is empty"))
+    L, H = scene.tank.length, scene.tank.height
+    mass = b.body_mass if (b.mass is not None) != (b.density is not None) else None
+    for j, m in enumerate(b.moorings):
+        k = f"{key}.moorings[{j}]"
+        if m.start_length() < 1e-9:
+            out.append((f"{k}.fairlead", list(m.fairlead), "the fairlead is on the anchor: a line needs a length"))
+        if not (0.0 <= m.anchor[0] <= L and 0.0 <= m.anchor[1] <= H):
+            out.append((f"{k}.anchor", list(m.anchor), f"outside the tank [0, {L}] x [0, {H}]"))
+        if mass is None or mass <= 0:
+            continue
+        dt = scene.time.dt
+        if dt * math.sqrt(m.stiffness / mass) > MOORING_STEP_LIMIT:
+            out.append((f"{k}.stiffness", m.stiffness, f"too stiff for time.dt = {dt:g} s on a body of {mass:.4g} kg/m: "
+                        f"dt sqrt(k / m) = {dt * math.sqrt(m.stiffness / mass):.3g}, at most {MOORING_STEP_LIMIT} "
+                        "(the line's force is explicit)"))
+        if dt * m.damping / mass > 1.0:
+            out.append((f"{k}.damping", m.damping, f"too damped for time.dt = {dt:g} s on a body of {mass:.4g} kg/m: "
+                        f"dt c / m = {dt * m.damping / mass:.3g}, at most 1"))
+    return out
 
 
 def paddle_gaps(scene: Scene, outlines: Optional[dict] = None) -> list[tuple[int, float, float]]:

@@ -101,11 +101,13 @@ def _dof_indices(free) -> list[int]:
 
 
 def potential_flow_response(box, omega: float, free, mass: float, inertia: float, c44: float,
-                            wave_amplitude: float, extra_roll_damping: float = 0.0) -> dict:
+                            wave_amplitude: float, extra_roll_damping: float = 0.0, mooring=None) -> dict:
     """Complex amplitudes of the free degrees of freedom (``free``: any of surge, heave, roll; the others
     held) in a regular wave of ``wave_amplitude`` from ``(-omega^2 (M + A) - i omega B + C) xi = X a``.
     ``M`` = diag(mass, mass, inertia about G); ``C``: rho g B in heave, ``c44`` in roll and the heave-roll
-    coupling ``-rho g B (x_G - x_W)`` (x_W the waterline's middle, 0 for a symmetric hull).  Returns {dof: complex amplitude} (m, m, rad)."""
+    coupling ``-rho g B (x_G - x_W)`` (x_W the waterline's middle, 0 for a symmetric hull); ``mooring``:
+    the moorings' linearised ``(K, B)`` (:func:`bodies.mooring_matrices`), added to C and B.  Returns
+    {dof: complex amplitude} (m, m, rad)."""
     from .potential_flow import MODES
 
     idx = _dof_indices(free)
@@ -119,6 +121,9 @@ def potential_flow_response(box, omega: float, free, mass: float, inertia: float
     C[1, 2] = C[2, 1] = -rgb * (box.x_g - box.waterline_centre)
     B = c.damping.copy()
     B[2, 2] += extra_roll_damping
+    if mooring is not None:
+        C = C + mooring[0]
+        B = B + mooring[1]
     Z = -omega ** 2 * (M + c.added_mass) - 1j * omega * B + C
     sel = np.ix_(idx, idx)
     xi = np.linalg.solve(Z[sel], c.exciting[idx] * wave_amplitude)
@@ -132,9 +137,11 @@ def potential_flow_roll_amplitude(box, omega: float, inertia: float, c44: float,
     return abs(xi.get("roll", 0.0))
 
 
-def potential_flow_decay(box, c44: float, inertia: float, dof: str = "roll") -> dict:
+def potential_flow_decay(box, c44: float, inertia: float, dof: str = "roll", extra_damping: float = 0.0) -> dict:
     """Damped period and radiation-only decay of the free oscillation of one mode (roll with G held by
-    default; ``dof="heave"`` with ``c44`` the heave stiffness ``rho g B`` and ``inertia`` the mass):
+    default; ``dof="heave"`` with ``c44`` the heave stiffness ``rho g B`` and ``inertia`` the mass; a
+    moored surge with the moorings' stiffness, their damping as ``extra_damping``, which the damping
+    ratio then holds beside radiation's):
     ``omega = sqrt(C / (I + a(omega)))`` by the secant method on ``omega - sqrt(C / (I + a(omega)))``
     from two fixed-point iterates (a44 varies fast with omega in a tank, where the plain fixed point
     took 34 solves; the secant 5-7), damping ratio ``b / (2 sqrt(C (I + a)))``.  A box's heave does not
@@ -162,7 +169,7 @@ def potential_flow_decay(box, c44: float, inertia: float, dof: str = "roll") -> 
         omega = x1
     c = box.coefficients(omega)
     added, damping = float(c.added_mass[i, i]), float(c.damping[i, i])
-    zeta = damping / (2 * math.sqrt(c44 * (inertia + added)))
+    zeta = (damping + extra_damping) / (2 * math.sqrt(c44 * (inertia + added)))
     out = {"dof": dof, "omega": omega, "period": 2 * math.pi / (omega * math.sqrt(1 - zeta ** 2)),
            "added_inertia": added, "damping": damping, "radiation_damping_ratio": zeta,
            "radiation_amplitude_ratio_per_cycle": math.exp(-2 * math.pi * zeta / math.sqrt(1 - zeta ** 2))}
@@ -665,7 +672,8 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     box = body_theory(spec, scene, tank=tank)
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
-                        entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges)
+                        entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges,
+                                                      spec_mooring(spec, scene))
         if not spec.free and spec.motion is None and scene.wavemaker is not None:
             if scene.wavemaker.wave == "regular":
                 _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
@@ -675,11 +683,93 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                 entry["peak_loads"] = solitary_peak_loads(spec, scene, rec)
         if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
             entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
+        if spec.moorings and spec.motion is None and scene.wavemaker is None and "surge" in spec.free and hydro:
+            entry["surge_decay"] = moored_surge_decay(spec, scene, rec)
+        if spec.moorings and (run_dir / "moorings.csv").is_file():
+            entry["moorings"] = mooring_statistics(spec, scene, run_dir / "moorings.csv", start, t1)
         if spec.free:
             entry["extremes"] = motion_extremes(spec, rec)
         results[spec.name] = entry
         _plot_body(run_dir, spec, rec, entry, scene)
     return results
+
+
+def spec_mooring(spec, scene):
+    """The moorings' linearised (K, B) of a body at its start pose (:func:`bodies.mooring_matrices`), or None."""
+    from .bodies import spec_mooring_matrices
+
+    return spec_mooring_matrices(spec, scene)
+
+
+def moored_surge_decay(spec, scene, rec) -> dict:
+    """Free surge of a moored body in still water, released off the moorings' equilibrium: the damped
+    period and decay (:func:`translation_decay_analysis`), against potential flow with the moorings'
+    linearised stiffness and damping at the start pose (``potential_flow_decay(dof="surge")``), where
+    surge is the only free degree of freedom (a box's surge couples with its roll, and the one-mode form
+    holds only with the roll held).  The equilibrium the moorings pull it to is ``x0 + F_x / K_xx``."""
+    from .bodies import spec_mooring_matrices, make_bodies
+
+    K, B = spec_mooring_matrices(spec, scene)
+    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    kxx = float(K[0, 0])
+    if kxx <= 0:
+        return {"note": "the moorings give no surge stiffness at the start pose (slack lines): no decay to analyse"}
+    x_eq = float(rec["x"][0] + body.mooring_force()[0] / kxx)
+    offset = float(rec["x"][0] - x_eq)
+    if abs(offset) < 0.1 * scene.spacing:
+        return {"released_at_equilibrium": True, "initial_offset": offset, "equilibrium_theory": x_eq}
+    d = translation_decay_analysis(rec["t"], rec["x"], 0.1 * abs(offset), start=1 if offset > 0 else -1)
+    d.update(initial_offset=offset, equilibrium_theory=x_eq, mooring_stiffness=kxx, mooring_damping=float(B[0, 0]))
+    box = body_theory(spec, scene)
+    if box is None:
+        return d
+    if list(spec.free) != ["surge"]:
+        d["potential_flow_note"] = ("surge couples with the free " + ", ".join(f for f in spec.free if f != "surge")
+                                    + ": the one-mode potential-flow decay is given with surge alone free")
+        return d
+    theory = potential_flow_decay(box, kxx, spec.body_mass, dof="surge", extra_damping=float(B[0, 0]))
+    d["potential_flow"] = theory
+    if d["periods"]:
+        d["first_period_error"] = d["periods"][0] / theory["period"] - 1
+        d["period_error"] = d["period"] / theory["period"] - 1
+    return d
+
+
+def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
+    """Per line of ``moorings.csv``: the mean, least and greatest tension, the share of rows it was slack
+    and, in regular waves, over the body's steady window the tension's first harmonic at the wave
+    frequency (its amplitude and the mean over whole periods)."""
+    import csv
+
+    rows = {}
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            if row["body"] == spec.name:
+                rows.setdefault(int(row["line"]), []).append((float(row["t"]), float(row["tension"])))
+    out = {}
+    for j, samples in sorted(rows.items()):
+        t, tension = (np.array(v) for v in zip(*samples))
+        sel = np.ones(t.size, dtype=bool)
+        if start is not None:
+            sel &= t >= start
+        if end is not None:
+            sel &= t <= end
+        if not sel.any():
+            continue
+        tw, Tw = t[sel], tension[sel]
+        line = spec.moorings[j]
+        entry = {"anchor": list(line.anchor), "mean": float(np.mean(Tw)), "min": float(np.min(Tw)),
+                 "max": float(np.max(Tw)), "slack_fraction": float(np.mean(Tw <= 0.0)), "window": [float(tw[0]), float(tw[-1])]}
+        w = scene.wavemaker
+        if w is not None and w.wave == "regular":
+            t0 = steady_window_start(spec, scene, start)
+            win = (t >= t0) & (t <= (end if end is not None else t[-1]))
+            if np.sum(win) > 8 and t[win][-1] - t[win][0] >= w.period:
+                p, q, mean = harmonic_coefficients(t[win], tension[win], 2 * math.pi / w.period)
+                entry["waves"] = {"amplitude": math.hypot(p, q), "mean": mean,
+                                  "window": [float(t[win][0]), float(t[win][-1])]}
+        out[str(j)] = entry
+    return out
 
 
 def _window_end_in_open_tank(entry, spec, rec, scene, end, t1) -> float:
@@ -694,11 +784,12 @@ def _window_end_in_open_tank(entry, spec, rec, scene, end, t1) -> float:
     return t1
 
 
-def _potential_flow_gains(box, frequencies, free, mass, inertia, c44) -> list:
+def _potential_flow_gains(box, frequencies, free, mass, inertia, c44, mooring=None) -> list:
     """Per frequency (Hz), potential flow's ``|xi| / a`` of each free degree of freedom (roll in degrees per
-    m of wave amplitude, surge and heave in m per m)."""
+    m of wave amplitude, surge and heave in m per m; ``mooring`` as in :func:`potential_flow_response`)."""
     return [{dof: abs(v) * (180.0 / math.pi if dof == "roll" else 1.0)
-             for dof, v in potential_flow_response(box, 2 * math.pi * fj, free, mass, inertia, c44, 1.0).items()}
+             for dof, v in potential_flow_response(box, 2 * math.pi * fj, free, mass, inertia, c44, 1.0,
+                                                   mooring=mooring).items()}
             for fj in frequencies]
 
 
@@ -752,7 +843,8 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points
         series = {column: (column, "N m/m per m" if column == "M_B" else "N/m per m") for column, _ in LOADS}
     def gains(box, frequencies):
         if spec.free:
-            return _potential_flow_gains(box, frequencies, spec.free, spec.body_mass, inertia, hydro["C44"])
+            return _potential_flow_gains(box, frequencies, spec.free, spec.body_mass, inertia, hydro["C44"],
+                                         spec_mooring(spec, scene))
         exciting = [box.coefficients(2 * math.pi * fj).exciting for fj in frequencies]
         return [{column: abs(x[MODES.index(dof)]) for column, dof in LOADS} for x in exciting]
 
@@ -784,13 +876,13 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points
     return out
 
 
-def significant_response(box, motion, free, mass, inertia, c44, points: int = 16) -> dict:
+def significant_response(box, motion, free, mass, inertia, c44, points: int = 16, mooring=None) -> dict:
     """Potential flow's significant amplitude (twice the standard deviation) of each free degree of freedom
     in an irregular sea's target spectrum: ``2 sqrt(sum |xi(f)/a|^2 S(f) df)`` on ``points`` frequencies
     evenly over the sea's band (roll in degrees, surge and heave in m)."""
     f = np.linspace(motion.frequencies[0], motion.frequencies[-1], points)
     weights = motion.spectrum(f) * (f[1] - f[0])
-    gains = _potential_flow_gains(box, f, free, mass, inertia, c44)
+    gains = _potential_flow_gains(box, f, free, mass, inertia, c44, mooring)
     return {dof: 2.0 * math.sqrt(sum(g[dof] ** 2 * w for g, w in zip(gains, weights))) for dof in gains[0]}
 
 
@@ -998,10 +1090,11 @@ def heave_decay(spec, scene, rec, hydro) -> dict:
     return d
 
 
-def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float, gauges=()) -> dict:
-    """Amplitudes, RAOs and phases (against the incident wave at G) of the free DOFs by potential flow;
-    in a tank also the wave heights at the elevation ``gauges`` ((name, x) pairs) outside the body."""
-    xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia, c44, a)
+def _theory_in_waves(box, piston, spec, inertia: float, c44: float, a: float, gauges=(), mooring=None) -> dict:
+    """Amplitudes, RAOs and phases (against the incident wave at G) of the free DOFs by potential flow
+    (with the moorings' linearised ``mooring`` matrices where moored); in a tank also the wave heights at
+    the elevation ``gauges`` ((name, x) pairs) outside the body."""
+    xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, inertia, c44, a, mooring=mooring)
     theory = {"free": list(spec.free)}
     for dof, v in xi.items():
         lag = (np.angle(v) - piston.k * box.x_g) / (2 * math.pi)     # behind the wave at G

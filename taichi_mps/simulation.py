@@ -27,7 +27,7 @@ from . import checkpoint, frontend_cache
 from .config import ConfigError, Scene, load_scene
 from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
 from .scene import build_particles
-from .bodies import BODY_COLUMNS, hydrostatics
+from .bodies import BODY_COLUMNS, MOORING_COLUMNS, hydrostatics
 from .solver import DivergenceError, MPSModel
 
 DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
@@ -147,8 +147,12 @@ class Simulation:
         self._gauge_writer = None
         self._diag_writer = None
         self._body_writer = None
+        self._mooring_writer = None
         #: per body name: {column: list} sampled at the output interval
         self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
+        #: per moored body, per line: the ``moorings.csv`` columns at every output time
+        self.mooring_history: dict[str, dict[int, dict[str, list]]] = {
+            b.name: {} for b in self.model.bodies if b.spec.moorings}
         self._make_schedules()
         self.frames = frames and out_dir is not None
         self.renderer = None
@@ -315,6 +319,8 @@ class Simulation:
         self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS)
         if self.model.bodies:
             self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS)
+        if self._moored:
+            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS)
         c = self.particles.count
         self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
                  f"dt = {self.dt}, end = {self.stop_time}")
@@ -344,6 +350,12 @@ class Simulation:
                     if k != "body":
                         hist.setdefault(k, []).append(float(v))
             self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS, append=True)
+        if self._moored:
+            for row in truncate_csv(self.out_dir / "moorings.csv", self.time + half):
+                hist = self.mooring_history[row["body"]].setdefault(int(row["line"]), {})
+                for k in ("t", "tension", "length", "Fx", "Fy", "M"):
+                    hist.setdefault(k, []).append(float(row[k]))
+            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS, append=True)
         for row in rows:
             for k, v in row.items():
                 self.history.setdefault(k, []).append(float(v))
@@ -440,6 +452,23 @@ class Simulation:
                     hist.setdefault(k, []).append(v)
             if self._body_writer is not None:
                 self._body_writer.write(row)
+            if body.spec.moorings:
+                for line in body.mooring_rows(self.time):
+                    hist = self.mooring_history[body.name].setdefault(line["line"], {})
+                    for k in ("t", "tension", "length", "Fx", "Fy", "M"):
+                        hist.setdefault(k, []).append(line[k])
+                    if self._mooring_writer is not None:
+                        self._mooring_writer.write(line)
+
+    @property
+    def _moored(self) -> bool:
+        return any(b.spec.moorings for b in self.model.bodies)
+
+    def mooring_histories(self) -> dict[str, dict[int, dict[str, np.ndarray]]]:
+        """Per moored body, per line (numbered as in its ``moorings``): the columns of ``moorings.csv``
+        (t, tension, length, Fx, Fy, M) as arrays, kept whether or not the run writes a directory."""
+        return {name: {j: {k: np.asarray(v, dtype=float) for k, v in h.items()} for j, h in lines.items()}
+                for name, lines in self.mooring_history.items()}
 
     def body_histories(self) -> dict[str, dict[str, np.ndarray]]:
         """Per body: the columns of ``bodies.csv`` (t, x, y, theta_deg, u, v, omega, Fx, Fy, M_B) as arrays."""
@@ -504,7 +533,7 @@ class Simulation:
             write_json_atomic(self.out_dir / "summary.json", self.summary())
 
     def close(self):
-        for w in (self._gauge_writer, self._diag_writer, self._body_writer):
+        for w in (self._gauge_writer, self._diag_writer, self._body_writer, self._mooring_writer):
             if w is not None:
                 w.close()
         if self._log is not None:
