@@ -15,12 +15,14 @@ from taichi_mps.bodies import make_bodies, mooring_matrices, spec_mooring_matric
 from taichi_mps.config import ConfigError, load_scene
 
 
-def _scene(moorings, free=("surge",), dt=0.002, end=1.0, tank=3.0, sponge=None, spacing=0.02, **body):
+def _scene(moorings, free=("surge",), dt=0.002, end=1.0, tank=3.0, sponge=None, spacing=0.02, output=None, **body):
     b = {"name": "box", "size": [0.3, 0.1], "center": [0.5 * tank, 0.9], "mass": 15.0, "inertia": 0.36,
          "free": list(free), "moorings": moorings, **body}
     s = {"name": "moored", "discretisation": {"spacing": spacing}, "time": {"dt": dt, "end": end},
          "tank": {"length": tank, "height": 1.2}, "water": {"depth": 0.9}, "bodies": [b],
          "solver": {"preconditioner": "multigrid"}}
+    if output:
+        s["output"] = output
     if sponge:
         s["sponges"] = [{"side": "left", "length": sponge, "strength": 10}, {"side": "right", "length": sponge, "strength": 10}]
     return load_scene(s)
@@ -185,3 +187,26 @@ def test_a_moored_box_swings_in_surge_at_potential_flows_period(tmp_path, capsys
     out = capsys.readouterr().out
     assert f"box: moored surge, first swing {d['periods'][0]:.4g} s" in out and "(potential flow 1.266 s" in out
     assert f"box: mooring 1 tension mean {lines['1']['mean']:.4g} N/m" in out
+
+
+def test_a_resumed_run_keeps_one_mooring_row_per_output_time(tmp_path):
+    """Rows the killed run wrote after its checkpoint are dropped on ``--resume`` (as for bodies.csv),
+    and the resumed run's tensions are the uninterrupted run's (deterministic)."""
+    from taichi_mps.simulation import Simulation
+
+    scene = _scene(_pair(300.0, 0.30, 0.34, xc=1.0), tank=2.0, end=0.1, dt=0.002,
+                   output={"interval": 0.01, "checkpoint_interval": 0.05})
+    whole = Simulation(scene, out_dir=tmp_path / "whole", deterministic=True, frames=False)
+    assert whole.run() == "completed"
+    whole.close()
+    part = Simulation(scene, out_dir=tmp_path / "part", deterministic=True, frames=False)
+    assert part.run(until=0.08) == "completed"
+    part.close()
+    resumed = Simulation(scene, out_dir=tmp_path / "part", deterministic=True, frames=False, resume=True)
+    assert resumed.time == pytest.approx(0.05, abs=1e-12)
+    assert resumed.run() == "completed"
+    resumed.close()
+    read = lambda d: [(r["t"], r["line"], r["tension"]) for r in csv.DictReader(open(d / "moorings.csv", newline=""))]
+    assert read(tmp_path / "part") == read(tmp_path / "whole")
+    assert len(read(tmp_path / "whole")) == 2 * 11
+    assert len(resumed.mooring_histories()["box"][0]["t"]) == 11
