@@ -564,7 +564,13 @@ def _print_bodies(result, scene) -> None:
             line = (f"{name}: mooring {j} tension mean {m['mean']:.4g} N/m, {m['min']:.4g} to {m['max']:.4g}"
                     + (f", slack {m['slack_fraction']:.0%} of the record" if m["slack_fraction"] > 0 else ""))
             if "waves" in m:
-                line += f"; in the waves {m['waves']['amplitude']:.3g} N/m about {m['waves']['mean']:.4g}"
+                mw = m["waves"]
+                line += f"; in the waves {mw['amplitude']:.3g} N/m about {mw['mean']:.4g}"
+                theory = [f"{what} {mw[key]:.3g}" for key, what in (("potential_flow", "potential flow"),
+                                                                    ("potential_flow_tank", "in this tank"))
+                          if key in mw]
+                if theory:
+                    line += " (" + ", ".join(theory) + ")"
             print(line)
         if "heave_decay" in b:
             h = b["heave_decay"]

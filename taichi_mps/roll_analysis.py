@@ -768,7 +768,39 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
                 p, q, mean = harmonic_coefficients(t[win], tension[win], 2 * math.pi / w.period)
                 entry["waves"] = {"amplitude": math.hypot(p, q), "mean": mean,
                                   "window": [float(t[win][0]), float(t[win][-1])]}
+                entry["waves"].update(_tension_theory(spec, scene, j))
         out[str(j)] = entry
+    return out
+
+
+def _tension_theory(spec, scene, j: int) -> dict:
+    """Potential flow's first-harmonic tension of mooring ``j`` in the scene's regular waves: the line
+    stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G + xi_roll x r)``
+    (``e`` the line's direction and ``r`` the fairlead off G at the start pose), in open water and in the
+    tank where that form applies; a line that goes slack is beyond it."""
+    from .bodies import hydrostatics, make_bodies
+    from .wavemaker import paddle_motion
+
+    if not spec.free or spec.motion is not None or scene.water.depth is None:
+        return {}
+    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    line = spec.moorings[j]
+    px, py = body.mooring_lines()[j]["fairlead"]
+    length = math.hypot(px - line.anchor[0], py - line.anchor[1])
+    ex, ey = (px - line.anchor[0]) / length, (py - line.anchor[1]) / length
+    rx, ry = px - body.state[0], py - body.state[1]
+    piston = paddle_motion(scene)
+    hydro = hydrostatics(spec, scene)
+    out = {}
+    for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
+        box = body_theory(spec, scene, tank=tank)
+        if box is None:
+            continue
+        xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, spec.body_inertia, hydro["C44"],
+                                     0.5 * scene.wavemaker.height, mooring=spec_mooring(spec, scene))
+        roll = xi.get("roll", 0.0)
+        stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
+        out[key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
     return out
 
 

@@ -210,3 +210,29 @@ def test_a_resumed_run_keeps_one_mooring_row_per_output_time(tmp_path):
     assert read(tmp_path / "part") == read(tmp_path / "whole")
     assert len(read(tmp_path / "whole")) == 2 * 11
     assert len(resumed.mooring_histories()["box"][0]["t"]) == 11
+
+
+def test_potential_flows_line_tension_is_the_moorings_stiffness_along_the_line():
+    """In regular waves the first-harmonic tension of a taut leg (``analyze``'s ``potential_flow`` beside
+    the measured one) is ``e . K xi``: the line's direction times the moorings' linearised force
+    (:func:`mooring_matrices`, whose geometric part acts across the line) for potential flow's motions.
+    The measured figures (scenes/moored_box_in_waves.yaml at dp = 0.01): 4.15 / 4.11 N/m against 4.09 /
+    4.14 in the tank."""
+    from taichi_mps.bodies import hydrostatics
+    from taichi_mps.roll_analysis import _tension_theory, body_theory, potential_flow_response
+
+    scene = load_scene("scenes/moored_box_in_waves.yaml")
+    spec = scene.bodies[0]
+    K, _ = spec_mooring_matrices(spec, scene)
+    [body] = make_bodies(scene, [(0, 0)])
+    box = body_theory(spec, scene)
+    xi = potential_flow_response(box, 2 * math.pi / scene.wavemaker.period, spec.free, spec.body_mass,
+                                 spec.body_inertia, hydrostatics(spec, scene)["C44"], 0.5 * scene.wavemaker.height,
+                                 mooring=(K, np.zeros((3, 3))))
+    q = np.array([xi["surge"], xi["heave"], xi["roll"]])
+    for j, line in enumerate(body.mooring_lines()):
+        anchor = np.array(spec.moorings[j].anchor)
+        e = (np.array(line["fairlead"]) - anchor) / line["length"]
+        one = spec.model_copy(update={"moorings": [spec.moorings[j]]})
+        Kj, _ = spec_mooring_matrices(one, scene)
+        assert _tension_theory(spec, scene, j)["potential_flow"] == pytest.approx(abs(e @ (Kj[:2, :] @ q)), rel=1e-5)
