@@ -125,7 +125,7 @@ def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, mon
 
     drawn = []
     monkeypatch.setattr(taichi_mps.roll_analysis, "potential_flow_response",
-                        lambda box, omega, free, *args: drawn.append(omega) or {"heave": 1.0 + 0j})
+                        lambda box, omega, free, *args, **kw: drawn.append(omega) or {"heave": 1.0 + 0j})
 
     results = {T: {"bodies": {"cylinder": {"waves_translation": {"heave": {"amplitude": 0.01 * T, "rao": T}},
                                            "potential_flow": {"heave_rao": 0.9 * T}}}}
