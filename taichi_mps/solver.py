@@ -13,12 +13,12 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
   bodies``, the default; ``none`` is the wall-rows-only rule everywhere, ``all`` extends it to the tank's
   walls and the wave-maker): counted in the fluid rows as well, the body's motion no longer feeds the
   period-2 swing of its load, and the forced roll's added inertia comes to within a few per cent of
-  potential flow (README, Floating bodies).
+  potential flow (docs/floating-bodies.md).
 * **Free surface** (``discretisation.free_surface``).  The paper fixes ``P = 0`` at the surface
   particles (eqs. 17-19 pick them); by default (``half_row``) they solve the PPE too, with ``P = 0`` half a
   row beyond them extrapolated linearly into their empty support, in the PPE row and the gradient alike
   (:meth:`MPSModel._fill_pressure_equation`).  Still water then stays within 1 % of ``sqrt(g h)``,
-  against 2.2-3.0 % under ``particles``, the paper's (README, Stability, round 10).
+  against 2.2-3.0 % under ``particles``, the paper's (docs/stability.md, round 10).
 * **Number density in eq. 12.**  The paper's text says ``n^k`` in eq. 12 and ``n*`` in eq. 11; we use
   ``n*`` (the density at the temporary positions, the ones the PPE is solved on).
 * **Pressure gradient.**  Eq. 5's momentum-conservative form ``(P_i + P_j)`` is kept selectable
@@ -325,7 +325,7 @@ class MPSModel:
         ``rho g r`` offset of the discrete free surface.  Without ``a_n`` the carried pressure
         overstates the pressure a face's acceleration makes, by ``rho a_n dp/2``: for the paper's box in
         roll that is an added inertia of ``rho (dp/2) B^3/12``, +20 % of the potential-flow value at
-        dp = 0.02 and +10 % at 0.01 (README, Floating bodies)."""
+        dp = 0.02 and +10 % at 0.01 (docs/floating-bodies.md)."""
         p = ti.max(self.pressure[i], 0.0)
         wetted = p > 0.0
         if not wetted:
@@ -1268,7 +1268,7 @@ class MPSModel:
         a linear field exact on any support: a surface particle then feels exactly ``rho g`` in still
         water instead of 75 % of it, the top row no longer sinks, and the surface waves that sinking
         excited at the walls never start.  Without it, ``gradient_density: local`` divides by the
-        particle's own sum instead of the lattice's (README, "Stability").
+        particle's own sum instead of the lattice's (docs/stability.md).
 
         Dry boundary particles (wall, dummy or body particles with zero pressure: above the free surface,
         Dirichlet or clipped) can be left out of the sums and of ``M_i`` (``gradient_dry_boundary:
@@ -1278,7 +1278,7 @@ class MPSModel:
         wall away from it.  Left out, 10 s of still water at dp = 0.02 no longer grows a circulation in
         its surface corners (largest speed 2.28 % of sqrt(gh) instead of 2.90 %, median 0.46 % instead of
         0.81 %), but at dp = 0.01 it is worse (3.16 % / 1.34 % against 2.18 % / 0.97 %), so they stay in by
-        default (README, Stability, round 5).
+        default (docs/stability.md, round 5).
 
         ``free_surface: half_row``: a surface particle solving the PPE (:meth:`_fill_pressure_equation`)
         leaves its dry boundary neighbours out and fills its empty support with the virtual particles
@@ -1288,7 +1288,7 @@ class MPSModel:
         ``(N/2) I``.  The gradient is exact for a linear field that vanishes half a row out, whatever
         ``P_hat_i`` (it cancels), and a top particle that rises or sinks against the row below feels
         the half-row condition push it back, which the paper's form does not: without it the top row of
-        still water bounces (9 % of sqrt(gh) within 1.1 s at dp = 0.02, README, Stability, round 10)."""
+        still water bounces (9 % of sqrt(gh) within 1.1 s at dp = 0.02, docs/stability.md, round 10)."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             if self.kind[i] == FLUID:
