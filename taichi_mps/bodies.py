@@ -671,7 +671,6 @@ class RigidBody:
         return {"t": t, "body": self.name, "x": x, "y": y, "theta_deg": math.degrees(th), "u": u, "v": v,
                 "omega": om, "Fx": fx, "Fy": fy, "M_B": mb}
 
-
     def mooring_rows(self, t: float) -> list[dict]:
         """The ``moorings.csv`` rows at ``t``: each line's tension, length and force on the body."""
         return [{"t": t, "body": self.name, "line": j, "tension": line["tension"], "length": line["length"],
