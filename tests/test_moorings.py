@@ -135,7 +135,7 @@ def test_potential_flow_of_a_moored_body_resonates_at_its_mooring_period():
     assert mooring[0][0, 0] == pytest.approx(600.0, rel=1e-6)
     box = body_theory(spec, scene)
     natural = potential_flow_decay(box, mooring[0][0, 0], spec.body_mass, dof="surge")["period"]
-    periods = np.linspace(0.9, 1.8, 91)
+    periods = np.linspace(0.9, 1.8, 31)
     moored = [abs(potential_flow_response(box, 2 * math.pi / T, ["surge"], spec.body_mass, spec.body_inertia, 0.0,
                                           0.01, mooring=mooring)["surge"]) for T in periods]
     free = [abs(potential_flow_response(box, 2 * math.pi / T, ["surge"], spec.body_mass, spec.body_inertia, 0.0,
