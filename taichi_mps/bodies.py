@@ -701,12 +701,15 @@ def mooring_matrices(body: RigidBody, step: float = 1e-6) -> tuple[np.ndarray, n
     return K, B
 
 
+def start_body(spec: Body, scene: Scene) -> RigidBody:
+    """The :class:`RigidBody` of one of a scene's bodies in its start pose (no particles)."""
+    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    return body
+
+
 def spec_mooring_matrices(spec: Body, scene: Scene) -> Optional[tuple[np.ndarray, np.ndarray]]:
     """:func:`mooring_matrices` of a scene's body in its start pose, or None where it has no moorings."""
-    if not spec.moorings:
-        return None
-    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
-    return mooring_matrices(body)
+    return mooring_matrices(start_body(spec, scene)) if spec.moorings else None
 
 
 def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:

@@ -215,9 +215,9 @@ def _mooring_lines(body, scene) -> list[str]:
     and the linearised stiffness they give (surge, heave, roll about G, at the start pose)."""
     if not body.moorings:
         return []
-    from .bodies import make_bodies, mooring_matrices
+    from .bodies import mooring_matrices, start_body
 
-    [rigid] = make_bodies(scene.model_copy(update={"bodies": [body]}), [(0, 0)])
+    rigid = start_body(body, scene)
     out = []
     for j, (spec, line) in enumerate(zip(body.moorings, rigid.mooring_lines())):
         kind = "spring" if spec.compression else "line"

@@ -536,7 +536,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     degree of freedom gets its ``extremes`` (:func:`motion_extremes`)."""
     from pathlib import Path
 
-    from .bodies import hydrostatics
+    from .bodies import hydrostatics, spec_mooring_matrices
 
     run_dir = Path(run_dir)
     records = read_bodies_csv(run_dir / "bodies.csv")
@@ -673,7 +673,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges,
-                                                      spec_mooring(spec, scene))
+                                                      spec_mooring_matrices(spec, scene))
         if not spec.free and spec.motion is None and scene.wavemaker is not None:
             if scene.wavemaker.wave == "regular":
                 _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
@@ -694,23 +694,16 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
     return results
 
 
-def spec_mooring(spec, scene):
-    """The moorings' linearised (K, B) of a body at its start pose (:func:`bodies.mooring_matrices`), or None."""
-    from .bodies import spec_mooring_matrices
-
-    return spec_mooring_matrices(spec, scene)
-
-
 def moored_surge_decay(spec, scene, rec) -> dict:
     """Free surge of a moored body in still water, released off the moorings' equilibrium: the damped
     period and decay (:func:`translation_decay_analysis`), against potential flow with the moorings'
     linearised stiffness and damping at the start pose (``potential_flow_decay(dof="surge")``), where
     surge is the only free degree of freedom (a box's surge couples with its roll, and the one-mode form
     holds only with the roll held).  The equilibrium the moorings pull it to is ``x0 + F_x / K_xx``."""
-    from .bodies import spec_mooring_matrices, make_bodies
+    from .bodies import mooring_matrices, start_body
 
-    K, B = spec_mooring_matrices(spec, scene)
-    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    body = start_body(spec, scene)
+    K, B = mooring_matrices(body)
     kxx = float(K[0, 0])
     if kxx <= 0:
         return {"note": "the moorings give no surge stiffness at the start pose (slack lines): no decay to analyse"}
@@ -778,12 +771,13 @@ def _tension_theory(spec, scene, j: int) -> dict:
     stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G + xi_roll x r)``
     (``e`` the line's direction and ``r`` the fairlead off G at the start pose), in open water and in the
     tank where that form applies; a line that goes slack is beyond it."""
-    from .bodies import hydrostatics, make_bodies
+    from .bodies import hydrostatics, mooring_matrices, start_body
     from .wavemaker import paddle_motion
 
     if not spec.free or spec.motion is not None or scene.water.depth is None:
         return {}
-    [body] = make_bodies(scene.model_copy(update={"bodies": [spec]}), [(0, 0)])
+    body = start_body(spec, scene)
+    mooring = mooring_matrices(body)
     line = spec.moorings[j]
     px, py = body.mooring_lines()[j]["fairlead"]
     length = math.hypot(px - line.anchor[0], py - line.anchor[1])
@@ -797,7 +791,7 @@ def _tension_theory(spec, scene, j: int) -> dict:
         if box is None:
             continue
         xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, spec.body_inertia, hydro["C44"],
-                                     0.5 * scene.wavemaker.height, mooring=spec_mooring(spec, scene))
+                                     0.5 * scene.wavemaker.height, mooring=mooring)
         roll = xi.get("roll", 0.0)
         stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
         out[key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
@@ -875,8 +869,10 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points
         series = {column: (column, "N m/m per m" if column == "M_B" else "N/m per m") for column, _ in LOADS}
     def gains(box, frequencies):
         if spec.free:
+            from .bodies import spec_mooring_matrices
+
             return _potential_flow_gains(box, frequencies, spec.free, spec.body_mass, inertia, hydro["C44"],
-                                         spec_mooring(spec, scene))
+                                         spec_mooring_matrices(spec, scene))
         exciting = [box.coefficients(2 * math.pi * fj).exciting for fj in frequencies]
         return [{column: abs(x[MODES.index(dof)]) for column, dof in LOADS} for x in exciting]
 

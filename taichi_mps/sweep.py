@@ -317,10 +317,11 @@ def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str
         spec = next(b for b in scene.bodies if b.name == name)
 
         def rao_of(box, T, h, dof=dof, spec=spec):
-            from .roll_analysis import potential_flow_response, spec_mooring
+            from .bodies import spec_mooring_matrices
+            from .roll_analysis import potential_flow_response
 
             return abs(potential_flow_response(box, 2 * math.pi / T, spec.free, spec.body_mass, spec.body_inertia,
-                                               h["C44"], 1.0, mooring=spec_mooring(spec, scene)).get(dof, 0.0))
+                                               h["C44"], 1.0, mooring=spec_mooring_matrices(spec, scene)).get(dof, 0.0))
 
         for tank, style, label, grid, rao in _theory_curves(spec, scene, key, [p[0] for p in pts], rao_of):
             ax.plot(grid, rao, style, lw=0.9, label=label)
