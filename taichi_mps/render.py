@@ -11,6 +11,7 @@ PNG; the video is assembled with imageio's ffmpeg plugin (``animation.mp4``) and
 """
 
 import glob
+import math
 import os
 from pathlib import Path
 from typing import Optional
@@ -31,6 +32,8 @@ SIGNED_QUANTITIES = ("vorticity",)
 BACKGROUND = (1.0, 1.0, 1.0)
 SPONGE_BACKGROUND = (0.90, 0.93, 0.97)
 WALL_COLOUR = (0.45, 0.45, 0.45)
+#: mooring lines, drawn over the particles (8-bit RGB, for Pillow)
+MOORING_COLOUR = (150, 40, 40)
 #: colours of the render materials 1-4 of :func:`taichi_mps.scene.material`
 MATERIAL_COLOURS = np.array([WALL_COLOUR, (0.30, 0.36, 0.58), (0.78, 0.67, 0.45), (0.82, 0.42, 0.16)], np.float32)
 
@@ -226,14 +229,31 @@ def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, str]]
     return out
 
 
+def mooring_segments(scene, body_states: np.ndarray) -> list[tuple[tuple, tuple]]:
+    """(anchor, fairlead) in metres of every mooring line at the saved body states (x, y, theta of G):
+    the fairlead, given in the body's upright pose, turned with the body about G."""
+    out = []
+    if body_states is None:
+        return out
+    for spec, (x, y, th) in zip(scene.bodies, np.asarray(body_states).reshape(-1, 3)):
+        gx, gy = spec.gravity_centre
+        c, s = math.cos(th), math.sin(th)
+        for line in spec.moorings:
+            ox, oy = line.fairlead[0] - gx, line.fairlead[1] - gy
+            out.append((tuple(line.anchor), (float(x + c * ox - s * oy), float(y + s * ox + c * oy))))
+    return out
+
+
 def ramp_for(colour_by: str) -> np.ndarray:
     return _DIVERGING if colour_by in SIGNED_QUANTITIES else _RAMP
 
 
 def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float, renderer=None,
-             outlines=()) -> np.ndarray:
+             outlines=(), moorings=()) -> np.ndarray:
     """Time stamp, colour bar and, with ``renderer`` given, each body's outline and its label (Pillow;
-    ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label)."""
+    ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label) and each
+    mooring line from its anchor to its fairlead (``moorings`` as :func:`mooring_segments` gives them;
+    drawn straight, slack or not)."""
     from PIL import Image, ImageDraw, ImageFont
 
     img = Image.fromarray(rgb)
@@ -242,6 +262,9 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
     font = ImageFont.load_default(size=size)
     draw.text((size // 2, size // 2), f"t = {time:7.3f} s", fill=(0, 0, 0), font=font)
     if renderer is not None:
+        for anchor, fairlead in moorings:
+            draw.line([renderer.to_pixel(*anchor), renderer.to_pixel(*fairlead)], fill=MOORING_COLOUR,
+                      width=max(1, size // 10))
         for k, (name, corners, label) in enumerate(outlines):
             pts = [renderer.to_pixel(x, y) for x, y in corners]
             draw.line(pts + [pts[0]], fill=(20, 20, 20), width=max(1, size // 8))
@@ -298,7 +321,8 @@ def render_state(renderer, scene, state: dict, time: float, colour_by: str = "sp
     lo, hi = colour_range(v, material, fixed_range, symmetric=colour_by in SIGNED_QUANTITIES)
     renderer.use_ramp(ramp_for(colour_by))
     rgb = renderer.draw(state["position"], v, np.asarray(material), lo, hi)
-    return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, state.get("bodies")))
+    bodies = state.get("bodies")
+    return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, bodies), mooring_segments(scene, bodies))
 
 
 def save_png(path: Path, rgb: np.ndarray):

@@ -1,5 +1,6 @@
 """Offscreen rendering: pixels of a few particles, frames and video of a run, re-rendering."""
 import json
+import math
 import subprocess
 import sys
 
@@ -182,3 +183,26 @@ def test_a_body_that_never_rolls_is_labelled_by_its_heave():
     assert labels == ["roll  +2.50 deg", "heave  -12.3 mm"]
     held = load_scene("scenes/two_bodies_flap.yaml", {"bodies[1].free": []})
     assert body_outlines(held, states)[1][2] == "held"
+
+
+def test_mooring_lines_are_drawn_from_anchor_to_fairlead_turned_with_the_body():
+    """A line from (0.2, 0.0) to the box's corner 0.1 m left of and 0.05 m below G: upright its
+    midpoint is painted in ``MOORING_COLOUR``; rolled 90 deg about G the fairlead is at (x + 0.05, y - 0.1)."""
+    from taichi_mps.config import load_scene
+    from taichi_mps.render import MOORING_COLOUR, annotate, mooring_segments
+
+    scene = load_scene({"name": "m", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
+                        "tank": {"length": 1.0, "height": 0.5}, "water": {"depth": 0.3},
+                        "bodies": [{"name": "box", "size": [0.2, 0.1], "center": [0.5, 0.3], "density": 500,
+                                    "free": ["surge"],
+                                    "moorings": [{"anchor": [0.2, 0.0], "fairlead": [0.4, 0.25], "stiffness": 10.0}]}]})
+    [(anchor, fairlead)] = mooring_segments(scene, np.array([[0.5, 0.3, 0.0]]))
+    assert anchor == (0.2, 0.0) and fairlead == pytest.approx((0.4, 0.25))
+    [(_, turned)] = mooring_segments(scene, np.array([[0.5, 0.3, math.pi / 2]]))
+    assert turned == pytest.approx((0.55, 0.2))
+    init_taichi("cpu")
+    r = Renderer(1, (0.0, 0.0, 1.0, 0.5), 200, 0.02)
+    rgb = r.draw(np.array([[0.9, 0.45]]), np.zeros(1), np.array([0]), 0.0, 1.0)
+    out = annotate(rgb, 0.0, "speed", 0.0, 1.0, r, moorings=[(anchor, fairlead)])
+    px, py = r.to_pixel(0.3, 0.125)
+    assert tuple(out[int(round(py)), int(round(px))]) == MOORING_COLOUR
