@@ -11,7 +11,6 @@ PNG; the video is assembled with imageio's ffmpeg plugin (``animation.mp4``) and
 """
 
 import glob
-import math
 import os
 from pathlib import Path
 from typing import Optional
@@ -232,15 +231,16 @@ def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, str]]
 def mooring_segments(scene, body_states: np.ndarray) -> list[tuple[tuple, tuple]]:
     """(anchor, fairlead) in metres of every mooring line at the saved body states (x, y, theta of G):
     the fairlead, given in the body's upright pose, turned with the body about G."""
+    from .bodies import rotation
+
     out = []
     if body_states is None:
         return out
     for spec, (x, y, th) in zip(scene.bodies, np.asarray(body_states).reshape(-1, 3)):
-        gx, gy = spec.gravity_centre
-        c, s = math.cos(th), math.sin(th)
+        turn = rotation(float(th))
         for line in spec.moorings:
-            ox, oy = line.fairlead[0] - gx, line.fairlead[1] - gy
-            out.append((tuple(line.anchor), (float(x + c * ox - s * oy), float(y + s * ox + c * oy))))
+            fx, fy = np.array([x, y]) + turn @ (np.array(line.fairlead) - spec.gravity_centre)
+            out.append((tuple(line.anchor), (float(fx), float(fy))))
     return out
 
 

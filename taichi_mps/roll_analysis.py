@@ -666,6 +666,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                             "amplitude": r["amplitude_deg"], "mean": r["mean_deg"], "rao": r["amplitude_deg"] / a,
                             **{k: r[k] for k in ("phase_periods", "window", "harmonic", "drift_per_s",
                                                  "window_middle") if k in r}}
+                mooring = spec_mooring_matrices(spec, scene)
                 for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
                     if tank and "encounter" in entry:
                         continue      # the tank's form holds the body at its distance from the paddle
@@ -673,7 +674,7 @@ def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
                     if hydro and box is not None:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges,
-                                                      spec_mooring_matrices(spec, scene))
+                                                      mooring)
         if not spec.free and spec.motion is None and scene.wavemaker is not None:
             if scene.wavemaker.wave == "regular":
                 _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
@@ -740,6 +741,8 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
             if row["body"] == spec.name:
                 rows.setdefault(int(row["line"]), []).append((float(row["t"]), float(row["tension"])))
     out = {}
+    w = scene.wavemaker
+    theory = _tension_theory(spec, scene) if w is not None and w.wave == "regular" else {}
     for j, samples in sorted(rows.items()):
         t, tension = (np.array(v) for v in zip(*samples))
         sel = np.ones(t.size, dtype=bool)
@@ -753,7 +756,6 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
         line = spec.moorings[j]
         entry = {"anchor": list(line.anchor), "mean": float(np.mean(Tw)), "min": float(np.min(Tw)),
                  "max": float(np.max(Tw)), "slack_fraction": float(np.mean(Tw <= 0.0)), "window": [float(tw[0]), float(tw[-1])]}
-        w = scene.wavemaker
         if w is not None and w.wave == "regular":
             t0 = steady_window_start(spec, scene, start)
             win = (t >= t0) & (t <= (end if end is not None else t[-1]))
@@ -761,16 +763,16 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
                 p, q, mean = harmonic_coefficients(t[win], tension[win], 2 * math.pi / w.period)
                 entry["waves"] = {"amplitude": math.hypot(p, q), "mean": mean,
                                   "window": [float(t[win][0]), float(t[win][-1])]}
-                entry["waves"].update(_tension_theory(spec, scene, j))
+                entry["waves"].update(theory.get(j, {}))
         out[str(j)] = entry
     return out
 
 
-def _tension_theory(spec, scene, j: int) -> dict:
-    """Potential flow's first-harmonic tension of mooring ``j`` in the scene's regular waves: the line
-    stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G + xi_roll x r)``
-    (``e`` the line's direction and ``r`` the fairlead off G at the start pose), in open water and in the
-    tank where that form applies; a line that goes slack is beyond it."""
+def _tension_theory(spec, scene) -> dict:
+    """Per mooring line (by index), potential flow's first-harmonic tension in the scene's regular waves:
+    the line stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G +
+    xi_roll x r)`` (``e`` the line's direction and ``r`` the fairlead off G at the start pose), in open
+    water and in the tank where that form applies; a line that goes slack is beyond it."""
     from .bodies import hydrostatics, mooring_matrices, start_body
     from .wavemaker import paddle_motion
 
@@ -778,14 +780,9 @@ def _tension_theory(spec, scene, j: int) -> dict:
         return {}
     body = start_body(spec, scene)
     mooring = mooring_matrices(body)
-    line = spec.moorings[j]
-    px, py = body.mooring_lines()[j]["fairlead"]
-    length = math.hypot(px - line.anchor[0], py - line.anchor[1])
-    ex, ey = (px - line.anchor[0]) / length, (py - line.anchor[1]) / length
-    rx, ry = px - body.state[0], py - body.state[1]
     piston = paddle_motion(scene)
     hydro = hydrostatics(spec, scene)
-    out = {}
+    out = {j: {} for j in range(len(spec.moorings))}
     for key, tank in (("potential_flow", False), ("potential_flow_tank", True)):
         box = body_theory(spec, scene, tank=tank)
         if box is None:
@@ -793,8 +790,12 @@ def _tension_theory(spec, scene, j: int) -> dict:
         xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, spec.body_inertia, hydro["C44"],
                                      0.5 * scene.wavemaker.height, mooring=mooring)
         roll = xi.get("roll", 0.0)
-        stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
-        out[key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
+        for j, (line, now) in enumerate(zip(spec.moorings, body.mooring_lines())):
+            px, py = now["fairlead"]
+            ex, ey = (px - line.anchor[0]) / now["length"], (py - line.anchor[1]) / now["length"]
+            rx, ry = px - body.state[0], py - body.state[1]
+            stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
+            out[j][key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
     return out
 
 
@@ -867,12 +868,14 @@ def irregular_response(spec, scene, rec, start, t1, hydro, inertia, curve_points
                   for dof, column in (("surge", "x"), ("heave", "y"), ("roll", "theta_deg")) if dof in spec.free}
     else:
         series = {column: (column, "N m/m per m" if column == "M_B" else "N/m per m") for column, _ in LOADS}
+    from .bodies import spec_mooring_matrices
+
+    mooring = spec_mooring_matrices(spec, scene)
+
     def gains(box, frequencies):
         if spec.free:
-            from .bodies import spec_mooring_matrices
-
             return _potential_flow_gains(box, frequencies, spec.free, spec.body_mass, inertia, hydro["C44"],
-                                         spec_mooring_matrices(spec, scene))
+                                         mooring)
         exciting = [box.coefficients(2 * math.pi * fj).exciting for fj in frequencies]
         return [{column: abs(x[MODES.index(dof)]) for column, dof in LOADS} for x in exciting]
 

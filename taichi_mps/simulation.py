@@ -352,9 +352,7 @@ class Simulation:
             self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS, append=True)
         if self._moored:
             for row in truncate_csv(self.out_dir / "moorings.csv", self.time + half):
-                hist = self.mooring_history[row["body"]].setdefault(int(row["line"]), {})
-                for k in ("t", "tension", "length", "Fx", "Fy", "M"):
-                    hist.setdefault(k, []).append(float(row[k]))
+                self._keep_mooring_row(row)
             self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS, append=True)
         for row in rows:
             for k, v in row.items():
@@ -454,11 +452,16 @@ class Simulation:
                 self._body_writer.write(row)
             if body.spec.moorings:
                 for line in body.mooring_rows(self.time):
-                    hist = self.mooring_history[body.name].setdefault(line["line"], {})
-                    for k in ("t", "tension", "length", "Fx", "Fy", "M"):
-                        hist.setdefault(k, []).append(line[k])
+                    self._keep_mooring_row(line)
                     if self._mooring_writer is not None:
                         self._mooring_writer.write(line)
+
+    def _keep_mooring_row(self, row: dict):
+        """Append one ``moorings.csv`` row (as written, or as read back on resume) to the histories."""
+        hist = self.mooring_history[row["body"]].setdefault(int(row["line"]), {})
+        for k in MOORING_COLUMNS:
+            if k not in ("body", "line"):
+                hist.setdefault(k, []).append(float(row[k]))
 
     @property
     def _moored(self) -> bool:

@@ -235,4 +235,4 @@ def test_potential_flows_line_tension_is_the_moorings_stiffness_along_the_line()
         e = (np.array(line["fairlead"]) - anchor) / line["length"]
         one = spec.model_copy(update={"moorings": [spec.moorings[j]]})
         Kj, _ = spec_mooring_matrices(one, scene)
-        assert _tension_theory(spec, scene, j)["potential_flow"] == pytest.approx(abs(e @ (Kj[:2, :] @ q)), rel=1e-5)
+        assert _tension_theory(spec, scene)[j]["potential_flow"] == pytest.approx(abs(e @ (Kj[:2, :] @ q)), rel=1e-5)
