@@ -42,7 +42,7 @@ from typing import Optional
 
 import numpy as np
 
-from .config import Body, Scene
+from .config import MOORING_STEP_LIMIT, Body, Scene
 from .scene import FIRST_BODY  # noqa: F401  (boundary id of body 0; re-exported)
 DOFS = ("surge", "heave", "roll")
 
@@ -566,6 +566,8 @@ class RigidBody:
     mooring_rest_lengths: np.ndarray = field(default_factory=lambda: np.zeros(0))
     #: the moorings' load on the body (Fx, Fy, moment about G) in the last step, taken at its start
     mooring_load: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    #: per mooring line, a catenary whose taut stiffness EA / L the scene's step cannot carry
+    taut_too_stiff: list = field(default_factory=list)
 
     @property
     def name(self) -> str:
@@ -603,15 +605,41 @@ class RigidBody:
             px, py = x + rx, y + ry
             dx, dy = px - line.anchor[0], py - line.anchor[1]
             length = math.hypot(dx, dy)
-            ex, ey = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
-            rate = (u - om * ry) * ex + (v + om * rx) * ey         # dl/dt: the fairlead's speed along the line
-            tension = line.stiffness * (length - rest) + line.damping * rate
-            if not line.compression and (length <= rest or tension < 0.0):
-                tension = 0.0
-            fx, fy = -tension * ex, -tension * ey
+            if line.type == "catenary":
+                fx, fy, tension = self._catenary_force(
+                    line, dx, dy, bool(self.taut_too_stiff) and self.taut_too_stiff[len(out)])
+            else:
+                ex, ey = (dx / length, dy / length) if length > 0 else (0.0, 0.0)
+                rate = (u - om * ry) * ex + (v + om * rx) * ey     # dl/dt: the fairlead's speed along the line
+                tension = line.stiffness * (length - rest) + line.damping * rate
+                if not line.compression and (length <= rest or tension < 0.0):
+                    tension = 0.0
+                fx, fy = -tension * ex, -tension * ey
             out.append({"fairlead": (px, py), "length": length, "tension": tension, "force": (fx, fy),
                         "moment": rx * fy - ry * fx})
         return out
+
+    def _catenary_force(self, line, dx: float, dy: float, taut_too_stiff: bool) -> tuple[float, float, float]:
+        """(Fx, Fy, tension) of a catenary line on the body, its fairlead ``(dx, dy)`` from the anchor:
+        ``(-H sign(dx), -V)`` and ``sqrt(H^2 + V^2)`` (:func:`taichi_mps.catenary.fairlead_tension`,
+        solved from Peyrot and Goulois's start every time, so that a resumed run repeats the whole one
+        to the bit).  A line pulled taut whose ``EA / L`` the explicit update cannot carry at the scene's
+        step (``taut_too_stiff``) stops the run with that diagnosis."""
+        from .catenary import fairlead_tension, is_taut
+        from .solver import DivergenceError
+
+        if taut_too_stiff and is_taut(dx, dy, line.length):
+            raise DivergenceError(
+                f"body {self.name!r}: the catenary from ({line.anchor[0]:g}, {line.anchor[1]:g}) was pulled taut "
+                f"(chord {math.hypot(dx, dy):.4g} m, length {line.length:g} m); taut, its stiffness EA / L = "
+                f"{line.taut_stiffness:.4g} N/m is too stiff for the explicit update at this time step on a body of "
+                f"{self.mass:.4g} kg/m: a smaller time.dt, a softer axial_stiffness or a longer line")
+        try:
+            H, V = fairlead_tension(dx, dy, line.length, line.weight, line.axial_stiffness, line.seabed)
+        except ArithmeticError as e:
+            raise DivergenceError(f"body {self.name!r}: the mooring line from ({line.anchor[0]:g}, "
+                                  f"{line.anchor[1]:g}): {e}") from None
+        return (-H if dx >= 0.0 else H), -V, math.hypot(H, V)
 
     def mooring_force(self, state: Optional[np.ndarray] = None) -> np.ndarray:
         """The moorings' (Fx, Fy, moment about G) on the body in ``state`` (default now)."""
@@ -728,10 +756,12 @@ def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:
                 body.state[d] += p[d][0]
                 body.state[3 + d] = p[d][1]
         if spec.moorings:
+            body.taut_too_stiff = [m.taut_stiffness is not None and scene.time.dt * math.sqrt(
+                m.taut_stiffness / spec.body_mass) > MOORING_STEP_LIMIT for m in spec.moorings]
             body.fairlead_offsets = np.array([(m.fairlead[0] - gx, m.fairlead[1] - gy) for m in spec.moorings])
             body.mooring_rest_lengths = np.zeros(len(spec.moorings))
             lengths = [line["length"] for line in body.mooring_lines()]      # at the start pose
-            body.mooring_rest_lengths = np.array([m.rest_length if m.rest_length is not None else l
-                                                  for m, l in zip(spec.moorings, lengths)])
+            body.mooring_rest_lengths = np.array([m.unstretched if m.type == "catenary" or m.rest_length is not None
+                                                  else l for m, l in zip(spec.moorings, lengths)])
         out.append(body)
     return out

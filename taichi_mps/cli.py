@@ -220,14 +220,31 @@ def _mooring_lines(body, scene) -> list[str]:
     rigid = start_body(body, scene)
     out = []
     for j, (spec, line) in enumerate(zip(body.moorings, rigid.mooring_lines())):
+        if spec.type == "catenary":
+            fx, fy = line["force"]
+            out.append(f"mooring {j} (catenary): anchor ({spec.anchor[0]:g}, {spec.anchor[1]:g}){' on the seabed' if spec.seabed else ''}, "
+                       f"chord {line['length']:.4g} m, line {spec.length:g} m of {spec.weight:g} N/m, EA "
+                       f"{spec.axial_stiffness:g} N; tension at the start {line['tension']:.4g} N/m (H {abs(fx):.4g}, "
+                       f"V {-fy:.4g})")
+            continue
         kind = "spring" if spec.compression else "line"
         out.append(f"mooring {j} ({kind}): anchor ({spec.anchor[0]:g}, {spec.anchor[1]:g}), length "
                    f"{line['length']:.4g} m (rest {rigid.mooring_rest_lengths[j]:.4g}), tension at the start "
                    f"{line['tension']:.4g} N/m, stiffness {spec.stiffness:g} N/m")
     K, _ = mooring_matrices(rigid)
+    pull = rigid.mooring_force()
     out.append(f"moorings' stiffness at the start: surge {K[0, 0]:.4g} N/m, heave {K[1, 1]:.4g} N/m, roll "
-               f"{K[2, 2]:.4g} N m/rad; their pull {', '.join(f'{v:.3g}' for v in rigid.mooring_force())} "
+               f"{K[2, 2]:.4g} N m/rad; their pull {', '.join(f'{v:.3g}' for v in pull)} "
                "(Fx N/m, Fy N/m, M N m/m)")
+    if "heave" in body.free and body.motion is None and scene.water.depth is not None and abs(pull[1]) > 0.0:
+        from .bodies import hydrostatics
+
+        breadth = hydrostatics(body, scene).get("waterline", 0.0)
+        if breadth > 0.0:
+            sink = -pull[1] / (scene.physics.density * scene.physics.gravity * breadth + K[1, 1])
+            out.append(f"with the moorings' vertical pull it settles about {abs(sink) * 1e3:.3g} mm "
+                       f"{'deeper' if sink > 0 else 'higher'} than it floats free (Fy / (rho g B + K_heave), B "
+                       f"the waterline's breadth {breadth:.4g} m), and heaves about that at the start")
     return out
 
 

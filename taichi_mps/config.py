@@ -181,25 +181,52 @@ class BodyMotion(_Section):
 
 class Mooring(_Section):
     """A mooring line from a fixed ``anchor`` to a ``fairlead`` on the body (both in the tank's frame, the
-    fairlead in the body's upright pose at its start: it turns and moves with the body), modelled as a
-    massless linear spring along the line (a taut line: the usual model of a model-scale mooring of a
-    floating body in a wave flume).  Tension ``T = stiffness (l - rest_length) + damping dl/dt`` for a
-    stretched line, none for a slack one (``compression: true`` makes it a spring that pushes too);
-    per metre of span, like the body's mass.  ``rest_length`` defaults to the anchor-fairlead distance
-    in the body's start pose (initial roll included): no pretension."""
+    fairlead in the body's upright pose at its start: it turns and moves with the body), per metre of
+    span like the body's mass.
+
+    ``type: spring`` (the default): a massless linear spring along the line (a taut line: the usual
+    model of a model-scale mooring of a floating body in a wave flume).  Tension ``T = stiffness (l -
+    rest_length) + damping dl/dt`` for a stretched line, none for a slack one (``compression: true``
+    makes it a spring that pushes too).  ``rest_length`` defaults to the anchor-fairlead distance in the
+    body's start pose (initial roll included): no pretension.
+
+    ``type: catenary``: a chain or cable of unstretched ``length``, submerged ``weight`` a metre of line
+    and axial stiffness ``axial_stiffness`` (EA) hanging in static equilibrium at every step
+    (:mod:`taichi_mps.catenary`: the elastic catenary, with the part that lies on a frictionless seabed
+    through the anchor where ``on_seabed``, by default an anchor on the floor, y = 0)."""
     anchor: tuple[float, float]
     fairlead: tuple[float, float]
-    stiffness: float = Field(gt=0, description="N/m per metre of span (EA / length of the line)")
-    rest_length: Optional[float] = Field(None, gt=0, description="unstretched length, m (default: the start pose's)")
-    damping: float = Field(0.0, ge=0, description="N s/m per metre of span, along the line")
-    compression: bool = Field(False, description="the line pushes when shorter than its rest length (a spring)")
+    type: Literal["spring", "catenary"] = "spring"
+    stiffness: Optional[float] = Field(None, gt=0, description="spring: N/m per metre of span (EA / length of the line)")
+    rest_length: Optional[float] = Field(None, gt=0, description="spring: unstretched length, m (default: the start pose's)")
+    damping: float = Field(0.0, ge=0, description="spring: N s/m per metre of span, along the line")
+    compression: bool = Field(False, description="spring: the line pushes when shorter than its rest length")
+    length: Optional[float] = Field(None, gt=0, description="catenary: unstretched length of the line, m")
+    weight: Optional[float] = Field(None, gt=0, description="catenary: submerged weight, N per metre of line and of span")
+    axial_stiffness: Optional[float] = Field(None, gt=0, description="catenary: EA, N per metre of span")
+    on_seabed: Optional[bool] = Field(None, description="catenary: the line may lie on a seabed through the anchor "
+                                                        "(default: where the anchor is on the floor, y = 0)")
 
     def start_length(self) -> float:
         return math.hypot(self.fairlead[0] - self.anchor[0], self.fairlead[1] - self.anchor[1])
 
     @property
     def unstretched(self) -> float:
+        if self.type == "catenary":
+            return self.length
         return self.rest_length if self.rest_length is not None else self.start_length()
+
+    @property
+    def seabed(self) -> bool:
+        """A catenary's line may lie on the seabed (a horizontal one through the anchor)."""
+        return self.on_seabed if self.on_seabed is not None else abs(self.anchor[1]) < 1e-9
+
+    @property
+    def taut_stiffness(self) -> Optional[float]:
+        """A catenary's stiffness once pulled taut, ``EA / L`` (N/m per metre of span)."""
+        if self.type == "catenary" and self.axial_stiffness and self.length:
+            return self.axial_stiffness / self.length
+        return None
 
 
 class Body(_Section):
@@ -225,7 +252,7 @@ class Body(_Section):
     motion: Optional[BodyMotion] = None
     added_mass: Optional[tuple[float, float, float]] = Field(
         None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
-    moorings: list[Mooring] = Field([], description="lines from anchors to the body (linear springs; tension only)")
+    moorings: list[Mooring] = Field([], description="lines from anchors to the body (linear springs or catenaries)")
 
     def polygon(self):
         """A polygon's vertices in the tank's frame (upright pose), counter-clockwise; None otherwise."""
@@ -725,10 +752,18 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
 MOORING_STEP_LIMIT = 0.5
 
 
+SPRING_ONLY = ("stiffness", "rest_length", "compression", "damping")
+CATENARY_ONLY = ("length", "weight", "axial_stiffness", "on_seabed")
+
+
 def _mooring_problems(b: Body, key: str, scene: Scene) -> list:
-    """A mooring on a body with no free degree of freedom, a line of no length, or one too stiff or
-    too damped for the explicit update at this time step (``dt sqrt(k / m)`` at most
-    ``MOORING_STEP_LIMIT``, ``dt c / m`` at most 1: the line's force is taken at the start of the step)."""
+    """A mooring on a body with no free degree of freedom, a line of no length, a key of the other type of
+    line or a missing one, a catenary with no equilibrium at the start, or a line too stiff or too damped
+    for the explicit update at this time step (``dt sqrt(k / m)`` at most ``MOORING_STEP_LIMIT``, k a
+    spring's stiffness or a catenary's at the start pose, the larger of ``dH/dx`` and ``dV/dz``; ``dt c /
+    m`` at most 1: the line's force is taken at the start of the step).  A catenary that would be too
+    stiff once pulled taut (``EA / L``) is left to the run, which stops if it gets there
+    (:meth:`taichi_mps.bodies.RigidBody.mooring_lines`)."""
     out = []
     if b.moorings and not b.free:
         out.append((f"{key}.moorings", len(b.moorings), "a mooring acts only on free degrees of freedom, and "
@@ -741,13 +776,42 @@ def _mooring_problems(b: Body, key: str, scene: Scene) -> list:
             out.append((f"{k}.fairlead", list(m.fairlead), "the fairlead is on the anchor: a line needs a length"))
         if not (0.0 <= m.anchor[0] <= L and 0.0 <= m.anchor[1] <= H):
             out.append((f"{k}.anchor", list(m.anchor), f"outside the tank [0, {L}] x [0, {H}]"))
-        if mass is None or mass <= 0:
+        given = m.model_fields_set
+        if m.type == "spring":
+            wrong = [f for f in CATENARY_ONLY if f in given and getattr(m, f) is not None]
+            out += [(f"{k}.{f}", getattr(m, f), "a key of catenary lines; this one is a spring (type: catenary?)")
+                    for f in wrong]
+            if m.stiffness is None:
+                out.append((f"{k}.stiffness", None, "a spring line needs its stiffness (N/m per metre of span)"))
+        else:
+            out += [(f"{k}.{f}", getattr(m, f), "a key of spring lines; a catenary takes length, weight and "
+                     "axial_stiffness") for f in SPRING_ONLY if f in given and getattr(m, f) not in (None, False, 0.0)]
+            missing = [f for f in ("length", "weight", "axial_stiffness") if getattr(m, f) is None]
+            out += [(f"{k}.{f}", None, "a catenary line needs its length (m), weight (N/m per metre of span) "
+                     "and axial_stiffness (EA, N per metre of span)") for f in missing]
+            start_stiffness = None
+            if not missing and m.start_length() >= 1e-9:
+                from .catenary import line_stiffness
+
+                dx, dz = m.fairlead[0] - m.anchor[0], m.fairlead[1] - m.anchor[1]
+                try:
+                    start_stiffness = max(line_stiffness(dx, dz, m.length, m.weight, m.axial_stiffness, m.seabed))
+                except ArithmeticError as e:
+                    if m.seabed and dz < 0:
+                        out.append((f"{k}.fairlead", list(m.fairlead), f"{e} (on_seabed: the seabed runs through "
+                                    "the anchor)"))
+                    else:
+                        out.append((f"{k}.length", m.length, f"no equilibrium of the line at the start pose: {e}"))
+        stiff = m.stiffness if m.type == "spring" else start_stiffness
+        if mass is None or mass <= 0 or stiff is None:
             continue
         dt = scene.time.dt
-        if dt * math.sqrt(m.stiffness / mass) > MOORING_STEP_LIMIT:
-            out.append((f"{k}.stiffness", m.stiffness, f"too stiff for time.dt = {dt:g} s on a body of {mass:.4g} kg/m: "
-                        f"dt sqrt(k / m) = {dt * math.sqrt(m.stiffness / mass):.3g}, at most {MOORING_STEP_LIMIT} "
-                        "(the line's force is explicit)"))
+        name = "stiffness" if m.type == "spring" else "axial_stiffness"
+        if dt * math.sqrt(stiff / mass) > MOORING_STEP_LIMIT:
+            out.append((f"{k}.{name}", getattr(m, name), f"too stiff for time.dt = {dt:g} s on a body of {mass:.4g} "
+                        f"kg/m: dt sqrt(k / m) = {dt * math.sqrt(stiff / mass):.3g} with k = {stiff:.4g} N/m"
+                        f"{' (the line at the start pose)' if m.type == 'catenary' else ''}, at most "
+                        f"{MOORING_STEP_LIMIT} (the line's force is explicit)"))
         if dt * m.damping / mass > 1.0:
             out.append((f"{k}.damping", m.damping, f"too damped for time.dt = {dt:g} s on a body of {mass:.4g} kg/m: "
                         f"dt c / m = {dt * m.damping / mass:.3g}, at most 1"))

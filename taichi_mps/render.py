@@ -228,10 +228,12 @@ def body_outlines(scene, body_states: np.ndarray) -> list[tuple[str, list, str]]
     return out
 
 
-def mooring_segments(scene, body_states: np.ndarray) -> list[tuple[tuple, tuple]]:
-    """(anchor, fairlead) in metres of every mooring line at the saved body states (x, y, theta of G):
-    the fairlead, given in the body's upright pose, turned with the body about G."""
+def mooring_segments(scene, body_states: np.ndarray) -> list[tuple[tuple, ...]]:
+    """The points in metres of every mooring line at the saved body states (x, y, theta of G), from its
+    anchor to its fairlead (the fairlead, given in the body's upright pose, turned with the body about
+    G): a spring's two, a catenary's hanging shape (:func:`taichi_mps.catenary.profile`) in 25 or 26."""
     from .bodies import rotation
+    from .catenary import fairlead_tension, profile
 
     out = []
     if body_states is None:
@@ -240,7 +242,17 @@ def mooring_segments(scene, body_states: np.ndarray) -> list[tuple[tuple, tuple]
         turn = rotation(float(th))
         for line in spec.moorings:
             fx, fy = np.array([x, y]) + turn @ (np.array(line.fairlead) - spec.gravity_centre)
-            out.append((tuple(line.anchor), (float(fx), float(fy))))
+            ax, ay = line.anchor
+            if line.type != "catenary":
+                out.append((tuple(line.anchor), (float(fx), float(fy))))
+                continue
+            args = (fx - ax, fy - ay, line.length, line.weight, line.axial_stiffness, line.seabed)
+            try:
+                H, V = fairlead_tension(*args)
+            except ArithmeticError:                 # no equilibrium (the run stopped on it): the chord
+                out.append((tuple(line.anchor), (float(fx), float(fy))))
+                continue
+            out.append(tuple((ax + px, ay + pz) for px, pz in profile(*args, H, V)))
     return out
 
 
@@ -252,8 +264,8 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
              outlines=(), moorings=()) -> np.ndarray:
     """Time stamp, colour bar and, with ``renderer`` given, each body's outline and its label (Pillow;
     ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label) and each
-    mooring line from its anchor to its fairlead (``moorings`` as :func:`mooring_segments` gives them;
-    drawn straight, slack or not)."""
+    mooring line from its anchor to its fairlead (``moorings`` as :func:`mooring_segments` gives them:
+    a spring straight, slack or not, a catenary as it hangs)."""
     from PIL import Image, ImageDraw, ImageFont
 
     img = Image.fromarray(rgb)
@@ -262,9 +274,8 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
     font = ImageFont.load_default(size=size)
     draw.text((size // 2, size // 2), f"t = {time:7.3f} s", fill=(0, 0, 0), font=font)
     if renderer is not None:
-        for anchor, fairlead in moorings:
-            draw.line([renderer.to_pixel(*anchor), renderer.to_pixel(*fairlead)], fill=MOORING_COLOUR,
-                      width=max(1, size // 10))
+        for points in moorings:
+            draw.line([renderer.to_pixel(*p) for p in points], fill=MOORING_COLOUR, width=max(1, size // 10))
         for k, (name, corners, label) in enumerate(outlines):
             pts = [renderer.to_pixel(x, y) for x, y in corners]
             draw.line(pts + [pts[0]], fill=(20, 20, 20), width=max(1, size // 8))

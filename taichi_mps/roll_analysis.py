@@ -770,9 +770,10 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
 
 def _tension_theory(spec, scene) -> dict:
     """Per mooring line (by index), potential flow's first-harmonic tension in the scene's regular waves:
-    the line stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G +
-    xi_roll x r)`` (``e`` the line's direction and ``r`` the fairlead off G at the start pose), in open
-    water and in the tank where that form applies; a line that goes slack is beyond it."""
+    a spring stretched along itself by the fairlead's linear motion, ``(k + i omega c) e . (xi_G +
+    xi_roll x r)`` (``e`` the line's direction and ``r`` the fairlead off G at the start pose), a
+    catenary's tension gradient in the pose times the motion, ``dT/dq . xi``; in open water and in the
+    tank where that form applies; a line that goes slack is beyond it."""
     from .bodies import hydrostatics, mooring_matrices, start_body
     from .wavemaker import paddle_motion
 
@@ -790,12 +791,28 @@ def _tension_theory(spec, scene) -> dict:
         xi = potential_flow_response(box, piston.omega, spec.free, spec.body_mass, spec.body_inertia, hydro["C44"],
                                      0.5 * scene.wavemaker.height, mooring=mooring)
         roll = xi.get("roll", 0.0)
+        motion = np.array([xi.get("surge", 0.0), xi.get("heave", 0.0), roll])
         for j, (line, now) in enumerate(zip(spec.moorings, body.mooring_lines())):
+            if line.type == "catenary":
+                out[j][key] = float(abs(_tension_gradient(body, j) @ motion))
+                continue
             px, py = now["fairlead"]
             ex, ey = (px - line.anchor[0]) / now["length"], (py - line.anchor[1]) / now["length"]
             rx, ry = px - body.state[0], py - body.state[1]
             stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
             out[j][key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
+    return out
+
+
+def _tension_gradient(body, j: int, step: float = 1e-6) -> np.ndarray:
+    """d(tension of line j)/d(surge, heave, roll) at the body's state, by central differences (a
+    catenary's tension is smooth in the pose; a spring's has a kink at its rest length)."""
+    out = np.zeros(3)
+    for dof in range(3):
+        plus, minus = body.state.copy(), body.state.copy()
+        plus[dof] += step
+        minus[dof] -= step
+        out[dof] = (body.mooring_lines(plus)[j]["tension"] - body.mooring_lines(minus)[j]["tension"]) / (2 * step)
     return out
 
 
