@@ -25,7 +25,8 @@ class ConfigError(ValueError):
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    #: inf and NaN are refused everywhere ("Input should be a finite number", naming the key)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
 
 
 class Physics(_Section):
@@ -493,6 +494,12 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         problems.append(("discretisation.spacing", dp, f"must be at least 1e-4 of the tank's smaller side ({min(L, H)}): "
                          "finer would be over 10^8 particles"))
         return problems
+    if (L / dp) * (H / dp) > MAX_LATTICE_SITES:
+        key, value = ("tank.length", L) if L >= H else ("tank.height", H)
+        problems.append((key, value, f"a tank of {L:.4g} m x {H:.4g} m at spacing {dp:g} m holds "
+                         f"{(L / dp) * (H / dp):.3g} lattice sites, over {MAX_LATTICE_SITES:.0e}: a coarser spacing or a "
+                         "smaller tank"))
+        return problems
     if scene.water.depth is not None:
         if scene.water.depth > H:
             problems.append(("water.depth", scene.water.depth, f"must not exceed tank.height = {H}"))
@@ -555,6 +562,10 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
     if scene.beach is not None:
         if not 0.0 < scene.beach.start < L:
             problems.append(("beach.start", scene.beach.start, f"must lie inside the tank, 0 < start < {L}"))
+        elif scene.beach.slope * (L - scene.beach.start) < dp:
+            problems.append(("beach.slope", scene.beach.slope, f"the beach rises {scene.beach.slope * (L - scene.beach.start):.3g} m "
+                             f"by the far wall, under one spacing ({dp:g} m): the lattice cannot hold it (a steeper "
+                             "slope, an earlier start, or no beach)"))
     total = 0.0
     for i, sp in enumerate(scene.sponges):
         total += sp.length
@@ -707,6 +718,12 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                 continue
         if b.shape != "polygon" and b.vertices is not None:
             problems.append((f"{key}.vertices", b.vertices, f"a {b.shape} has no vertices (or shape: polygon)"))
+        width, height = b.extent
+        if width > L or height > H:
+            extent_key = {"box": "size", "circle": "radius", "polygon": "vertices"}[b.shape]
+            problems.append((f"{key}.{extent_key}", getattr(b, extent_key), f"the {b.shape} is {width:.4g} m x "
+                             f"{height:.4g} m, larger than the tank ({L} m x {H} m)"))
+            continue
         corners = body_outline(b)
         outlines[i] = corners
         if not all(-1e-12 <= x <= L + 1e-12 and -1e-12 <= y <= H + 1e-12 for x, y in corners):
@@ -750,6 +767,9 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
 
 #: the mooring's explicit update is kept well inside its stability limit: dt sqrt(k / m) below this
 MOORING_STEP_LIMIT = 0.5
+#: the most lattice sites (tank area / dp^2) a scene may hold: 10^8 particles do not fit in this
+#: machine's memory (about 1 kB each, docs/performance.md), and beyond it the checks' arithmetic overflows
+MAX_LATTICE_SITES = 1e8
 
 
 SPRING_ONLY = ("stiffness", "rest_length", "compression", "damping")
@@ -866,6 +886,8 @@ def _beach_wedge(scene: Scene) -> Optional[np.ndarray]:
         return None
     L, H = scene.tank.length, scene.tank.height
     top = beach.slope * (L - beach.start)
+    if top < 1e-9 * H:                 # no wedge to measure a gap to (the consistency check names the slope)
+        return None
     wedge = ([(beach.start, 0.0), (L, 0.0), (L, top)] if top <= H else
              [(beach.start, 0.0), (L, 0.0), (L, H), (beach.start + H / beach.slope, H)])
     return counter_clockwise(np.asarray(wedge, dtype=float))

@@ -1,4 +1,5 @@
 """Scene loading, overrides and bad input: each error names its key; nothing runs."""
+import math
 import subprocess
 import sys
 
@@ -380,3 +381,28 @@ def test_a_far_end_sponge_short_of_the_wavelength_warns():
     long = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 1.5, "wavemaker.height": 0.04})
     short = [w for w in scene_warnings(long) if w.startswith("sponges[")]
     assert len(short) == 1 and short[0].startswith("sponges[0].length = 1.0: 0.3 of the wavelength 3.293 m"), short
+
+
+def test_non_finite_huge_and_degenerate_numbers_are_named_without_numpy_warnings():
+    """inf and NaN anywhere, a tank of 10^300 m, a box larger than the tank, a beach that never rises a
+    spacing: each refused naming its key, with no overflow or division warnings on the way."""
+    import warnings
+
+    base = {"name": "w", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
+            "tank": {"length": 3.0, "height": 0.6}, "water": {"depth": 0.2},
+            "beach": {"start": 2.0, "slope": 0.3},
+            "bodies": [{"name": "box", "size": [0.2, 0.06], "center": [1.0, 0.2], "density": 500.0, "free": ["heave"]}]}
+    cases = [
+        ({"bodies": [dict(base["bodies"][0], center=[math.nan, 0.2])]}, "bodies[0].center[0]", "finite"),
+        ({"bodies": [dict(base["bodies"][0], size=[0.2, math.inf])]}, "bodies[0].size[1]", "finite"),
+        ({"time": {"dt": 0.002, "end": math.inf}}, "time.end", "finite"),
+        ({"tank": {"length": 1e300, "height": 0.6}}, "tank.length", "lattice sites"),
+        ({"bodies": [dict(base["bodies"][0], size=[1e300, 0.06])]}, "bodies[0].size", "larger than the tank"),
+        ({"beach": {"start": 2.0, "slope": 1e-300}}, "beach.slope", "under one spacing"),
+    ]
+    for change, key, why in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            with pytest.raises(ConfigError) as exc:
+                load_scene({**base, **change})
+        assert key in [k for k, _, _ in exc.value.problems] and why in str(exc.value), exc.value
