@@ -1,10 +1,12 @@
 """Test distribution for the two xdist workers of ``make test`` (``-n 2 --dist loadgroup``).
 
 Each test goes to whichever worker is free, in collection order, except those that share a module-
-scoped fixture (a run several tests read): every test of a file using one carries an ``xdist_group``
-mark named after the file, so that file runs whole on one worker and its fixture is built once.  Per
-test, the two workers end within a test of each other; per file (``--dist loadfile``, before
-2026-12-21), one worker went on alone with the last long file.
+scoped fixture (a run several tests read): each test using one carries an ``xdist_group`` mark named
+after its file, so those tests run on one worker and the fixture is built once; the file's other tests
+go wherever a worker is free (until 2026-12-24 the whole file was grouped, which kept e.g. the wave
+tank's solitary-wave and flap runs on the worker that built its fixture).  Per test, the two workers
+end within a test of each other; per file (``--dist loadfile``, before 2026-12-21), one worker went on
+alone with the last long file.
 
 The longest files go first; every other file follows in its usual order.  A file missing from the list
 only changes where it runs, never whether it runs.
@@ -47,7 +49,6 @@ def _uses_a_shared_fixture(item) -> bool:
 def pytest_collection_modifyitems(session, config, items):
     rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))     # stable: keeps order within a file
-    grouped = {item.path.name for item in items if _uses_a_shared_fixture(item)}
     for item in items:
-        if item.path.name in grouped:
+        if _uses_a_shared_fixture(item):
             item.add_marker(pytest.mark.xdist_group(item.path.name))
