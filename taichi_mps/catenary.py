@@ -189,24 +189,21 @@ def profile(x: float, z: float, length: float, weight: float, ea: float, on_seab
     the catenary through the fairlead with its tension (H, V); ``x`` signed as the fairlead lies."""
     sense = 1.0 if x >= 0.0 else -1.0
     ax = abs(x)
-    if on_seabed and H <= 0.0:
-        return [(0.0, 0.0), (sense * ax, 0.0), (sense * ax, z)]
+    if H <= 0.0:                                       # slack on the seabed, or straight above the anchor
+        return [(0.0, 0.0), (sense * ax, 0.0), (sense * ax, z)] if on_seabed else [(0.0, 0.0), (sense * ax, z)]
     out = []
     if on_seabed and V < weight * length:
-        grounded = length - V / weight
-        start_s = grounded                             # the suspended part starts at the touchdown point
+        grounded = length - V / weight                 # the suspended part starts at the touchdown point
         out.append((0.0, 0.0))
-        anchor_v = 0.0
     else:
-        grounded, start_s, anchor_v = 0.0, 0.0, V - weight * length
+        grounded = 0.0
+    hanging = length - grounded
     for k in range(points + 1):
-        s = start_s + (length - start_s) * k / points   # arc length from the anchor, unstretched
-        hung = s - start_s
-        vs = anchor_v + weight * hung                   # the vertical tension at s
-        px = grounded * (1 + H / ea) + H / weight * (math.asinh(vs / H) - math.asinh(anchor_v / H)) + H * hung / ea
-        pz = H / weight * (math.sqrt(1 + (vs / H) ** 2) - math.sqrt(1 + (anchor_v / H) ** 2)) \
-            + (anchor_v * hung + 0.5 * weight * hung ** 2) / ea
-        out.append((sense * px, pz))
+        # the line up to arc length s past the touchdown (or the anchor) is itself a suspended line of
+        # length s whose upper end carries the vertical tension there
+        s = hanging * k / points
+        px, pz = suspended_spans(H, V - weight * (hanging - s), s, weight, ea)
+        out.append((sense * (grounded * (1 + H / ea) + px), pz))
     return out
 
 

@@ -191,7 +191,7 @@ def cmd_check(args) -> int:
                               f"over the centre of buoyancy upright); {about}")
             print(f"                   coupling added-mass estimates (surge, heave, roll) "
                   f"{', '.join(f'{v:.3g}' for v in am)}")
-            for line in _mooring_lines(b, scene):
+            for line in _mooring_lines(b, scene, h):
                 print(f"                   {line}")
             for line in _potential_flow_preview(b, scene, h):
                 print(f"                   {line}")
@@ -210,9 +210,10 @@ def cmd_check(args) -> int:
     return EXIT_OK
 
 
-def _mooring_lines(body, scene) -> list[str]:
+def _mooring_lines(body, scene, hydrostatics: dict) -> list[str]:
     """``check``'s lines for a body's moorings: each line's length, rest length and tension at the start,
-    and the linearised stiffness they give (surge, heave, roll about G, at the start pose)."""
+    the linearised stiffness they give (surge, heave, roll about G, at the start pose) and, with heave
+    free, how far their pull sinks the body (``hydrostatics``: the body's, empty without water)."""
     if not body.moorings:
         return []
     from .bodies import mooring_matrices, start_body
@@ -236,10 +237,8 @@ def _mooring_lines(body, scene) -> list[str]:
     out.append(f"moorings' stiffness at the start: surge {K[0, 0]:.4g} N/m, heave {K[1, 1]:.4g} N/m, roll "
                f"{K[2, 2]:.4g} N m/rad; their pull {', '.join(f'{v:.3g}' for v in pull)} "
                "(Fx N/m, Fy N/m, M N m/m)")
-    if "heave" in body.free and body.motion is None and scene.water.depth is not None and abs(pull[1]) > 0.0:
-        from .bodies import hydrostatics
-
-        breadth = hydrostatics(body, scene).get("waterline", 0.0)
+    if "heave" in body.free and body.motion is None and abs(pull[1]) > 0.0:
+        breadth = hydrostatics.get("waterline", 0.0)
         if breadth > 0.0:
             sink = -pull[1] / (scene.physics.density * scene.physics.gravity * breadth + K[1, 1])
             out.append(f"with the moorings' vertical pull it settles about {abs(sink) * 1e3:.3g} mm "

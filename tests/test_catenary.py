@@ -83,7 +83,8 @@ def test_the_solver_finds_every_line_that_has_an_equilibrium():
 
 
 def test_the_drawn_shape_runs_from_the_anchor_along_the_seabed_to_the_fairlead():
-    for x, z, seabed in ((1.6, 0.6, True), (-1.6, 0.6, True), (1.5, 0.2, False), (2.1, 0.5, True), (1.0, 0.6, True)):
+    for x, z, seabed in ((1.6, 0.6, True), (-1.6, 0.6, True), (1.5, 0.2, False), (2.1, 0.5, True), (1.0, 0.6, True),
+                         (0.0, 1.0, False)):
         H, V = fairlead_tension(x, z, L, W, 500.0, on_seabed=seabed)
         points = profile(x, z, L, W, 500.0, seabed, H, V)
         assert points[0] == pytest.approx((0.0, 0.0), abs=1e-12)
@@ -91,7 +92,7 @@ def test_the_drawn_shape_runs_from_the_anchor_along_the_seabed_to_the_fairlead()
         heights = [p[1] for p in points]
         if seabed:
             assert min(heights) >= -1e-12
-        else:
+        elif x != 0.0:
             assert min(heights) < 0                       # a slack mid-water line sags below its anchor
         # the stretched length of the drawn shape: the line's own, longer by its mean strain at most
         drawn = sum(math.dist(p, q) for p, q in zip(points, points[1:]))
