@@ -42,7 +42,7 @@ from typing import Optional
 
 import numpy as np
 
-from .config import MOORING_STEP_LIMIT, Body, Scene
+from .config import MOORING_STEP_LIMIT, Body, Scene, mooring_step_number
 from .scene import FIRST_BODY  # noqa: F401  (boundary id of body 0; re-exported)
 DOFS = ("surge", "heave", "roll")
 
@@ -712,6 +712,14 @@ BODY_COLUMNS = ["t", "body", "x", "y", "theta_deg", "u", "v", "omega", "Fx", "Fy
 MOORING_COLUMNS = ["t", "body", "line", "tension", "length", "Fx", "Fy", "M"]
 
 
+def _central_difference(body: RigidBody, value, k: int, step: float) -> np.ndarray:
+    """d value(state) / d state[k] at the body's present state, by central differences."""
+    plus, minus = body.state.copy(), body.state.copy()
+    plus[k] += step
+    minus[k] -= step
+    return (np.asarray(value(plus)) - np.asarray(value(minus))) / (2 * step)
+
+
 def mooring_matrices(body: RigidBody, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
     """The moorings' linearised stiffness ``K`` and damping ``B`` (3 x 3 in surge, heave, roll about G)
     about the body's present state: ``F = F0 - K dq - B dq'`` for small changes of the pose and its
@@ -719,14 +727,20 @@ def mooring_matrices(body: RigidBody, step: float = 1e-6) -> tuple[np.ndarray, n
     included).  A slack line adds nothing."""
     K = np.zeros((3, 3))
     B = np.zeros((3, 3))
-    base = body.state.copy()
     for j in range(3):
         for matrix, k in ((K, j), (B, 3 + j)):
-            plus, minus = base.copy(), base.copy()
-            plus[k] += step
-            minus[k] -= step
-            matrix[:, j] = -(body.mooring_force(plus) - body.mooring_force(minus)) / (2 * step)
+            matrix[:, j] = -_central_difference(body, body.mooring_force, k, step)
     return K, B
+
+
+def tension_gradients(body: RigidBody, step: float = 1e-6) -> np.ndarray:
+    """d(tension of each line)/d(surge, heave, roll) at the body's present state (lines x 3), by central
+    differences: for a catenary, whose tension is smooth in the pose (a spring's has a kink at its rest
+    length)."""
+    def tensions(state):
+        return [line["tension"] for line in body.mooring_lines(state)]
+
+    return np.column_stack([_central_difference(body, tensions, k, step) for k in range(3)])
 
 
 def start_body(spec: Body, scene: Scene) -> RigidBody:
@@ -756,8 +770,8 @@ def make_bodies(scene: Scene, ranges: list[tuple[int, int]]) -> list[RigidBody]:
                 body.state[d] += p[d][0]
                 body.state[3 + d] = p[d][1]
         if spec.moorings:
-            body.taut_too_stiff = [m.taut_stiffness is not None and scene.time.dt * math.sqrt(
-                m.taut_stiffness / spec.body_mass) > MOORING_STEP_LIMIT for m in spec.moorings]
+            body.taut_too_stiff = [m.taut_stiffness is not None and mooring_step_number(
+                scene.time.dt, m.taut_stiffness, spec.body_mass) > MOORING_STEP_LIMIT for m in spec.moorings]
             body.fairlead_offsets = np.array([(m.fairlead[0] - gx, m.fairlead[1] - gy) for m in spec.moorings])
             body.mooring_rest_lengths = np.zeros(len(spec.moorings))
             lengths = [line["length"] for line in body.mooring_lines()]      # at the start pose

@@ -767,6 +767,12 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
 
 #: the mooring's explicit update is kept well inside its stability limit: dt sqrt(k / m) below this
 MOORING_STEP_LIMIT = 0.5
+def mooring_step_number(dt: float, stiffness: float, mass: float) -> float:
+    """``dt sqrt(k / m)``: the explicit mooring update's step against the line's own period, at most
+    ``MOORING_STEP_LIMIT``."""
+    return dt * math.sqrt(stiffness / mass)
+
+
 #: the most lattice sites (tank area / dp^2) a scene may hold: 10^8 particles do not fit in this
 #: machine's memory (about 1 kB each, docs/performance.md), and beyond it the checks' arithmetic overflows
 MAX_LATTICE_SITES = 1e8
@@ -827,9 +833,9 @@ def _mooring_problems(b: Body, key: str, scene: Scene) -> list:
             continue
         dt = scene.time.dt
         name = "stiffness" if m.type == "spring" else "axial_stiffness"
-        if dt * math.sqrt(stiff / mass) > MOORING_STEP_LIMIT:
+        if mooring_step_number(dt, stiff, mass) > MOORING_STEP_LIMIT:
             out.append((f"{k}.{name}", getattr(m, name), f"too stiff for time.dt = {dt:g} s on a body of {mass:.4g} "
-                        f"kg/m: dt sqrt(k / m) = {dt * math.sqrt(stiff / mass):.3g} with k = {stiff:.4g} N/m"
+                        f"kg/m: dt sqrt(k / m) = {mooring_step_number(dt, stiff, mass):.3g} with k = {stiff:.4g} N/m"
                         f"{' (the line at the start pose)' if m.type == 'catenary' else ''}, at most "
                         f"{MOORING_STEP_LIMIT} (the line's force is explicit)"))
         if dt * m.damping / mass > 1.0:

@@ -774,13 +774,14 @@ def _tension_theory(spec, scene) -> dict:
     xi_roll x r)`` (``e`` the line's direction and ``r`` the fairlead off G at the start pose), a
     catenary's tension gradient in the pose times the motion, ``dT/dq . xi``; in open water and in the
     tank where that form applies; a line that goes slack is beyond it."""
-    from .bodies import hydrostatics, mooring_matrices, start_body
+    from .bodies import hydrostatics, mooring_matrices, start_body, tension_gradients
     from .wavemaker import paddle_motion
 
     if not spec.free or spec.motion is not None or scene.water.depth is None:
         return {}
     body = start_body(spec, scene)
     mooring = mooring_matrices(body)
+    gradients = tension_gradients(body) if any(line.type == "catenary" for line in spec.moorings) else None
     piston = paddle_motion(scene)
     hydro = hydrostatics(spec, scene)
     out = {j: {} for j in range(len(spec.moorings))}
@@ -794,25 +795,13 @@ def _tension_theory(spec, scene) -> dict:
         motion = np.array([xi.get("surge", 0.0), xi.get("heave", 0.0), roll])
         for j, (line, now) in enumerate(zip(spec.moorings, body.mooring_lines())):
             if line.type == "catenary":
-                out[j][key] = float(abs(_tension_gradient(body, j) @ motion))
+                out[j][key] = float(abs(gradients[j] @ motion))
                 continue
             px, py = now["fairlead"]
             ex, ey = (px - line.anchor[0]) / now["length"], (py - line.anchor[1]) / now["length"]
             rx, ry = px - body.state[0], py - body.state[1]
             stretch = ex * (xi.get("surge", 0.0) - ry * roll) + ey * (xi.get("heave", 0.0) + rx * roll)
             out[j][key] = float(abs((line.stiffness + 1j * piston.omega * line.damping) * stretch))
-    return out
-
-
-def _tension_gradient(body, j: int, step: float = 1e-6) -> np.ndarray:
-    """d(tension of line j)/d(surge, heave, roll) at the body's state, by central differences (a
-    catenary's tension is smooth in the pose; a spring's has a kink at its rest length)."""
-    out = np.zeros(3)
-    for dof in range(3):
-        plus, minus = body.state.copy(), body.state.copy()
-        plus[dof] += step
-        minus[dof] -= step
-        out[dof] = (body.mooring_lines(plus)[j]["tension"] - body.mooring_lines(minus)[j]["tension"]) / (2 * step)
     return out
 
 
