@@ -698,11 +698,11 @@ def _check_bodies(scene: Scene) -> list[tuple[str, Any, str]]:
                 continue
             if b.radius is not None:
                 problems.append((f"{key}.radius", b.radius, "a box has a size, not a radius (or shape: circle)"))
-            for axis, size in zip(("width", "height"), b.size):
-                if size < 3 * dp:
-                    problems.append((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)"))
-                elif size <= 0:
-                    problems.append((f"{key}.size", list(b.size), "must be positive"))
+            thin = [(axis, size) for axis, size in zip(("width", "height"), b.size) if size < 3 * dp]
+            problems.extend((f"{key}.size", list(b.size), f"{axis} {size} is under three spacings ({3 * dp} m)")
+                            for axis, size in thin)
+            if thin:
+                continue                 # no outline to measure gaps from (a zero width divides by zero)
         elif b.shape == "circle":
             if b.radius is None:
                 problems.append((f"{key}.radius", None, "a circle needs its radius"))

@@ -384,8 +384,8 @@ def test_a_far_end_sponge_short_of_the_wavelength_warns():
 
 
 def test_non_finite_huge_and_degenerate_numbers_are_named_without_numpy_warnings():
-    """inf and NaN anywhere, a tank of 10^300 m, a box larger than the tank, a beach that never rises a
-    spacing: each refused naming its key, with no overflow or division warnings on the way."""
+    """inf and NaN anywhere, a tank of 10^300 m, a box larger than the tank or of no width, a beach that
+    never rises a spacing: each refused naming its key, with no overflow or division warnings on the way."""
     import warnings
 
     base = {"name": "w", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
@@ -399,6 +399,7 @@ def test_non_finite_huge_and_degenerate_numbers_are_named_without_numpy_warnings
         ({"tank": {"length": 1e300, "height": 0.6}}, "tank.length", "lattice sites"),
         ({"bodies": [dict(base["bodies"][0], size=[1e300, 0.06])]}, "bodies[0].size", "larger than the tank"),
         ({"beach": {"start": 2.0, "slope": 1e-300}}, "beach.slope", "under one spacing"),
+        ({"bodies": [dict(base["bodies"][0], size=[0.0, 0.06])]}, "bodies[0].size", "under three spacings"),
     ]
     for change, key, why in cases:
         with warnings.catch_warnings():
