@@ -69,7 +69,7 @@ def staged_step():
     timed("neighbours+density", model.update_neighbours)
     timed("surface", model.detect_surface)
     timed("assembly", lambda: model.assemble_pressure_equation(dt))
-    timed("groups", model.handle_floating_groups)
+    timed("groups", model.pin_floating_groups)
     its, _ = timed("cg", model.solve_pressure)
     iterations += its
     timed("correction", lambda: (model.extrapolate_dummy_pressure(), model.pressure_acceleration(), model.correct(dt)))
@@ -111,7 +111,7 @@ def timing(name, fn):
 
 
 names = {"predict": "predict (sponges, explicit, neighbours, density, surface, row sizes)",
-         "fill_pressure_equation": "PPE fill", "handle_floating_groups": "singular groups",
+         "fill_pressure_equation": "PPE fill", "pin_floating_groups": "singular groups",
          "cg_start": "CG start", "finish_step": "finish (gradient, correction, collisions, checks)"}
 if model.piston is not None:
     names.update({"move_piston": "wave-maker", "move_flap": "wave-maker"})

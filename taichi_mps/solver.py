@@ -95,7 +95,7 @@ def field_bytes_per_particle(lattice_neighbours: int = REFERENCE_LATTICE_NEIGHBO
     matrix_slot = 4 + 8                       # matrix column, matrix value
     vectors = 5 * 2 * 8                       # position, position_n, velocity, acceleration, rest position
     scalars_f64 = 10 * 8                      # density, pressure, rhs, diag, dirichlet weight, sponge, 4 CG vectors
-    scalars_i32 = 12 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, rows, groups
+    scalars_i32 = 11 * 4                      # kind, boundary, dummy_wall, flags, cells, counts, rows, grounded
     return slots * neighbour_slot + entries * matrix_slot + vectors + scalars_f64 + scalars_i32
 
 
@@ -215,7 +215,6 @@ class MPSModel:
         self.cg_p = ti.field(ti.f64, n)
         self.cg_Ap = ti.field(ti.f64, n)
         self.cg_scalar = ti.field(ti.f64, 8)
-        self.group = ti.field(ti.i32, n)
         self.grounded = ti.field(ti.i32, n)
         self.flags = ti.field(ti.i32, 2)    # 0: neighbour overflow, 1: particles outside the grid
         self.max_speed = 0.0
@@ -875,60 +874,47 @@ class MPSModel:
 
     # --- groups of unknowns with no Dirichlet neighbour (the matrix would be singular there)
     @ti.kernel
-    def init_groups(self):
-        self._init_groups()
-
-    @ti.func
-    def _init_groups(self):
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.n):
-            self.group[i] = i if self.is_unknown[i] == 1 else -1
-            self.grounded[i] = 0
-
-    @ti.kernel
-    def propagate_groups(self) -> ti.i32:
-        return self._propagate_groups()
-
-    @ti.func
-    def _propagate_groups(self):
-        """Min-label propagation along matrix edges plus pointer jumping (labels only decrease)."""
-        changed = 0
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.n):
-            if self.is_unknown[i] == 1:
-                g = self.group[i]
-                for m in range(self.row_start[i], self.row_start[i + 1]):
-                    g = ti.min(g, self.group[self.matrix_col[m]])
-                g = ti.min(g, self.group[g])
-                if g < self.group[i]:
-                    self.group[i] = g
-                    changed += 1
-        return changed
-
-    @ti.kernel
     def pin_floating_groups(self) -> ti.i32:
         return self._pin_floating_groups()
 
     @ti.func
     def _pin_floating_groups(self):
+        """Makes the PPE definite where a group of unknowns has no Dirichlet neighbour (fluid sealed
+        from the surface): their diagonal grows by 1e-3, which pins the group's pressure near 0 offset.
+        Returns the number of unknowns pinned.
+
+        An unknown is *grounded* when its row has a Dirichlet weight or a grounded column.  Serial sweeps
+        over the rows, alternately forward and backward in memory order, mark a row grounded as soon as
+        one of its columns is, so one sweep carries the mark along every chain of increasing (or
+        decreasing) index at once, and rows already marked are skipped.  A tank's fluid, grounded at its
+        surface, is marked in one or two sweeps, and a last sweep that marks nothing ends the loop.  (It
+        replaced a min-label propagation of group numbers, the same set of pinned unknowns: 0.6 against
+        6.3 ms on the paper-count box in waves.)"""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
+            self.grounded[i] = 0
             if self.is_unknown[i] == 1 and self.dirichlet_weight[i] > 1e-12 * self.diag[i]:
-                self.grounded[self.group[i]] = 1
+                self.grounded[i] = 1
+        marked = 1
+        sweep = 0
+        while marked > 0:                  # the loops nested in a while run serially
+            marked = 0
+            for k in range(self.n):
+                i = k if sweep % 2 == 0 else self.n - 1 - k
+                if self.is_unknown[i] == 1 and self.grounded[i] == 0:
+                    for m in range(self.row_start[i], self.row_start[i + 1]):
+                        if self.grounded[self.matrix_col[m]] == 1:
+                            self.grounded[i] = 1
+                            marked += 1
+                            break
+            sweep += 1
         pinned = 0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
-            if self.is_unknown[i] == 1 and self.grounded[self.group[i]] == 0:
-                # a small compressibility term: makes the block's rows definite, P ~ 0 offset
+            if self.is_unknown[i] == 1 and self.grounded[i] == 0:
                 self.diag[i] *= 1.0 + 1e-3
                 pinned += 1
         return pinned
-
-    def handle_floating_groups(self) -> int:
-        self.init_groups()
-        while self.propagate_groups() > 0:
-            pass
-        return self.pin_floating_groups()
 
     # --- Jacobi-preconditioned conjugate gradients
     @ti.func
@@ -1557,13 +1543,9 @@ class MPSModel:
     @ti.kernel
     def pressure_system_serial(self, dt: ti.f64, tolerance: ti.f64) -> (ti.f64, ti.f64, ti.f64, ti.f64, ti.f64):
         """Serial models: fill the PPE, pin groups with no Dirichlet neighbour, start CG; returns
-        (||b||, pinned unknowns, then :meth:`cg_status`'s triple).  (The group propagation's ``while``
-        would serialise a parallel model.)"""
+        (||b||, pinned unknowns, then :meth:`cg_status`'s triple) from one launch, which costs a small model
+        more than its work; a parallel model launches the three in turn."""
         self._fill_pressure_equation(dt)
-        self._init_groups()
-        changed = 1
-        while changed > 0:
-            changed = self._propagate_groups()
         pinned = self._pin_floating_groups()
         bnorm = self._cg_start(tolerance)
         return bnorm, ti.cast(pinned, ti.f64), self.cg_scalar[1], self.cg_scalar[4], self.cg_scalar[5]
@@ -1604,7 +1586,7 @@ class MPSModel:
             self.last_floating_groups = int(pinned)
         else:
             self.fill_pressure_equation(dt)
-            self.last_floating_groups = self.handle_floating_groups()
+            self.last_floating_groups = self.pin_floating_groups()
             bnorm = self.cg_start(tolerance)
         its, res = self.solve_pressure(bnorm, start)
         self.last_cg_iterations, self.last_cg_residual = its, res

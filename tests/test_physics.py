@@ -128,6 +128,41 @@ def test_pcg_matches_scipy_on_the_still_water_system():
     assert np.linalg.norm(x - ref) / np.linalg.norm(ref) < 1e-5
 
 
+def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_component():
+    """MPSModel.pin_floating_groups against scipy's connected components: the still-water tank's unknowns
+    cut by three strips wider than re into six pieces, Dirichlet weights kept on a few rows only (the
+    first, the last and a middle row of some pieces, so the marks must travel both ways in memory
+    order); exactly the pieces without one are pinned, their diagonal grown by 1e-3 and no other."""
+    import scipy.sparse.csgraph as csgraph
+
+    scene, model, A, _, unknown = _still_water_system()
+    re = scene.cutoff_radius
+    x, y = model.position.to_numpy().T
+    strips = (np.abs(x - 0.27) < 0.55 * re) | (np.abs(x - 0.53) < 0.55 * re) | (np.abs(y - 0.2) < 0.55 * re)
+    kept = (model.is_unknown.to_numpy() == 1) & ~strips
+    kept_rows = kept[unknown]
+    pieces, label = csgraph.connected_components(A[kept_rows][:, kept_rows], directed=False)
+    assert pieces == 6
+    rows = unknown[kept_rows]                       # particle indices, in memory order
+    seeds = []
+    for piece, where in ((0, 0), (2, -1), (3, None)):
+        members = rows[label == piece]
+        seeds.append(members[len(members) // 2] if where is None else members[where])
+    weight = np.zeros(model.n)
+    weight[seeds] = 1.0
+    model.is_unknown.from_numpy(kept.astype(np.int32))
+    model.dirichlet_weight.from_numpy(weight)
+    diagonal = model.diag.to_numpy()
+    pinned = model.pin_floating_groups()
+    expected = np.isin(label, label[np.isin(rows, seeds)], invert=True)
+    assert pinned == expected.sum() > 0
+    grown = np.flatnonzero(model.diag.to_numpy() != diagonal)
+    np.testing.assert_array_equal(grown, rows[expected])
+    np.testing.assert_allclose(model.diag.to_numpy()[grown], diagonal[grown] * (1 + 1e-3), rtol=1e-15)
+    model.dirichlet_weight.from_numpy(np.zeros(model.n))
+    assert model.pin_floating_groups() == kept.sum()                # no Dirichlet row: all of them
+
+
 def test_matrix_product_is_the_assembled_matrix_on_rows_of_either_parity():
     """The CG's row product sums a row's entries alternately into two running sums (MPSModel.matvec_row):
     it must still be the assembled matrix's product, on rows of odd and of even length alike."""
