@@ -775,6 +775,10 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
             if edge.size:
                 i = int(np.argmax(edge))
                 result["runup"][g.name] = {"highest": float(edge[i]), "time_of_highest": float(tw[i])}
+    if scene.tank.motion is not None and (run_dir / "tank.csv").is_file():
+        from .sloshing import analyze_tank
+
+        result["tank"] = analyze_tank(run_dir, scene, start, end)
     if scene.wavemaker is None or not (gauges or runup):
         write_json_atomic(run_dir / "analysis.json", result)
         return json.loads(json.dumps(result))

@@ -49,6 +49,7 @@ def capture(sim, state: dict = None) -> dict:
         "bodies": np.array([np.concatenate([b.state, b.acceleration, b.load, b.load_impulse, [b.load_time]])
                             for b in m.bodies]).reshape(-1, BODY_ROW),
         "parameters": np.asarray(json.dumps(sim.scene.model_dump(mode="json"), sort_keys=True)),
+        **({"tank_load": sim.tank_load.saved()} if getattr(sim, "tank_load", None) is not None else {}),
     }
 
 
@@ -115,6 +116,8 @@ def restore(sim, state: dict):
     else:
         fluid = m.particles.kind == FLUID
         m.max_speed = float(np.linalg.norm(state["velocity"][fluid], axis=1).max(initial=0.0))
+    if "tank_load" in state and getattr(sim, "tank_load", None) is not None:
+        sim.tank_load.load(state["tank_load"])
     sim._cg_residual_max = float(state["cg_residual_max"])
     sim._wall_time = float(state["wall_time_s"])
 

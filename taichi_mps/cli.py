@@ -68,6 +68,34 @@ def _load(args):
     return load_scene(args.scene, parse_set_arguments(args.overrides))
 
 
+def _check_tank_motion(scene) -> None:
+    """``check`` on a moving tank: the motion, the natural sloshing periods and linear theory's response."""
+    from .sloshing import linear_response, natural_frequencies
+
+    m = scene.tank.motion
+    unit = "m" if m.type == "sway" else "deg"
+    origin = m.axis if m.axis is not None else (0.5 * scene.tank.length, 0.0)
+    print(f"  tank motion      {m.type} of {m.amplitude:g} {unit} at T = {m.period:g} s, ramped over "
+          f"{m.ramp_periods:g} periods" + (f", about ({origin[0]:g}, {origin[1]:g}) m" if m.type == "roll" else "")
+          + "; the fluid is solved in the tank's frame")
+    if scene.water.depth is None:
+        return
+    w = natural_frequencies(scene.tank.length, scene.water.depth, 3, scene.physics.gravity)
+    periods = ", ".join(f"{2 * math.pi / x:.4g}" for x in w)
+    print(f"  sloshing         natural periods {periods} s (linear theory); forcing at "
+          f"{m.period * w[0] / (2 * math.pi):.3g} T1")
+    theory = linear_response(scene)
+    if theory is None:
+        print("                   no linear theory here: the roll axis is off the tank's centreline")
+    elif m.type == "sway":
+        print(f"                   linear theory: wall elevation {theory['wall_elevation'] * 1000:.4g} mm, fluid's "
+              f"force on the tank {theory['force']:.4g} N/m (signed, in phase with the sway)")
+    else:
+        print(f"                   linear theory: wall elevation {theory['wall_elevation'] * 1000:.4g} mm in the tank, "
+              f"fluid's moment {theory['moment']:.4g} N m/m ({theory['moment'] / theory['static_moment']:.3g} x "
+              f"the quasi-static {theory['static_moment']:.4g}; signed, in phase with the roll)")
+
+
 def cmd_check(args) -> int:
     from .operators import LatticeConstants
     from .scene import build_particles, lattice_geometry, particle_fill_level
@@ -159,6 +187,8 @@ def cmd_check(args) -> int:
                   f"theory (Keller & Keller) R/a = {ratio:.3g}, R = {runup * 1000:.3g} mm for the target wave; "
                   f"breaking parameter R w^2 / (g slope^2) = {runup * p.omega ** 2 / (g * b.slope ** 2):.3g} "
                   "(the theory needs it below 1 and kh small)")
+    if scene.tank.motion is not None:
+        _check_tank_motion(scene)
     if scene.bodies:
         from .bodies import hydrostatics, default_added_mass
 
@@ -428,6 +458,30 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
+def _print_tank(r) -> None:
+    """``analyze`` on a moving tank: the first harmonics at the forcing period against linear theory."""
+    periods = ", ".join(f"{T:.4g}" for T in r["natural_periods"] or [])
+    print(f"tank {r['motion']} at T = {r['period']:g} s; natural periods {periods} s (linear theory); "
+          f"window from {r['window'][0]:.4g} s")
+    units = {"Fx": ("N/m", 1.0), "M": ("N m/m", 1.0)}
+    for name, g in r["gauges"].items():
+        line = f"{name}: {g['amplitude'] * 1000:.4g} mm"
+        if "error" in g:
+            line += f" (linear theory {g['theory'] * 1000:.4g} mm, {g['error']:+.1%})"
+        elif "note" in g:
+            line += f" (linear theory {g['theory'] * 1000:.2g} mm: {g['note']})"
+        print(line)
+    load = r.get("load")
+    if load:
+        unit, _ = units[load["column"]]
+        line = f"{load['column']}: {load['amplitude']:.4g} {unit}"
+        if "theory" in load:
+            line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"
+        print(line)
+    if not r["gauges"] and not load:
+        print("no whole forcing period in the window: the record is too short")
+
+
 def _print_solitary(result) -> None:
     th = result["theory"]
     for name, g in result["gauges"].items():
@@ -688,6 +742,9 @@ def cmd_analyze(args) -> int:
         raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
     scene = validate(json.loads(summary.read_text())["parameters"])
     result = analyze_run(run_dir, scene, args.start, args.end)
+    if "tank" in result:
+        _print_tank(result["tank"])
+        return 0
     if result.get("theory", {}).get("wave") == "solitary":
         _print_solitary(result)
         _print_bodies(result, scene)

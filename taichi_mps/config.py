@@ -105,9 +105,22 @@ class Time(_Section):
         return self.dt_min if self.dt_min is not None else 1e-3 * self.dt
 
 
+class TankMotion(_Section):
+    """The whole tank moved, for sloshing (``taichi_mps/sloshing.py``): a harmonic sway ``x(t) = r(t) A
+    sin(omega t)`` or roll ``theta(t) = r(t) A sin(omega t)`` about ``axis``, with the wave-maker's
+    half-cosine ramp ``r`` over ``ramp_periods`` periods.  The fluid is solved in the tank's frame."""
+    type: Literal["sway", "roll"]
+    amplitude: float = Field(gt=0, description="sway: m; roll: deg")
+    period: float = Field(gt=0, description="s")
+    ramp_periods: float = Field(2.0, ge=0, description="periods of the half-cosine ramp (0: none)")
+    axis: Optional[tuple[float, float]] = Field(
+        None, description="roll: the axis in the tank's coordinates, m (default: the floor's centre)")
+
+
 class Tank(_Section):
     length: float = Field(gt=0)
     height: float = Field(gt=0)
+    motion: Optional[TankMotion] = None
 
 
 class WaterBlock(_Section):
@@ -464,6 +477,31 @@ def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:
     return data
 
 
+def _check_tank_motion(scene: Scene) -> list[tuple[str, Any, str]]:
+    """A moving tank carries only water (and a beach): the bodies' equations, the wave-maker's paddle
+    and the sponges' damping are written in a frame at rest."""
+    motion = scene.tank.motion
+    if motion is None:
+        return []
+    problems = []
+    given = (("bodies", f"{len(scene.bodies)} bodies" if scene.bodies else None),
+             ("wavemaker", scene.wavemaker.type if scene.wavemaker is not None else None),
+             ("sponges", f"{len(scene.sponges)} sponges" if scene.sponges else None))
+    for key, value in given:
+        if value is not None:
+            problems.append((key, value, f"a moving tank (tank.motion: {motion.type}) takes no {key}: they "
+                             "are written for a tank at rest"))
+    if motion.type == "roll":
+        if motion.amplitude >= 30.0:
+            problems.append(("tank.motion.amplitude", motion.amplitude, "a roll amplitude must be below 30 deg"))
+    elif motion.axis is not None:
+        problems.append(("tank.motion.axis", list(motion.axis), "only a rolling tank has an axis"))
+    if motion.type == "sway" and motion.amplitude >= 0.5 * scene.tank.length:
+        problems.append(("tank.motion.amplitude", motion.amplitude,
+                         f"a sway amplitude must be below half the tank's length ({scene.tank.length} m)"))
+    return problems
+
+
 def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
     """Cross-field checks that a single field's type cannot express."""
     problems = []
@@ -473,6 +511,7 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         problems.append(("time.end", scene.time.end, f"must be at least one step (time.dt = {scene.time.dt})"))
     if scene.time.dt_min is not None and scene.time.dt_min >= scene.time.dt:
         problems.append(("time.dt_min", scene.time.dt_min, f"must be below time.dt = {scene.time.dt}"))
+    problems += _check_tank_motion(scene)
     d = scene.discretisation
     if d.surface_beta_low >= d.surface_beta:
         problems.append(("discretisation.surface_beta_low", d.surface_beta_low,

@@ -17,6 +17,14 @@ def _read(path: Path) -> dict:
     return {k: np.array([float(r[k]) if r[k] not in ("", "nan") else np.nan for r in rows]) for k in rows[0]}
 
 
+def _save(plt, fig, title: str, path: Path) -> Path:
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def plot_run(run_dir: Path, scene) -> list[Path]:
     import matplotlib
 
@@ -35,12 +43,7 @@ def plot_run(run_dir: Path, scene) -> list[Path]:
             ax.legend(loc="best", fontsize=8)
             ax.grid(alpha=0.3)
         axes[-1, 0].set_xlabel("t (s)")
-        fig.suptitle(f"{scene.name}: gauges")
-        fig.tight_layout()
-        path = run_dir / "gauges.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(plt, fig, f"{scene.name}: gauges", run_dir / "gauges.png"))
     d = _read(run_dir / "diagnostics.csv") if (run_dir / "diagnostics.csv").exists() else {}
     if d:
         fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
@@ -66,10 +69,21 @@ def plot_run(run_dir: Path, scene) -> list[Path]:
             ax.grid(alpha=0.3)
         for ax in axes[1]:
             ax.set_xlabel("t (s)")
-        fig.suptitle(f"{scene.name}: solver diagnostics")
-        fig.tight_layout()
-        path = run_dir / "diagnostics.png"
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(plt, fig, f"{scene.name}: solver diagnostics", run_dir / "diagnostics.png"))
+    k = _read(run_dir / "tank.csv") if (run_dir / "tank.csv").exists() else {}
+    if k and len(k["t"]) > 1:
+        roll = scene.tank.motion is not None and scene.tank.motion.type == "roll"
+        fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+        axes[0].plot(k["t"], k["theta_deg"] if roll else k["x"] * 1000, lw=1.2)
+        axes[0].set_ylabel("roll (deg)" if roll else "sway (mm)")
+        axes[1].plot(k["t"], k["Fx"], lw=1, label="Fx")
+        axes[1].plot(k["t"], k["Fy"] - np.nanmedian(k["Fy"]), lw=1, label="Fy - its median")
+        axes[1].set_ylabel("fluid's force on the tank (N/m)")
+        axes[1].legend(fontsize=8)
+        axes[2].plot(k["t"], k["M"], lw=1)
+        axes[2].set_ylabel("moment (N m/m)")
+        axes[2].set_xlabel("t (s)")
+        for ax in axes:
+            ax.grid(alpha=0.3)
+        written.append(_save(plt, fig, f"{scene.name}: the tank's motion and the fluid's load on it (interval means)", run_dir / "tank.png"))
     return written

@@ -26,6 +26,7 @@ from . import __version__
 from . import checkpoint, frontend_cache
 from .config import ConfigError, Scene, load_scene
 from .probes import CsvWriter, diagnostics, evaluate_gauges, truncate_csv, write_json_atomic
+from .sloshing import TANK_COLUMNS
 from .scene import build_particles
 from .bodies import BODY_COLUMNS, MOORING_COLUMNS, hydrostatics
 from .solver import DivergenceError, MPSModel
@@ -148,6 +149,14 @@ class Simulation:
         self._diag_writer = None
         self._body_writer = None
         self._mooring_writer = None
+        self._tank_writer = None
+        #: a moving tank (tank.motion): the fluid's load on it (sloshing.TankLoad) and ``tank.csv``'s columns
+        self.tank_load = None
+        self.tank_history: dict[str, list] = {}
+        if self.model.tank_motion is not None:
+            from .sloshing import TankLoad
+
+            self.tank_load = TankLoad(scene, self.particles, self.model.tank_motion)
         #: per body name: {column: list} sampled at the output interval
         self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
         #: per moored body, per line: the ``moorings.csv`` columns at every output time
@@ -321,6 +330,8 @@ class Simulation:
             self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS)
         if self._moored:
             self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS)
+        if self.tank_load is not None:
+            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS)
         c = self.particles.count
         self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
                  f"dt = {self.dt}, end = {self.stop_time}")
@@ -354,6 +365,13 @@ class Simulation:
             for row in truncate_csv(self.out_dir / "moorings.csv", self.time + half):
                 self._keep_mooring_row(row)
             self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS, append=True)
+        if self.tank_load is not None:
+            for row in truncate_csv(self.out_dir / "tank.csv", self.time + half):
+                for k, v in row.items():
+                    self.tank_history.setdefault(k, []).append(float(v))
+            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS, append=True)
+            if self.tank_load.saved().size == 0:       # a checkpoint without the previous row's moments
+                self.tank_load.reset(self._current_state(), self.time)
         for row in rows:
             for k, v in row.items():
                 self.history.setdefault(k, []).append(float(v))
@@ -407,6 +425,14 @@ class Simulation:
             self.log(f"plot: {path}")
         if self.model.bodies:
             self._finish_bodies()
+        elif self.tank_load is not None:
+            from .analysis import analyze_run
+
+            try:
+                analyze_run(self.out_dir, self.scene)
+                self.log(f"analysis: {self.out_dir / 'analysis.json'}")
+            except Exception as exc:          # an analysis problem must not fail a finished run
+                self._warn(f"end-of-run analysis failed: {exc}")
         if self.frame_count:
             what = "frames" if self.frames else "snapshots (no frames rendered)"
             cost = "snapshot + render + PNG" if self.frames else "snapshot"
@@ -442,6 +468,12 @@ class Simulation:
         if self._gauge_writer is not None:
             self._gauge_writer.write({"t": self.time, **gauges})
             self._diag_writer.write({"t": self.time, **diagnostics(self.scene, self.model, state)})
+        if self.tank_load is not None:
+            row = self.tank_load.row(state, self.time)
+            for k, v in row.items():
+                self.tank_history.setdefault(k, []).append(v)
+            if self._tank_writer is not None:
+                self._tank_writer.write(row)
         for body in self.model.bodies:
             row = body.row(self.time)
             hist = self.body_history[body.name]
@@ -536,7 +568,7 @@ class Simulation:
             write_json_atomic(self.out_dir / "summary.json", self.summary())
 
     def close(self):
-        for w in (self._gauge_writer, self._diag_writer, self._body_writer, self._mooring_writer):
+        for w in (self._gauge_writer, self._diag_writer, self._body_writer, self._mooring_writer, self._tank_writer):
             if w is not None:
                 w.close()
         if self._log is not None:

@@ -136,6 +136,16 @@ class MPSModel:
         self.rho = scene.physics.density
         self.nu = scene.physics.viscosity
         self.gravity_y = -scene.physics.gravity
+        #: ``tank.motion``: the frame's terms (sloshing.py) enter the body force; ``frame`` holds the step's
+        #: (g_x, g_y, omega, alpha), ``frame_origin`` the point they turn about
+        self.tank_moves = scene.tank.motion is not None
+        self.tank_motion = None
+        self.frame_origin = (0.0, 0.0)
+        if self.tank_moves:
+            from .sloshing import TankMotionHistory
+
+            self.tank_motion = TankMotionHistory(scene)
+            self.frame_origin = self.tank_motion.origin
         self.gamma = d.gamma
         self.paper_laplacian = d.laplacian == "paper"
         self.conservative_gradient = d.pressure_gradient == "conservative"
@@ -216,6 +226,8 @@ class MPSModel:
         self.cg_Ap = ti.field(ti.f64, n)
         self.cg_scalar = ti.field(ti.f64, 8)
         self.grounded = ti.field(ti.i32, n)
+        self.frame = ti.field(ti.f64, 4)
+        self.frame.from_numpy(np.array(self.frame_terms(0.0)))
         self.flags = ti.field(ti.i32, 2)    # 0: neighbour overflow, 1: particles outside the grid
         self.max_speed = 0.0
         #: the step the run sizes its steps to (set by Simulation.next_dt; written to diagnostics.csv)
@@ -600,7 +612,23 @@ class MPSModel:
                             g = self.body_centre[b]
                             arm = self.position[j] - g
                             self._add_body_reaction(self.body_viscous, b, f, arm)
-                self.acceleration[i] = self.nu * coeff * lap + ti.Vector([0.0, self.gravity_y])
+                body_force = ti.Vector([0.0, self.gravity_y])
+                if ti.static(self.tank_moves):
+                    body_force = self._frame_force(self.position[i]) + self._coriolis(self.velocity[i])
+                self.acceleration[i] = self.nu * coeff * lap + body_force
+
+    @ti.func
+    def _frame_force(self, x):
+        """A moving tank's body force per unit mass at ``x`` but Coriolis: gravity less the translation's
+        acceleration, in the tank's axes, plus the Euler and centrifugal forces (sloshing.py)."""
+        r = x - ti.Vector([self.frame_origin[0], self.frame_origin[1]])
+        omega, alpha = self.frame[2], self.frame[3]
+        return ti.Vector([self.frame[0] + alpha * r[1] + omega * omega * r[0],
+                          self.frame[1] - alpha * r[0] + omega * omega * r[1]])
+
+    @ti.func
+    def _coriolis(self, v):
+        return 2.0 * self.frame[2] * ti.Vector([v[1], -v[0]])
 
     @ti.kernel
     def advance_explicit(self, dt: ti.f64):
@@ -1227,6 +1255,9 @@ class MPSModel:
             if self.kind[i] == DUMMY:
                 w = self.dummy_wall[i]
                 p = self.pressure[w] - self.rho * self.gravity_y * (self.position[w][1] - self.position[i][1])
+                if ti.static(self.tank_moves):
+                    p = self.pressure[w] - self.rho * self._frame_force(self.position[w]).dot(
+                        self.position[w] - self.position[i])
 
                 self.pressure[i] = ti.max(p, 0.0)
 
@@ -1524,11 +1555,16 @@ class MPSModel:
     # a handful of kernels, each a sequence of the named stages above (every top-level loop keeps its own
     # parallel or serial setting, so the arithmetic is that of the stages launched one by one).
     @ti.kernel
-    def predict(self, dt: ti.f64) -> ti.i32:
+    def predict(self, dt: ti.f64, gx: ti.f64, gy: ti.f64, omega: ti.f64, alpha: ti.f64) -> ti.i32:
         """Sponge rates, explicit stage, neighbour lists at r*, number density, free surface and the PPE's
-        row sizes (DESIGN 3.4 steps 2-4); returns the number of off-diagonal matrix entries."""
+        row sizes (DESIGN 3.4 steps 2-4); returns the number of off-diagonal matrix entries.  ``gx .. alpha``:
+        a moving tank's frame at the step's start (:meth:`frame_terms`)."""
         self.flags[0] = 0
         self.flags[1] = 0
+        self.frame[0] = gx
+        self.frame[1] = gy
+        self.frame[2] = omega
+        self.frame[3] = alpha
         if ti.static(len(self.sponges) > 0):
             self._sponge_rates()
         self._viscous_and_body_forces()
@@ -1577,7 +1613,7 @@ class MPSModel:
                 self.move_flap(self.piston.angle(t1), self.piston.angular_velocity(t1), self.piston.hinge_height)
             else:
                 self.move_piston(self.piston.displacement(t1), self.piston.velocity(t1))
-        entries = self.predict(dt)
+        entries = self.predict(dt, *self.frame_terms(self.time))
         self._check_matrix_capacity(entries)
         tolerance = self.scene.solver.tolerance
         start = None
@@ -1598,6 +1634,13 @@ class MPSModel:
         self.time += dt
         self.step_count += 1
         self.check_state(dt, int(overflow), int(out_of_grid), int(escaped))
+
+    def frame_terms(self, t: float) -> tuple[float, float, float, float]:
+        """(g_x, g_y, omega, alpha) of the tank's frame at ``t`` (sloshing.TankMotionHistory.frame); a
+        tank at rest: (0, -g, 0, 0)."""
+        if self.tank_motion is None:
+            return 0.0, self.gravity_y, 0.0, 0.0
+        return self.tank_motion.frame(t)
 
     def escape_bounds(self, time: Optional[float] = None):
         """(left, right, bottom, then the five of :meth:`paddle_frame`) of the escape check at ``time``
