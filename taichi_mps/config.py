@@ -980,11 +980,32 @@ def _clearance_warnings(scene: Scene) -> list[str]:
 SPONGE_WAVELENGTHS = 0.85
 
 
+def _tank_motion_warnings(scene: Scene) -> list[str]:
+    """A moving tank forced near one of the modes it excites (the odd ones): linear theory's response is
+    unbounded there, the water's may break or hit the lid; and water so shallow or a sway so large that
+    the linear theory `analyze` compares with does not hold."""
+    m = scene.tank.motion
+    if m is None or scene.water.depth is None:
+        return []
+    from .sloshing import natural_frequencies
+
+    out = []
+    periods = 2 * math.pi / natural_frequencies(scene.tank.length, scene.water.depth, 5, scene.physics.gravity)
+    for n, T in enumerate(periods, start=1):
+        if n % 2 == 1 and abs(m.period / T - 1) < 0.05:
+            ordinal = {1: "first", 3: "third", 5: "fifth"}[n]
+            out.append(f"tank.motion.period = {m.period} s: within 5 % of the {ordinal} natural sloshing period ({T:.4g} s); "
+                       "the response there is set by damping and nonlinearity (linear theory's is unbounded) and "
+                       "the water may break or reach the tank's top")
+    return out
+
+
 def scene_warnings(scene: Scene) -> list[str]:
     """Legal but doubtful settings: printed by ``check`` and kept in ``summary.json``."""
     out = []
     dp = scene.spacing
     out.extend(_clearance_warnings(scene))
+    out.extend(_tank_motion_warnings(scene))
     if scene.discretisation.collision_distance == 0.0:
         out.append("discretisation.collision_distance = 0: the collision model is off, and nothing keeps particles "
                    "apart where the pressure cannot (scenes/dam_break.yaml diverges at t = 0.28 s without it)")

@@ -222,3 +222,13 @@ def test_check_previews_the_sloshing_and_a_body_in_a_moving_tank_exits_2(tmp_pat
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/sloshing_sway.yaml", "--set",
                         "sponges=[{side: right, length: 0.1, strength: 5}]"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "sponges" in r.stderr and "moving tank" in r.stderr
+
+
+def test_a_tank_forced_at_a_natural_period_is_warned_of():
+    from taichi_mps.config import scene_warnings
+
+    T1 = float(2 * math.pi / natural_frequencies(LENGTH, DEPTH, 1)[0])
+    resonant = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.005, "period": 1.02 * T1})
+    assert any("first natural sloshing period" in w for w in scene_warnings(resonant))
+    away = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.005, "period": 1.25 * T1})
+    assert not any("natural sloshing period" in w for w in scene_warnings(away))
