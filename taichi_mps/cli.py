@@ -379,19 +379,22 @@ def estimated_step_seconds(particles: int, preconditioner: str) -> float:
     """Rough wall time of one step on 2 CPU cores, from the benchmarks (README, Performance).
 
     Jacobi: CG dominates, about 1.5 sqrt(N) warm-started iterations a step at 1.4e-8 s per particle-
-    iteration in parallel (bench/step.py: 136,788 particles, 1.08 s a step), 5e-8 s serially (1,418
-    particles: 5.7 ms).  Multigrid: 10-23 iterations whatever the size, so about linear in N: 1.7 us a
+    iteration in parallel (bench/step.py: 136,788 particles, 1.08 s a step), about the same serially
+    (2026-12-24, bench/small_scene.py: 1,118 and 3,818 particles, 0.84 and 4.41 ms a step, 1.5e-8 and
+    1.25e-8 s; it was 5e-8 before the two running sums of 2026-12-19).  Multigrid: 10-23 iterations whatever the size, so about linear in N: 1.7 us a
     particle in parallel (still water, bench/step.py, 136,788 particles: 150-220 ms a step on the AMD EPYC
     host of 2026-12-17, 10.5-12 iterations; the box in waves shortened to 2.8 m, 141,607 particles: 286 ms
     by the wall clock over its first 300 steps, 14.6 iterations, so a wave tank with a body costs more,
-    and the estimate is pitched between) and 6 us serially (bench/small_scene.py: 1,118 particles, 6.9
-    ms; the wave tank of the tests, 5,265 particles, 31 ms)."""
+    and the estimate is pitched between) and 1 us serially (2026-12-24, AMD EPYC host: bench/small_scene.py's
+    still water, 6-7 iterations, 0.61-0.63 us a particle from 1,118 to 14,018 particles; the swayed tank of
+    scenes/sloshing_sway.yaml, 5,658 particles, 11 iterations, 7.35 ms a step with its outputs, 1.3 us;
+    it was 6 us before the serial V-cycle's speed-ups of 2026-12-19 to 12-22)."""
     from .solver import PARALLEL_THRESHOLD
 
     n = particles
     if preconditioner == "multigrid":
-        return (1.7e-6 if n >= PARALLEL_THRESHOLD else 6e-6) * n
-    return (1.4e-8 if n >= PARALLEL_THRESHOLD else 5e-8) * n * 1.5 * math.sqrt(n)
+        return (1.7e-6 if n >= PARALLEL_THRESHOLD else 1.0e-6) * n
+    return 1.4e-8 * n * 1.5 * math.sqrt(n)
 
 
 def cmd_run(args) -> int:
