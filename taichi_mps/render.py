@@ -11,6 +11,7 @@ PNG; the video is assembled with imageio's ffmpeg plugin (``animation.mp4``) and
 """
 
 import glob
+import math
 import os
 from pathlib import Path
 from typing import Optional
@@ -261,18 +262,19 @@ def ramp_for(colour_by: str) -> np.ndarray:
 
 
 def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float, renderer=None,
-             outlines=(), moorings=()) -> np.ndarray:
+             outlines=(), moorings=(), caption: str = "") -> np.ndarray:
     """Time stamp, colour bar and, with ``renderer`` given, each body's outline and its label (Pillow;
     ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label) and each
     mooring line from its anchor to its fairlead (``moorings`` as :func:`mooring_segments` gives them:
-    a spring straight, slack or not, a catenary as it hangs)."""
+    a spring straight, slack or not, a catenary as it hangs); ``caption`` follows the time stamp."""
     from PIL import Image, ImageDraw, ImageFont
 
     img = Image.fromarray(rgb)
     draw = ImageDraw.Draw(img)
     size = max(10, rgb.shape[1] // 60)
     font = ImageFont.load_default(size=size)
-    draw.text((size // 2, size // 2), f"t = {time:7.3f} s", fill=(0, 0, 0), font=font)
+    draw.text((size // 2, size // 2), f"t = {time:7.3f} s" + (f"   {caption}" if caption else ""), fill=(0, 0, 0),
+              font=font)
     if renderer is not None:
         for points in moorings:
             draw.line([renderer.to_pixel(*p) for p in points], fill=MOORING_COLOUR, width=max(1, size // 10))
@@ -333,7 +335,20 @@ def render_state(renderer, scene, state: dict, time: float, colour_by: str = "sp
     renderer.use_ramp(ramp_for(colour_by))
     rgb = renderer.draw(state["position"], v, np.asarray(material), lo, hi)
     bodies = state.get("bodies")
-    return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, bodies), mooring_segments(scene, bodies))
+    return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, bodies), mooring_segments(scene, bodies),
+                    tank_caption(scene, time))
+
+
+def tank_caption(scene, time: float) -> str:
+    """A moving tank's pose at ``time`` for the time stamp (frames are drawn in the tank's frame)."""
+    if scene.tank.motion is None:
+        return ""
+    from .sloshing import TankMotionHistory
+
+    x, theta = TankMotionHistory(scene).pose(time)
+    if scene.tank.motion.type == "sway":
+        return f"tank sway {x * 1000:+7.2f} mm (drawn in the tank's frame)"
+    return f"tank roll {math.degrees(theta):+6.2f} deg (drawn in the tank's frame)"
 
 
 def save_png(path: Path, rgb: np.ndarray):

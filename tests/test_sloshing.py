@@ -232,3 +232,12 @@ def test_a_tank_forced_at_a_natural_period_is_warned_of():
     assert any("first natural sloshing period" in w for w in scene_warnings(resonant))
     away = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.005, "period": 1.25 * T1})
     assert not any("natural sloshing period" in w for w in scene_warnings(away))
+
+
+def test_frames_of_a_moving_tank_say_its_pose():
+    from taichi_mps.render import tank_caption
+
+    roll = _tank(0.02, 0.002, 1.0, {"type": "roll", "amplitude": 3.0, "period": 1.0, "ramp_periods": 0})
+    assert tank_caption(roll, 0.25) == "tank roll  +3.00 deg (drawn in the tank's frame)"
+    sway = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.01, "period": 1.0, "ramp_periods": 0})
+    assert tank_caption(sway, 0.75) == "tank sway  -10.00 mm (drawn in the tank's frame)"
