@@ -482,7 +482,20 @@ def _print_tank(r) -> None:
             line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"
         print(line)
     if not r["gauges"] and not load:
-        print("no whole forcing period in the window: the record is too short")
+        stops = r.get("free", {}).get("from")
+        print("no whole forcing period in the window: " + (
+            f"the motion is ramped down from {r['window'][1]:.4g} s and stops at {stops:.4g} s"
+            if stops is not None and r["window"][1] is not None and r["window"][1] <= r["window"][0]
+            else "the record is too short"))
+    free = r.get("free")
+    if free:
+        if "note" in free:
+            print(f"free sloshing after t = {free['from']:.4g} s: {free['note']}")
+        for name, g in free["gauges"].items():
+            if "period_error" in g:
+                print(f"{name}: free sloshing after t = {free['from']:.4g} s at T = {g['period']:.4g} s (first "
+                      f"natural period {free['theory_period']:.4g} s, {g['period_error']:+.1%}), damping ratio "
+                      f"{g['damping_ratio']:.3g}")
 
 
 def _print_solitary(result) -> None:

@@ -115,6 +115,9 @@ class TankMotion(_Section):
     ramp_periods: float = Field(2.0, ge=0, description="periods of the half-cosine ramp (0: none)")
     axis: Optional[tuple[float, float]] = Field(
         None, description="roll: the axis in the tank's coordinates, m (default: the floor's centre)")
+    cycles: Optional[float] = Field(
+        None, gt=0, description="the motion stops after this many periods, ramped down over ramp_periods as it "
+                                "was ramped up, and the water then sloshes freely (default: it goes on)")
 
 
 class Tank(_Section):
@@ -496,6 +499,9 @@ def _check_tank_motion(scene: Scene) -> list[tuple[str, Any, str]]:
             problems.append(("tank.motion.amplitude", motion.amplitude, "a roll amplitude must be below 30 deg"))
     elif motion.axis is not None:
         problems.append(("tank.motion.axis", list(motion.axis), "only a rolling tank has an axis"))
+    if motion.cycles is not None and motion.cycles < 2 * motion.ramp_periods:
+        problems.append(("tank.motion.cycles", motion.cycles, f"must be at least twice tank.motion.ramp_periods "
+                         f"({motion.ramp_periods}): the motion is ramped up and down over that many periods"))
     if motion.type == "sway" and motion.amplitude >= 0.5 * scene.tank.length:
         problems.append(("tank.motion.amplitude", motion.amplitude,
                          f"a sway amplitude must be below half the tank's length ({scene.tank.length} m)"))

@@ -34,7 +34,9 @@ from .scene import FLUID
 class TankMotionHistory:
     """``tank.motion`` as functions of time: ``f(t) = r(t) A sin(omega t)`` with the half-cosine ramp
     ``r = (1 - cos(pi t / t_ramp)) / 2`` over ``ramp_periods`` periods (the wave-maker's), and its two
-    derivatives in closed form.  ``A`` is metres for a sway and radians for a roll."""
+    derivatives in closed form.  ``A`` is metres for a sway and radians for a roll.  With ``cycles`` the
+    motion stops at ``t_stop = cycles T``: ``r`` is then the ramp up times the same ramp run backwards from
+    ``t_stop``, and zero after it."""
 
     def __init__(self, scene):
         m = scene.tank.motion
@@ -44,18 +46,30 @@ class TankMotionHistory:
         self.amplitude = m.amplitude if m.type == "sway" else math.radians(m.amplitude)
         self.ramp_time = m.ramp_periods * m.period
         self.gravity = scene.physics.gravity
+        #: when the motion stops (inf: never)
+        self.stop_time = m.cycles * m.period if m.cycles is not None else math.inf
         if m.type == "roll":
             self.origin = tuple(m.axis) if m.axis is not None else (0.5 * scene.tank.length, 0.0)
         else:
             self.origin = (0.5 * scene.tank.length, 0.0)
 
-    def _ramp(self, t: float) -> tuple[float, float, float]:
+    def _ramp_up(self, t: float) -> tuple[float, float, float]:
         if self.ramp_time <= 0 or t >= self.ramp_time:
             return 1.0, 0.0, 0.0
         if t <= 0:
             return 0.0, 0.0, 0.0
         a = math.pi / self.ramp_time
         return 0.5 * (1 - math.cos(a * t)), 0.5 * a * math.sin(a * t), 0.5 * a * a * math.cos(a * t)
+
+    def _ramp(self, t: float) -> tuple[float, float, float]:
+        if t >= self.stop_time:
+            return 0.0, 0.0, 0.0
+        u, du, ddu = self._ramp_up(t)
+        if not math.isfinite(self.stop_time):
+            return u, du, ddu
+        d, dd, ddd = self._ramp_up(self.stop_time - t)         # the ramp backwards: d' = -u'(t_stop - t)
+        dd = -dd
+        return u * d, du * d + u * dd, ddu * d + 2 * du * dd + u * ddd
 
     def motion(self, t: float) -> tuple[float, float, float]:
         """(f, f', f''): the sway's x or the roll's theta (m or rad) and its two time derivatives."""
@@ -294,16 +308,19 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
 
     m = scene.tank.motion
     run_dir = Path(run_dir)
+    history = TankMotionHistory(scene)
+    if math.isfinite(history.stop_time):          # the forced response ends where the ramp down starts
+        end = min(end if end is not None else math.inf, history.stop_time - history.ramp_time)
     modes = natural_frequencies(scene.tank.length, scene.water.depth or 0.0, 3, scene.physics.gravity) \
         if scene.water.depth else None
     free = [2 * math.pi / modes[0]] if modes is not None else []
     t0 = start if start is not None else (m.ramp_periods + 2) * m.period
-    out = {"motion": m.type, "period": m.period, "window": [t0, end],
+    out = {"motion": m.type, "period": m.period, "window": [t0, end if end is not None and math.isfinite(end) else None],
            "natural_periods": [float(2 * math.pi / w) for w in modes] if modes is not None else None,
            "gauges": {}, "load": None}
 
     def fit(t, y):
-        keep = (t >= t0) & (t <= (end if end is not None else np.inf)) & np.isfinite(y)
+        keep = (t >= t0) & (t <= (end if end is not None else math.inf)) & np.isfinite(y)
         if keep.sum() < 8 or t[keep][-1] - t[keep][0] < m.period:
             return None
         periods = [T for T in free if abs(T - m.period) > 0.05 * m.period]
@@ -318,14 +335,15 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
         if r is None:
             continue
         theory = linear_response(scene, at=g.x)
-        wall = linear_response(scene)
         if theory is not None:
             r["theory"] = abs(theory["wall_elevation"])
-            if r["theory"] >= 0.05 * abs(wall["wall_elevation"]):
+            if _off_the_nodes(scene, g.x):
                 r["error"] = r["amplitude"] / r["theory"] - 1
             else:
                 r["note"] = "near a node of the forced modes: no relative error"
         out["gauges"][g.name] = r
+    if math.isfinite(history.stop_time) and modes is not None:
+        out["free"] = _free_sloshing(scene, history, t, rows, free[0])
     with open(run_dir / "tank.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     if len(rows) > 2:
@@ -341,4 +359,38 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
                 r["theory"] = abs(value)
                 r["error"] = r["amplitude"] / r["theory"] - 1
             out["load"] = r
+    return out
+
+
+def _off_the_nodes(scene, x: float) -> bool:
+    """Whether linear theory's forced elevation at ``x`` is at least 5 % of the wall's (no theory: yes)."""
+    here, wall = linear_response(scene, at=x), linear_response(scene)
+    return here is None or abs(here["wall_elevation"]) >= 0.05 * abs(wall["wall_elevation"])
+
+
+def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: float) -> dict:
+    """After a motion with ``cycles`` stops: each wall gauge's free sloshing (the elevation gauges that
+    are no node of the forced modes), its damped period from turning points two apart against the first
+    natural period, and its damping ratio from the swings' logarithmic decrement (roll_analysis'
+    translation_decay_analysis).  Turning points closer than 30 % of the largest swing (the higher modes'
+    ripples) are passed over."""
+    from .roll_analysis import translation_decay_analysis
+
+    out = {"from": history.stop_time, "theory_period": first_period, "gauges": {}}
+    after = t >= history.stop_time
+    if t[after].size < 4 or t[-1] - history.stop_time < 2 * first_period:
+        out["note"] = (f"the record ends {t[-1] - history.stop_time:.3g} s after the motion stops: too short for "
+                       f"two free periods ({first_period:.3g} s each)")
+        return out
+    for g in scene.gauges:
+        if g.type != "elevation" or not _off_the_nodes(scene, g.x):
+            continue
+        eta = np.array([float(r[g.name]) for r in rows])[after]
+        swing = float(np.nanmax(eta) - np.nanmin(eta))
+        r = translation_decay_analysis(t[after], eta, 0.3 * swing)
+        entry = {"period": r["period"], "periods": r["periods"],
+                 "damping_ratio": float(np.mean(r["damping_ratios"])) if r["damping_ratios"] else math.nan}
+        if math.isfinite(r["period"]):
+            entry["period_error"] = r["period"] / first_period - 1
+        out["gauges"][g.name] = entry
     return out

@@ -198,6 +198,8 @@ def test_a_resumed_moving_tank_writes_the_same_tank_csv(tmp_path):
      "tank.motion.amplitude"),
     ({"tank": {"length": 0.6, "height": 0.4, "motion": {"type": "heave", "amplitude": 0.01, "period": 1.0}}},
      "tank.motion.type"),
+    ({"tank": {"length": 0.6, "height": 0.4, "motion": {"type": "sway", "amplitude": 0.01, "period": 1.0,
+                                                         "cycles": 3}}}, "tank.motion.cycles"),
 ])
 def test_a_moving_tank_refuses_what_it_cannot_carry(extra, key):
     data = {"name": "t", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 1.0},
@@ -241,3 +243,26 @@ def test_frames_of_a_moving_tank_say_its_pose():
     assert tank_caption(roll, 0.25) == "tank roll  +3.00 deg (drawn in the tank's frame)"
     sway = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.01, "period": 1.0, "ramp_periods": 0})
     assert tank_caption(sway, 0.75) == "tank sway  -10.00 mm (drawn in the tank's frame)"
+
+
+def test_the_water_sloshes_freely_at_the_first_natural_period_once_the_motion_stops(tmp_path):
+    """``cycles: 3``: three periods of sway (10 mm, T = 1.24 s, ramped up and down over one), then the tank
+    at rest to 8 s, dp = 0.01.  The walls' free sloshing after the stop (analyze) has the first natural
+    period of linear theory, 0.992 s; measured (to 9 s) 0.9965 and 1.001 s (+0.4 / +0.9 %), damping
+    ratios 0.017 and 0.011.  The motion is at rest from the stop on, and continuous through the ramp down."""
+    from taichi_mps.analysis import analyze_run
+
+    scene = _tank(0.01, 0.001, 8.0, {"type": "sway", "amplitude": 0.01, "period": 1.24, "ramp_periods": 1,
+                                     "cycles": 3})
+    sim, g, tank = _run(scene, tmp_path)
+    h = sim.model.tank_motion
+    assert h.stop_time == pytest.approx(3.72)
+    assert h.motion(3.72 + 1e-9) == (0.0, 0.0, 0.0) and max(abs(v) for v in h.motion(3.72 - 1e-9)) < 1e-6
+    free = analyze_run(tmp_path, scene)["tank"]["free"]
+    assert free["theory_period"] == pytest.approx(0.9922, abs=1e-4)
+    for name in ("eta_left", "eta_right"):
+        entry = free["gauges"][name]
+        assert abs(entry["period_error"]) < 0.02
+        assert 0 < entry["damping_ratio"] < 0.05
+    stopped = tank["t"] > 3.72
+    assert np.all(tank["x"][stopped] == 0.0)
