@@ -499,6 +499,9 @@ def _check_tank_motion(scene: Scene) -> list[tuple[str, Any, str]]:
             problems.append(("tank.motion.amplitude", motion.amplitude, "a roll amplitude must be below 30 deg"))
     elif motion.axis is not None:
         problems.append(("tank.motion.axis", list(motion.axis), "only a rolling tank has an axis"))
+    if motion.period < 20 * scene.time.dt:
+        problems.append(("tank.motion.period", motion.period, f"must span at least 20 steps (time.dt = "
+                         f"{scene.time.dt} s) for the motion to be resolved"))
     if motion.cycles is not None and motion.cycles < 2 * motion.ramp_periods:
         problems.append(("tank.motion.cycles", motion.cycles, f"must be at least twice tank.motion.ramp_periods "
                          f"({motion.ramp_periods}): the motion is ramped up and down over that many periods"))

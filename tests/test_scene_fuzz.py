@@ -98,3 +98,41 @@ def test_mutated_wave_scene(data):
         scene["wavemaker"] = {"type": data.draw(st.sampled_from(["piston", "flap"])),
                               "period": data.draw(st.floats(0.05, 20)), "height": data.draw(st.floats(0.001, 0.3))}
     _load(scene)
+
+
+SLOSHING = {"name": "s", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
+            "tank": {"length": 0.6, "height": 0.4,
+                     "motion": {"type": "roll", "amplitude": 2.0, "period": 1.5, "ramp_periods": 1, "cycles": 4,
+                                "axis": [0.3, 0.1]}},
+            "water": {"depth": 0.2}, "gauges": [{"name": "g", "type": "elevation", "x": 0.02}]}
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_moving_tank_scene(data):
+    """The same on a rolled tank (tank.motion's keys and their checks); an accepted scene's linear theory
+    and warnings are computed without an exception."""
+    from taichi_mps.config import scene_warnings
+    from taichi_mps.sloshing import TankMotionHistory, linear_response
+
+    scene = copy.deepcopy(SLOSHING)
+    paths = [p for p in _paths(scene) if p]
+    path = data.draw(st.sampled_from(paths))
+    parent = scene
+    for key in path[:-1]:
+        parent = parent[key]
+    choice = data.draw(st.sampled_from(["junk", "number", "delete", "sway"]))
+    if choice == "junk":
+        parent[path[-1]] = data.draw(junk)
+    elif choice == "number":
+        parent[path[-1]] = data.draw(st.floats(-1e6, 1e6) | st.integers(-10, 10))
+    elif choice == "delete":
+        del parent[path[-1]]
+    else:
+        scene["tank"]["motion"] = {"type": "sway", "amplitude": data.draw(st.floats(0.0001, 0.2)),
+                                   "period": data.draw(st.floats(0.05, 20))}
+    result = _load(scene)
+    if result is not None and result.tank.motion is not None:
+        scene_warnings(result)
+        linear_response(result, at=0.3)
+        TankMotionHistory(result).frame(0.7)

@@ -200,6 +200,8 @@ def test_a_resumed_moving_tank_writes_the_same_tank_csv(tmp_path):
      "tank.motion.type"),
     ({"tank": {"length": 0.6, "height": 0.4, "motion": {"type": "sway", "amplitude": 0.01, "period": 1.0,
                                                          "cycles": 3}}}, "tank.motion.cycles"),
+    ({"tank": {"length": 0.6, "height": 0.4, "motion": {"type": "sway", "amplitude": 0.01, "period": 0.01}}},
+     "tank.motion.period"),
 ])
 def test_a_moving_tank_refuses_what_it_cannot_carry(extra, key):
     data = {"name": "t", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 1.0},
