@@ -68,6 +68,25 @@ def test_mutated_valid_scene(data):
             assert result.water.depth <= result.tank.height
 
 
+def _mutated(data, base, other):
+    """A copy of ``base`` with one key replaced by junk or a number, deleted, or ``other(scene)`` applied."""
+    scene = copy.deepcopy(base)
+    path = data.draw(st.sampled_from([p for p in _paths(scene) if p]))
+    parent = scene
+    for key in path[:-1]:
+        parent = parent[key]
+    choice = data.draw(st.sampled_from(["junk", "number", "delete", "other"]))
+    if choice == "junk":
+        parent[path[-1]] = data.draw(junk)
+    elif choice == "number":
+        parent[path[-1]] = data.draw(st.floats(-1e6, 1e6) | st.integers(-10, 10))
+    elif choice == "delete":
+        del parent[path[-1]]
+    else:
+        other(scene)
+    return scene
+
+
 WAVES = {"name": "w", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
          "tank": {"length": 3.0, "height": 0.6}, "water": {"depth": 0.2},
          "wavemaker": {"type": "piston", "wave": "solitary", "height": 0.05},
@@ -81,23 +100,11 @@ WAVES = {"name": "w", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002,
 def test_mutated_wave_scene(data):
     """The same on a solitary-wave tank with a beach and a floating body (the wave-maker's keys, the
     solitary wave's Goring trajectory and the body's clearance from the paddle are reached)."""
-    scene = copy.deepcopy(WAVES)
-    paths = [p for p in _paths(scene) if p]
-    path = data.draw(st.sampled_from(paths))
-    parent = scene
-    for key in path[:-1]:
-        parent = parent[key]
-    choice = data.draw(st.sampled_from(["junk", "number", "delete", "regular"]))
-    if choice == "junk":
-        parent[path[-1]] = data.draw(junk)
-    elif choice == "number":
-        parent[path[-1]] = data.draw(st.floats(-1e6, 1e6) | st.integers(-10, 10))
-    elif choice == "delete":
-        del parent[path[-1]]
-    else:
+    def regular(scene):
         scene["wavemaker"] = {"type": data.draw(st.sampled_from(["piston", "flap"])),
                               "period": data.draw(st.floats(0.05, 20)), "height": data.draw(st.floats(0.001, 0.3))}
-    _load(scene)
+
+    _load(_mutated(data, WAVES, regular))
 
 
 SLOSHING = {"name": "s", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
@@ -115,23 +122,11 @@ def test_mutated_moving_tank_scene(data):
     from taichi_mps.config import scene_warnings
     from taichi_mps.sloshing import TankMotionHistory, linear_response
 
-    scene = copy.deepcopy(SLOSHING)
-    paths = [p for p in _paths(scene) if p]
-    path = data.draw(st.sampled_from(paths))
-    parent = scene
-    for key in path[:-1]:
-        parent = parent[key]
-    choice = data.draw(st.sampled_from(["junk", "number", "delete", "sway"]))
-    if choice == "junk":
-        parent[path[-1]] = data.draw(junk)
-    elif choice == "number":
-        parent[path[-1]] = data.draw(st.floats(-1e6, 1e6) | st.integers(-10, 10))
-    elif choice == "delete":
-        del parent[path[-1]]
-    else:
+    def sway(scene):
         scene["tank"]["motion"] = {"type": "sway", "amplitude": data.draw(st.floats(0.0001, 0.2)),
                                    "period": data.draw(st.floats(0.05, 20))}
-    result = _load(scene)
+
+    result = _load(_mutated(data, SLOSHING, sway))
     if result is not None and result.tank.motion is not None:
         scene_warnings(result)
         linear_response(result, at=0.3)
