@@ -85,9 +85,7 @@ def _check_tank_motion(scene) -> None:
     print(f"  sloshing         natural periods {periods} s (linear theory); forcing at "
           f"{m.period * w[0] / (2 * math.pi):.3g} T1")
     theory = linear_response(scene)
-    if theory is None:
-        print("                   no linear theory here: the roll axis is off the tank's centreline")
-    elif m.type == "sway":
+    if m.type == "sway":
         print(f"                   linear theory: wall elevation {theory['wall_elevation'] * 1000:.4g} mm, fluid's "
               f"force on the tank {theory['force']:.4g} N/m (signed, in phase with the sway)")
     else:

@@ -219,11 +219,12 @@ def quasi_static_roll_moment(length: float, depth: float, axis_height: float, th
 
 def roll_response(length: float, depth: float, axis_height: float, amplitude: float, period: float,
                   gravity: float = 9.81, density: float = 1000.0, modes: int = 2000,
-                  at: Optional[float] = None) -> dict:
+                  at: Optional[float] = None, axis_x: Optional[float] = None) -> dict:
     """Steady linear response of a rectangular tank rolled as ``theta = A sin(omega t)`` (rad) about an
-    axis on its centreline ``axis_height`` above the floor: the fluid's moment on the tank about the axis
-    ``M = Q sin(omega t)`` and the elevation in the tank's axes ``E sin(omega t)`` at ``at`` metres from the
-    left wall (default the right wall).
+    axis ``axis_height`` above the floor and ``axis_x`` from the left wall (default the centreline): the
+    fluid's moment on the tank about the axis ``M = Q sin(omega t)`` (its first harmonic; an axis off the
+    centreline adds the weight's constant moment ``-rho g L h (L/2 - x_O)``) and the elevation in the tank's
+    axes ``E sin(omega t)`` at ``at`` metres from the left wall (default the right wall).
 
     The earth-frame potential ``phi = theta' Psi + sum_n c_n(t) cos(k_n s) cosh(k_n z) / cosh(k_n h)``
     (``s`` from the left wall, ``z`` from the floor; odd n), where ``Psi`` (a Stokes-Joukowski potential)
@@ -236,7 +237,12 @@ def roll_response(length: float, depth: float, axis_height: float, amplitude: fl
         E = -A [omega^2 sum d_n cos(k_n s) / (omega_n^2 - omega^2) + s - L/2]
 
     with ``J = int |grad Psi|^2`` over the water (the frozen surface's inertia).  Its static limit is
-    :func:`quasi_static_roll_moment`.  Returns Q, E, J, the static moment and the first natural period."""
+    :func:`quasi_static_roll_moment`.  An axis ``delta = L/2 - x_O`` off the centreline moves the water up
+    and down with the tank as well: ``Psi`` gains ``delta (z - h)`` (a uniform vertical flow, zero on the
+    surface), which adds ``delta^2 L h`` to J (the water's mass times delta^2) and a uniform rise of the
+    surface with the tank, so E is unchanged and the static moment too (the uniform pressure of that rise
+    takes back the floor's ``rho g theta L delta^2``).  Returns Q, E, J, the static moment and the first
+    natural period."""
     w = 2.0 * math.pi / period
     h, zO, L = depth, axis_height, length
     n = np.arange(1, 2 * modes, 2, dtype=float)
@@ -262,7 +268,8 @@ def roll_response(length: float, depth: float, axis_height: float, amplitude: fl
     floor_s = np.tanh(k * h)                                                               # sinh(kh)/cosh(kh)
     psi_floor = -(sg - 0.5 * L) * (0.0 - zO) + (np.cos(np.outer(sg, k)) * (b * (h - zO) * floor_c - B * floor_s)).sum(axis=1)
     floor = np.sum(ws * psi_floor * -(sg - 0.5 * L))
-    J = 2.0 * side + floor
+    delta = 0.0 if axis_x is None else 0.5 * L - axis_x
+    J = 2.0 * side + floor + delta ** 2 * L * h
     static = density * gravity * (L * h * (0.5 * h - zO) + L ** 3 / 12.0)
     Q = amplitude * (static + density * w ** 2 * J + density * gravity * w ** 2 * 0.5 * L * np.sum(d ** 2 / (wn2 - w ** 2)))
     s_at = L if at is None else at
@@ -285,7 +292,7 @@ def fit_harmonic(t: np.ndarray, y: np.ndarray, period: float, extra_periods: Opt
 
 def linear_response(scene, at: Optional[float] = None) -> Optional[dict]:
     """Linear theory for a scene's moving tank (``sway_response`` or ``roll_response``, the elevation at
-    ``at``), or None where it does not apply: water given as blocks, or a roll axis off the centreline."""
+    ``at``), or None where it does not apply (water given as blocks)."""
     m = scene.tank.motion
     if m is None or scene.water.depth is None:
         return None
@@ -293,9 +300,7 @@ def linear_response(scene, at: Optional[float] = None) -> Optional[dict]:
     if m.type == "sway":
         return sway_response(L, h, m.amplitude, m.period, g, rho, at=at)
     axis = m.axis if m.axis is not None else (0.5 * L, 0.0)
-    if abs(axis[0] - 0.5 * L) > 1e-9 * L:
-        return None
-    return roll_response(L, h, axis[1], math.radians(m.amplitude), m.period, g, rho, at=at)
+    return roll_response(L, h, axis[1], math.radians(m.amplitude), m.period, g, rho, at=at, axis_x=axis[0])
 
 
 def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[float] = None) -> dict:

@@ -102,18 +102,22 @@ def test_a_swayed_tank_sloshes_as_linear_theory_says(tmp_path):
     assert abs(result["gauges"]["eta_right"]["error"]) < 0.10
 
 
-def test_a_rolled_tank_sloshes_as_linear_theory_says():
-    """0.3 m of water rolled 2 deg about the water's centroid (0.3, 0.15) m with a period of 1.6 s (1.75
-    times the first sloshing period), dp = 0.01, 9 s: the fluid's moment on the tank about the axis (from
-    its angular momentum) and the wall elevations in the tank against linear theory (roll_response: 8.15
-    N m/m, where the weight's arm is zero and the frozen surface's inertia is a fifth of the rigid
-    water's, and 12.5 mm).  Measured: 7.97 N m/m (-2.3 %), 12.8 / 11.9 mm (+2.0 / -5.3 %), in phase.  With
-    the Euler force left out the moment comes out 40 % high (11.4 N m/m) and the elevations 10-15 %; the
-    Coriolis force is of second order in the amplitude (without it: 8.01 N m/m)."""
-    T, A, depth, axis = 1.6, 2.0, 0.3, [0.3, 0.15]
+@pytest.mark.parametrize("axis", [[0.3, 0.15], [0.1, 0.15]], ids=["centroid", "off_centre"])
+def test_a_rolled_tank_sloshes_as_linear_theory_says(axis):
+    """0.3 m of water rolled 2 deg with a period of 1.6 s (1.75 times the first sloshing period), dp =
+    0.01, 9 s, about the water's centroid (0.3, 0.15) m or 0.2 m off the centreline at (0.1, 0.15) m: the
+    fluid's moment on the tank about the axis (from its angular momentum) and the wall elevations in the
+    tank against linear theory (roll_response: 8.15 N m/m about the centroid, where the weight's arm is
+    zero and the frozen surface's inertia is a fifth of the rigid water's, and 12.03 N m/m off the centre,
+    where the water rides up and down with the tank; 12.5 mm both).  Measured: 7.97 N m/m (-2.3 %), 12.8 /
+    11.9 mm (+2.0 / -5.3 %); off the centre 11.82 N m/m (-1.7 %), 11.9 / 12.6 mm (-5.2 / +0.7 %); in
+    phase.  About the centroid with the Euler force left out the moment comes out 40 % high (11.4 N m/m)
+    and the elevations 10-15 %; the Coriolis force is of second order in the amplitude (without it: 8.01
+    N m/m)."""
+    T, A, depth = 1.6, 2.0, 0.3
     scene = _tank(0.01, 0.001, 9.0, {"type": "roll", "amplitude": A, "period": T, "axis": axis}, depth=depth)
     sim, g, tank = _run(scene)
-    theory = roll_response(LENGTH, depth, axis[1], math.radians(A), T, at=LENGTH - scene.spacing)
+    theory = roll_response(LENGTH, depth, axis[1], math.radians(A), T, at=LENGTH - scene.spacing, axis_x=axis[0])
     T1 = theory["first_period"]
     window = (tank["t"] > 4.0) & np.isfinite(tank["M"])
     moment, phase = fit_harmonic(tank["t"][window] - 0.5 * scene.output.interval, tank["M"][window], T, [T1])
@@ -162,6 +166,14 @@ def test_the_roll_theory_has_its_static_limit_and_its_inertia_is_the_energy_of_p
     psi_z = -(S - L / 2) + np.sum(cos * k * (b * (h - zO) * zs + B * chh), axis=-1)
     energy = np.sum(W * (psi_s ** 2 + psi_z ** 2))
     assert slow["inertia"] / 1000 == pytest.approx(energy, rel=1e-3)
+    # an axis off the centreline: the water's mass times the offset squared more inertia, the rest unchanged
+    off = roll_response(LENGTH, DEPTH, 0.05, theta, 1.6, axis_x=0.1)
+    centred = roll_response(LENGTH, DEPTH, 0.05, theta, 1.6)
+    assert off["inertia"] - centred["inertia"] == pytest.approx(1000 * 0.2 ** 2 * LENGTH * DEPTH, rel=1e-12)
+    assert off["wall_elevation"] == centred["wall_elevation"]
+    assert off["static_moment"] == centred["static_moment"]
+    w = 2 * math.pi / 1.6
+    assert off["moment"] - centred["moment"] == pytest.approx(theta * w ** 2 * 1000 * 0.04 * LENGTH * DEPTH, rel=1e-9)
 
 
 def test_a_resumed_moving_tank_writes_the_same_tank_csv(tmp_path):
