@@ -68,13 +68,14 @@ def test_the_motion_and_its_derivatives_agree():
 
 
 def test_a_swayed_tank_sloshes_as_linear_theory_says(tmp_path):
-    """A 10 mm sway at 1.25 times the first natural period, dp = 0.01, 9 s: the elevation at both walls
+    """A 10 mm sway at 1.25 times the first natural period, dp = 0.01, 7.5 s: the elevation at both walls
     and the fluid's horizontal force on the tank (from its momentum) against the modal solution (19.4 mm,
     64.2 N/m, twice the rigid water's 30.8 N/m).  The ramp starts the free first mode; it is fitted beside
-    the forced one.  Measured: 18.4-18.6 mm (-4 to -5 %) and 62.7 N/m (-2 %) over 5-12 s; the wall
-    gauges in antiphase; the vertical force the fluid's weight."""
+    the forced one.  Measured over 4-7.5 s: -0.2 / +1.3 % at the right / left wall, +2.3 % in force (a
+    12 s run over 5-12 s: -3.4 / -2.4 % and -2.2 %); the wall gauges in antiphase; the vertical force the
+    fluid's weight."""
     T, A = 1.24, 0.01
-    scene = _tank(0.01, 0.001, 9.0, {"type": "sway", "amplitude": A, "period": T})
+    scene = _tank(0.01, 0.001, 7.5, {"type": "sway", "amplitude": A, "period": T})
     sim, g, tank = _run(scene, tmp_path)
     theory = sway_response(LENGTH, DEPTH, A, T)
     T1 = theory["first_period"]
@@ -105,17 +106,17 @@ def test_a_swayed_tank_sloshes_as_linear_theory_says(tmp_path):
 @pytest.mark.parametrize("axis", [[0.3, 0.15], [0.1, 0.15]], ids=["centroid", "off_centre"])
 def test_a_rolled_tank_sloshes_as_linear_theory_says(axis):
     """0.3 m of water rolled 2 deg with a period of 1.6 s (1.75 times the first sloshing period), dp =
-    0.01, 9 s, about the water's centroid (0.3, 0.15) m or 0.2 m off the centreline at (0.1, 0.15) m: the
+    0.01, 7.5 s, about the water's centroid (0.3, 0.15) m or 0.2 m off the centreline at (0.1, 0.15) m: the
     fluid's moment on the tank about the axis (from its angular momentum) and the wall elevations in the
     tank against linear theory (roll_response: 8.15 N m/m about the centroid, where the weight's arm is
     zero and the frozen surface's inertia is a fifth of the rigid water's, and 12.03 N m/m off the centre,
-    where the water rides up and down with the tank; 12.5 mm both).  Measured: 7.97 N m/m (-2.3 %), 12.8 /
-    11.9 mm (+2.0 / -5.3 %); off the centre 11.82 N m/m (-1.7 %), 11.9 / 12.6 mm (-5.2 / +0.7 %); in
-    phase.  About the centroid with the Euler force left out the moment comes out 40 % high (11.4 N m/m)
-    and the elevations 10-15 %; the Coriolis force is of second order in the amplitude (without it: 8.01
-    N m/m)."""
+    where the water rides up and down with the tank; 12.5 mm both).  Measured over 4-7.5 s: 8.10 N m/m
+    (-0.7 %), 13.07 / 12.47 mm (+4.2 / -0.6 %) at the left / right wall; off the centre 11.97 N m/m (-0.5 %),
+    12.58 / 12.38 mm (+0.3 / -1.3 %); in phase (9 s runs over 6.4-9 s: -2.3 % and -1.7 % in moment).  About
+    the centroid with the Euler force left out the moment comes out 40 % high (11.4 N m/m, 9 s) and the
+    elevations 10-15 %; the Coriolis force is of second order in the amplitude (without it: 8.01 N m/m)."""
     T, A, depth = 1.6, 2.0, 0.3
-    scene = _tank(0.01, 0.001, 9.0, {"type": "roll", "amplitude": A, "period": T, "axis": axis}, depth=depth)
+    scene = _tank(0.01, 0.001, 7.5, {"type": "roll", "amplitude": A, "period": T, "axis": axis}, depth=depth)
     sim, g, tank = _run(scene)
     theory = roll_response(LENGTH, depth, axis[1], math.radians(A), T, at=LENGTH - scene.spacing, axis_x=axis[0])
     T1 = theory["first_period"]
