@@ -319,6 +319,7 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
     modes = natural_frequencies(scene.tank.length, scene.water.depth or 0.0, 3, scene.physics.gravity) \
         if scene.water.depth else None
     free = [2 * math.pi / modes[0]] if modes is not None else []
+    wall = linear_response(scene)
     t0 = start if start is not None else (m.ramp_periods + 2) * m.period
     out = {"motion": m.type, "period": m.period, "window": [t0, end if end is not None and math.isfinite(end) else None],
            "natural_periods": [float(2 * math.pi / w) for w in modes] if modes is not None else None,
@@ -342,13 +343,13 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
         theory = linear_response(scene, at=g.x)
         if theory is not None:
             r["theory"] = abs(theory["wall_elevation"])
-            if _off_the_nodes(scene, g.x):
+            if _off_the_nodes(scene, g.x, wall):
                 r["error"] = r["amplitude"] / r["theory"] - 1
             else:
                 r["note"] = "near a node of the forced modes: no relative error"
         out["gauges"][g.name] = r
     if math.isfinite(history.stop_time) and modes is not None:
-        out["free"] = _free_sloshing(scene, history, t, rows, free[0])
+        out["free"] = _free_sloshing(scene, history, t, rows, free[0], wall)
     with open(run_dir / "tank.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     if len(rows) > 2:
@@ -358,22 +359,23 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
         r = fit(mid, np.array([float(row[key]) for row in rows]))
         if r is not None:
             r["column"] = key
-            theory = linear_response(scene)
-            if theory is not None:
-                value = theory["force"] if m.type == "sway" else theory["moment"]
+            if wall is not None:
+                value = wall["force"] if m.type == "sway" else wall["moment"]
                 r["theory"] = abs(value)
                 r["error"] = r["amplitude"] / r["theory"] - 1
             out["load"] = r
     return out
 
 
-def _off_the_nodes(scene, x: float) -> bool:
-    """Whether linear theory's forced elevation at ``x`` is at least 5 % of the wall's (no theory: yes)."""
-    here, wall = linear_response(scene, at=x), linear_response(scene)
-    return here is None or abs(here["wall_elevation"]) >= 0.05 * abs(wall["wall_elevation"])
+def _off_the_nodes(scene, x: float, wall: Optional[dict]) -> bool:
+    """Whether linear theory's forced elevation at ``x`` is at least 5 % of the wall's (``wall``:
+    :func:`linear_response` of the scene; no theory: yes)."""
+    if wall is None:
+        return True
+    return abs(linear_response(scene, at=x)["wall_elevation"]) >= 0.05 * abs(wall["wall_elevation"])
 
 
-def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: float) -> dict:
+def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: float, wall: Optional[dict]) -> dict:
     """After a motion with ``cycles`` stops: each wall gauge's free sloshing (the elevation gauges that
     are no node of the forced modes), its damped period from turning points two apart against the first
     natural period, and its damping ratio from the swings' logarithmic decrement (roll_analysis'
@@ -388,7 +390,7 @@ def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: flo
                        f"two free periods ({first_period:.3g} s each)")
         return out
     for g in scene.gauges:
-        if g.type != "elevation" or not _off_the_nodes(scene, g.x):
+        if g.type != "elevation" or not _off_the_nodes(scene, g.x, wall):
             continue
         eta = np.array([float(r[g.name]) for r in rows])[after]
         swing = float(np.nanmax(eta) - np.nanmin(eta))

@@ -1254,10 +1254,10 @@ class MPSModel:
         for i in range(self.n):
             if self.kind[i] == DUMMY:
                 w = self.dummy_wall[i]
-                p = self.pressure[w] - self.rho * self.gravity_y * (self.position[w][1] - self.position[i][1])
+                g = ti.Vector([0.0, self.gravity_y])
                 if ti.static(self.tank_moves):
-                    p = self.pressure[w] - self.rho * self._frame_force(self.position[w]).dot(
-                        self.position[w] - self.position[i])
+                    g = self._frame_force(self.position[w])
+                p = self.pressure[w] - self.rho * g.dot(self.position[w] - self.position[i])
 
                 self.pressure[i] = ti.max(p, 0.0)
 
