@@ -70,11 +70,11 @@ def _load(args):
 
 def _check_tank_motion(scene) -> None:
     """``check`` on a moving tank: the motion, the natural sloshing periods and linear theory's response."""
-    from .sloshing import linear_response, natural_frequencies
+    from .sloshing import linear_response, natural_frequencies, reference_point
 
     m = scene.tank.motion
     unit = "m" if m.type == "sway" else "deg"
-    origin = m.axis if m.axis is not None else (0.5 * scene.tank.length, 0.0)
+    origin = reference_point(scene)
     print(f"  tank motion      {m.type} of {m.amplitude:g} {unit} at T = {m.period:g} s, ramped over "
           f"{m.ramp_periods:g} periods" + (f", about ({origin[0]:g}, {origin[1]:g}) m" if m.type == "roll" else "")
           + "; the fluid is solved in the tank's frame")
@@ -464,7 +464,6 @@ def _print_tank(r) -> None:
     periods = ", ".join(f"{T:.4g}" for T in r["natural_periods"] or [])
     print(f"tank {r['motion']} at T = {r['period']:g} s; natural periods {periods} s (linear theory); "
           f"window from {r['window'][0]:.4g} s")
-    units = {"Fx": ("N/m", 1.0), "M": ("N m/m", 1.0)}
     for name, g in r["gauges"].items():
         line = f"{name}: {g['amplitude'] * 1000:.4g} mm"
         if "error" in g:
@@ -474,7 +473,7 @@ def _print_tank(r) -> None:
         print(line)
     load = r.get("load")
     if load:
-        unit, _ = units[load["column"]]
+        unit = {"Fx": "N/m", "M": "N m/m"}[load["column"]]
         line = f"{load['column']}: {load['amplitude']:.4g} {unit}"
         if "theory" in load:
             line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"

@@ -315,11 +315,13 @@ def _window(t, t0, t1):
     return sel
 
 
-def harmonic_coefficients(t, y, omega) -> tuple[float, float, float]:
-    """Least-squares ``y ~ p sin(omega t) + q cos(omega t) + c``: (p, q, c)."""
+def harmonic_coefficients(t, y, omega, extra_omegas=()) -> tuple[float, float, float]:
+    """Least-squares ``y ~ p sin(omega t) + q cos(omega t) + c`` (plus a sine and a cosine at each of
+    ``extra_omegas``, fitted beside and not returned): (p, q, c)."""
     t = np.asarray(t, float)
-    M = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
-    (p, q, c), *_ = np.linalg.lstsq(M, np.asarray(y, float), rcond=None)
+    M = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)]
+                        + [f(w * t) for w in extra_omegas for f in (np.sin, np.cos)])
+    (p, q, c, *_), *_ = np.linalg.lstsq(M, np.asarray(y, float), rcond=None)
     return float(p), float(q), float(c)
 
 

@@ -156,7 +156,7 @@ class Simulation:
         if self.model.tank_motion is not None:
             from .sloshing import TankLoad
 
-            self.tank_load = TankLoad(scene, self.particles, self.model.tank_motion)
+            self.tank_load = TankLoad(scene, self.particles, self.model.tank_motion, self.model.particle_area)
         #: per body name: {column: list} sampled at the output interval
         self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
         #: per moored body, per line: the ``moorings.csv`` columns at every output time
@@ -423,24 +423,17 @@ class Simulation:
                 self.log(f"video: {video}")
         for path in plot_run(self.out_dir, self.scene):
             self.log(f"plot: {path}")
-        if self.model.bodies:
-            self._finish_bodies()
-        elif self.tank_load is not None:
-            from .analysis import analyze_run
-
-            try:
-                analyze_run(self.out_dir, self.scene)
-                self.log(f"analysis: {self.out_dir / 'analysis.json'}")
-            except Exception as exc:          # an analysis problem must not fail a finished run
-                self._warn(f"end-of-run analysis failed: {exc}")
+        if self.model.bodies or self.tank_load is not None:
+            self._finish_analysis()
         if self.frame_count:
             what = "frames" if self.frames else "snapshots (no frames rendered)"
             cost = "snapshot + render + PNG" if self.frames else "snapshot"
             self.log(f"{what}: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
                      f"({cost}); steps: {self._wall_time / max(self.steps - self._steps_at_start, 1) * 1e3:.2f} ms each")
 
-    def _finish_bodies(self):
-        """Roll analyses and plots, and with waves the phase image, at the end of a run with bodies."""
+    def _finish_analysis(self):
+        """``analyze`` at the end of a run with bodies or a moving tank (roll analyses and plots; the
+        sloshing against theory), and with bodies in regular waves the phase image."""
         from .analysis import analyze_run
         from .render import phases_image
 
@@ -448,7 +441,8 @@ class Simulation:
             analyze_run(self.out_dir, self.scene)
             self.log(f"analysis: {self.out_dir / 'analysis.json'}")
             w = self.scene.wavemaker
-            if w is not None and w.wave == "regular" and self.time >= w.period + self.scene.output.frames.interval:
+            if (self.model.bodies and w is not None and w.wave == "regular"
+                    and self.time >= w.period + self.scene.output.frames.interval):
                 self.log(f"phases: {phases_image(self.out_dir, self.scene)}")
         except Exception as exc:          # an analysis problem must not fail a finished run
             self._warn(f"end-of-run analysis failed: {exc}")

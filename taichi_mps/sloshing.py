@@ -31,6 +31,15 @@ import numpy as np
 from .scene import FLUID
 
 
+def reference_point(scene) -> tuple[float, float]:
+    """The point a moving tank turns about and its loads' moments are taken about, in the tank's
+    coordinates: a roll's ``axis`` (default the floor's centre), a sway's floor centre."""
+    m = scene.tank.motion
+    if m.type == "roll" and m.axis is not None:
+        return tuple(m.axis)
+    return 0.5 * scene.tank.length, 0.0
+
+
 class TankMotionHistory:
     """``tank.motion`` as functions of time: ``f(t) = r(t) A sin(omega t)`` with the half-cosine ramp
     ``r = (1 - cos(pi t / t_ramp)) / 2`` over ``ramp_periods`` periods (the wave-maker's), and its two
@@ -48,10 +57,7 @@ class TankMotionHistory:
         self.gravity = scene.physics.gravity
         #: when the motion stops (inf: never)
         self.stop_time = m.cycles * m.period if m.cycles is not None else math.inf
-        if m.type == "roll":
-            self.origin = tuple(m.axis) if m.axis is not None else (0.5 * scene.tank.length, 0.0)
-        else:
-            self.origin = (0.5 * scene.tank.length, 0.0)
+        self.origin = reference_point(scene)
 
     def _ramp_up(self, t: float) -> tuple[float, float, float]:
         if self.ramp_time <= 0 or t >= self.ramp_time:
@@ -97,10 +103,10 @@ class TankLoad:
     ``Fx, Fy`` in the earth's axes (N/m, the fluid's weight included) and ``M`` about the reference point
     (the roll axis, or the floor's centre for a sway; N m/m, positive anticlockwise)."""
 
-    def __init__(self, scene, particles, history: TankMotionHistory):
+    def __init__(self, scene, particles, history: TankMotionHistory, particle_area: float):
         self.history = history
         self.fluid = particles.kind == FLUID
-        self.mass = scene.physics.density * scene.spacing ** 2
+        self.mass = scene.physics.density * particle_area
         self.origin = np.asarray(history.origin)
         self._last = None
 
@@ -279,14 +285,12 @@ def roll_response(length: float, depth: float, axis_height: float, amplitude: fl
 
 
 def fit_harmonic(t: np.ndarray, y: np.ndarray, period: float, extra_periods: Optional[list] = None) -> tuple:
-    """Least-squares ``y = a sin(w t) + b cos(w t) + c (+ the same at each of extra_periods)``; returns
-    (amplitude, phase in rad of ``sin(w t + phase)``) of the first frequency."""
-    cols = [np.ones_like(t)]
-    for T in [period] + list(extra_periods or []):
-        w = 2.0 * math.pi / T
-        cols += [np.sin(w * t), np.cos(w * t)]
-    coef, *_ = np.linalg.lstsq(np.stack(cols, axis=1), y, rcond=None)
-    a, b = coef[1], coef[2]
+    """Least-squares ``y = a sin(w t) + b cos(w t) + c`` (plus a sine and cosine at each of
+    ``extra_periods``, roll_analysis.harmonic_coefficients); returns (amplitude, phase in rad of
+    ``sin(w t + phase)``) of the first frequency."""
+    from .roll_analysis import harmonic_coefficients
+
+    a, b, _ = harmonic_coefficients(t, y, 2.0 * math.pi / period, [2.0 * math.pi / T for T in extra_periods or []])
     return math.hypot(a, b), math.atan2(b, a)
 
 
@@ -299,7 +303,7 @@ def linear_response(scene, at: Optional[float] = None) -> Optional[dict]:
     L, h, g, rho = scene.tank.length, scene.water.depth, scene.physics.gravity, scene.physics.density
     if m.type == "sway":
         return sway_response(L, h, m.amplitude, m.period, g, rho, at=at)
-    axis = m.axis if m.axis is not None else (0.5 * L, 0.0)
+    axis = reference_point(scene)
     return roll_response(L, h, axis[1], math.radians(m.amplitude), m.period, g, rho, at=at, axis_x=axis[0])
 
 
