@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo docs-images demo-dam-break test test-lower-bounds bench bench-peer clean
+.PHONY: demo docs-images demo-dam-break lint test test-fast test-lower-bounds bench bench-peer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -37,9 +37,19 @@ docs-images: demo
 demo-dam-break: $(VENV)/.installed
 	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break
 
-# two pytest workers, a test each at a time; a file sharing a module fixture runs whole on one (tests/conftest.py)
-test: $(VENV)/.installed-test
+# the import layers (pyproject.toml's import-linter contract) and ruff (PLC0415: no function-local imports)
+lint: $(VENV)/.installed-test
+	$(BIN)/lint-imports
+	$(BIN)/ruff check taichi_mps tests bench tools
+
+# everything CI runs: the lint, then every test (unit, integration and the slow validation tests) on two
+# pytest workers, a test each at a time; tests sharing a module fixture stay on one (tests/conftest.py)
+test: lint
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --durations=15
+
+# the edit-test loop: the tests not marked slow
+test-fast: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not slow"
 
 # the suite with every dependency at its pyproject.toml lower bound (tools/lower_bounds.py), in a venv of its
 # own: a bound below an API the code uses fails here, not in a user's install (about 12 min on 2 cores)

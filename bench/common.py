@@ -2,11 +2,11 @@
 import os
 import sys
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads fight Taichi's (DESIGN 7)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # numpy's BLAS threads fight Taichi's
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from taichi_mps.config import load_scene  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
 
 
 def paper_tank(spacing=0.004, preconditioner="jacobi"):

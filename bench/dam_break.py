@@ -48,8 +48,8 @@ ap.add_argument("--tolerance", type=float, default=None,
 ap.add_argument("--peer", metavar="PYTHON", help="a Python with pysplishsplash: run bench/dfsph.py with it too")
 args = ap.parse_args()
 
-from taichi_mps.config import load_scene  # noqa: E402
-from taichi_mps.simulation import Simulation  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.run.simulation import Simulation  # noqa: E402
 
 a = 0.5
 spacing = args.spacing

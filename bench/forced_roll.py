@@ -1,5 +1,5 @@
 """Forced motion of the paper's box at several amplitudes: added inertia and damping against potential
-flow (taichi_mps.potential_flow; for roll, REFERENCE.md 4's BEM values agree within 1 % in a44).
+flow (taichi_mps.theory.potential_flow; for roll, docs/validation/references.md's BEM values agree within 1 % in a44).
 
 The scene of tests/test_bodies.py::test_forced_roll_added_inertia_and_damping_against_potential_flow
 (T = 0.8 s, 0.9 m of water, 2.1 m tank with 0.5 m sponges, multigrid), 6 s, analysed from 1.6 s
@@ -27,9 +27,9 @@ ap.add_argument("--lattice", choices=["square", "hexagonal"], default="square")
 ap.add_argument("--windows", action="store_true", help="also fit 1.6-2.8, 1.6-3.4, 2.4-4.0 and 3.4-6.0 s")
 args = ap.parse_args()
 
-from taichi_mps.config import load_scene  # noqa: E402
-from taichi_mps.roll_analysis import analyze_bodies  # noqa: E402
-from taichi_mps.simulation import Simulation  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.analysis.bodies import analyze_bodies  # noqa: E402
+from taichi_mps.run.simulation import Simulation  # noqa: E402
 
 unit = "deg" if args.dof == "roll" else "m"
 for amp in args.amplitudes:

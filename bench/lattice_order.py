@@ -23,9 +23,10 @@ import common  # noqa: F401  (pins numpy's BLAS threads, puts the package on the
 import numpy as np
 from scipy.spatial import Voronoi, cKDTree
 
-from taichi_mps.config import load_scene  # noqa: E402
-from taichi_mps.operators import LatticeConstants, kernel_weight_np, lattice_offsets  # noqa: E402
-from taichi_mps.scene import HEX_A, HEX_H, lattice_geometry  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.mps.operators import LatticeConstants, kernel_weight_np, lattice_offsets  # noqa: E402
+from taichi_mps.geometry.lattice import HEX_A, HEX_H  # noqa: E402
+from taichi_mps.setup.particles import lattice_geometry  # noqa: E402
 
 
 def hexagonal_area_at_n0(re_ratio):

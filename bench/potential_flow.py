@@ -1,4 +1,4 @@
-"""The potential-flow solutions of the paper's box against REFERENCE.md 4 (Capytaine), and their cost.
+"""The potential-flow solutions of the paper's box against docs/validation/references.md#potential-flow (Capytaine), and their cost.
 
 Prints, per frequency of the table, our a44, b44 and wave moment with their differences from the table,
 and the damping that the table's own wave moment implies in 2-D, |X|^2 / (2 rho g c_g): first by
@@ -16,8 +16,8 @@ ap.add_argument("--modes", type=int, default=40)
 ap.add_argument("--panels", type=int, default=160, help="hull panels of the boundary-element solution")
 args = ap.parse_args()
 
-from taichi_mps.potential_flow import FloatingBox, FloatingSection  # noqa: E402
-from taichi_mps.wavemaker import group_velocity  # noqa: E402
+from taichi_mps.theory.potential_flow import FloatingBox, FloatingSection  # noqa: E402
+from taichi_mps.theory.waves import group_velocity  # noqa: E402
 
 TABLE = [(5.0, 0.1383, 0.0788, 42.23), (6.0, 0.1324, 0.1409, 49.59), (6.5, 0.1277, 0.1671, 51.36),
          (7.0, 0.1227, 0.1842, 51.68), (7.854, 0.1152, 0.1913, 49.45), (9.0, 0.1089, 0.1667, 42.97)]

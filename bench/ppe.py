@@ -19,9 +19,9 @@ args = ap.parse_args()
 import scipy.sparse.linalg as spla  # noqa: E402
 import taichi as ti  # noqa: E402
 
-from taichi_mps.scene import build_particles  # noqa: E402
-from taichi_mps.simulation import init_taichi  # noqa: E402
-from taichi_mps.solver import MPSModel  # noqa: E402
+from taichi_mps.setup.particles import build_particles  # noqa: E402
+from taichi_mps.run.simulation import init_taichi  # noqa: E402
+from taichi_mps.mps.model import MPSModel  # noqa: E402
 
 scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
 init_taichi("cpu", args.threads)

@@ -17,9 +17,9 @@ import json, resource, sys, time
 sys.path.insert(0, {bench!r}); sys.path.insert(0, {root!r})
 from common import paper_tank
 import taichi as ti
-from taichi_mps.scene import build_particles
-from taichi_mps.simulation import init_taichi
-from taichi_mps.solver import MPSModel
+from taichi_mps.setup.particles import build_particles
+from taichi_mps.run.simulation import init_taichi
+from taichi_mps.mps.model import MPSModel
 scene = paper_tank({dp}, preconditioner={pre!r})
 init_taichi("cpu", {threads})
 m = MPSModel(scene, build_particles(scene))

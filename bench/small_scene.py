@@ -21,8 +21,8 @@ import tempfile
 CHILD = r"""
 import cProfile, json, pstats, sys, time
 sys.path.insert(0, {root!r})
-from taichi_mps.config import load_scene
-from taichi_mps.simulation import Simulation
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.run.simulation import Simulation
 scene = load_scene({{"name": "small", "discretisation": {{"spacing": {spacing}}}, "time": {{"dt": 1e-3, "end": 10.0}},
                     "tank": {{"length": 0.8, "height": 0.6}}, "water": {{"depth": 0.4}},
                     "solver": {{"preconditioner": {pre!r}}}}})

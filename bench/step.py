@@ -25,12 +25,13 @@ args = ap.parse_args()
 
 import taichi as ti  # noqa: E402
 
-from taichi_mps.scene import build_particles  # noqa: E402
-from taichi_mps.simulation import init_taichi  # noqa: E402
-from taichi_mps.solver import MPSModel  # noqa: E402
+from taichi_mps.setup.particles import build_particles  # noqa: E402
+from taichi_mps.run.simulation import init_taichi  # noqa: E402
+from taichi_mps.mps.model import MPSModel  # noqa: E402
 
 if args.scene:
-    from taichi_mps.config import load_scene, parse_set_arguments
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene.overrides import parse_set_arguments
     scene = load_scene(args.scene, parse_set_arguments(args.set))
 else:
     scene = paper_tank(args.spacing, preconditioner=args.preconditioner)

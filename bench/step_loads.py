@@ -28,9 +28,10 @@ args = ap.parse_args()
 
 import numpy as np  # noqa: E402
 
-from taichi_mps import checkpoint  # noqa: E402
-from taichi_mps.config import load_scene, parse_set_arguments  # noqa: E402
-from taichi_mps.simulation import Simulation  # noqa: E402
+from taichi_mps.run import checkpoint  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.scene.overrides import parse_set_arguments  # noqa: E402
+from taichi_mps.run.simulation import Simulation  # noqa: E402
 
 state = checkpoint.read(args.run_dir)
 scene = load_scene(json.loads(str(state["parameters"])), parse_set_arguments(args.set) or None)

@@ -13,7 +13,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "data"))
 from regenerate import CASES, ROOT, read_case  # noqa: E402
 
-from taichi_mps.simulation import Simulation  # noqa: E402
+from taichi_mps.run.simulation import Simulation  # noqa: E402
 
 for case in sorted(CASES):
     stored = read_case(case)

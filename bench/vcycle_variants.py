@@ -39,10 +39,11 @@ sets = args.set if args.set is not None else ["tank.length=2.8", "beach.start=1.
 
 def export(scene_file, overrides, skip, threads):
     """(A, b, positions of the unknowns, P^n, P^(n-1), level-1 grid, tolerance, solver's iterations)."""
-    from taichi_mps.config import load_scene, parse_set_arguments
-    from taichi_mps.scene import build_particles
-    from taichi_mps.simulation import init_taichi
-    from taichi_mps.solver import MPSModel
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene.overrides import parse_set_arguments
+    from taichi_mps.setup.particles import build_particles
+    from taichi_mps.run.simulation import init_taichi
+    from taichi_mps.mps.model import MPSModel
 
     scene = load_scene(scene_file, parse_set_arguments(overrides))
     if scene.solver.preconditioner != "multigrid":

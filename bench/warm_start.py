@@ -24,10 +24,10 @@ args = ap.parse_args()
 import numpy as np  # noqa: E402
 import taichi as ti  # noqa: E402
 
-from taichi_mps.config import load_scene  # noqa: E402
-from taichi_mps.scene import build_particles  # noqa: E402
-from taichi_mps.simulation import init_taichi  # noqa: E402
-from taichi_mps.solver import MPSModel  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.setup.particles import build_particles  # noqa: E402
+from taichi_mps.run.simulation import init_taichi  # noqa: E402
+from taichi_mps.mps.model import MPSModel  # noqa: E402
 
 STARTS = ("previous", "projection")
 init_taichi("cpu", args.threads)

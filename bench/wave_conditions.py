@@ -20,10 +20,10 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
-from taichi_mps.analysis import analyze_run  # noqa: E402
-from taichi_mps.config import load_scene  # noqa: E402
-from taichi_mps.simulation import Simulation  # noqa: E402
-from taichi_mps.wavemaker import group_velocity, wavenumber  # noqa: E402
+from taichi_mps.analysis.run import analyze_run  # noqa: E402
+from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.run.simulation import Simulation  # noqa: E402
+from taichi_mps.theory.waves import group_velocity, wavenumber  # noqa: E402
 
 G = 9.81
 

@@ -1,4 +1,4 @@
-# The paper's box in waves (section 3.3; REFERENCE.md sections 3-4): the wave tank of wave_making.yaml
+# The paper's box in waves (section 3.3; docs/validation/references.md): the wave tank of wave_making.yaml
 # (5.5 m x 1.5 m, 0.9 m deep, piston, 1:2 beach from 4.0 m, 1.0 m sponge; T = 0.8 s, H = 0.029 m)
 # with the 0.3 m x 0.1 m box at 1.05 m from the paddle's rest position, its centre of gravity fixed on
 # the still waterline, free to roll, I = 0.36 kg m^2.  dt = 0.0004 s, 10 s, dp = 0.004 (the paper's).

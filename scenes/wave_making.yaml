@@ -1,4 +1,4 @@
-# The paper's numerical wave tank (Zhang, Tang & Wan 2016, section 3.2; REFERENCE.md section 2):
+# The paper's numerical wave tank (Zhang, Tang & Wan 2016, section 3.2; docs/validation/references.md#wave-maker):
 # 5.5 m x 1.5 m, 0.9 m deep, piston on the left, slope beach and sponge on the right, T = 0.8 s,
 # H = 0.029 m (L = 1.0 m), dp = 0.004. Beach 1:2 from x = 4.0 m (it meets the right wall 0.75 m up,
 # under water); sponge over the last 1.0 m, strength 10 /s. Gauges: 1.05 m (the paper's), and a

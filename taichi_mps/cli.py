@@ -1,4 +1,4 @@
-"""Command line: ``taichi-mps run | check | analyze | render | sweep`` (DESIGN.md section 5).
+"""Command line: ``taichi-mps run | check | analyze | render | sweep`` (docs/guide/outputs.md).
 
 Exit codes: 0 completed, 2 invalid input (nothing run, nothing written), 3 diverged (outputs kept),
 130 interrupted.
@@ -6,11 +6,31 @@ Exit codes: 0 completed, 2 invalid input (nothing run, nothing written), 3 diver
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
 
-from .config import ConfigError, load_scene, parse_set_arguments
+from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response, significant_response
+from taichi_mps.analysis.run import analyze_run
+from taichi_mps.errors import ConfigError
+from taichi_mps.expectations.bodies import body_theory
+from taichi_mps.expectations.hydrostatics import default_added_mass, equilibrium_heel, hydrostatics
+from taichi_mps.expectations.tank import linear_response
+from taichi_mps.mps.model import PARALLEL_THRESHOLD, field_bytes_per_particle
+from taichi_mps.mps.operators import LatticeConstants
+from taichi_mps.mps.rigid_body import mooring_matrices, spec_mooring_matrices, start_body
+from taichi_mps.run.simulation import Simulation, init_taichi
+from taichi_mps.scene.overrides import parse_set_arguments
+from taichi_mps.scene_checks.problems import load_scene, validate
+from taichi_mps.scene_checks.warnings import scene_warnings
+from taichi_mps.setup.particles import build_particles, lattice_geometry, particle_fill_level
+from taichi_mps.sweep import run_sweep
+from taichi_mps.theory.potential_flow import MODES
+from taichi_mps.theory.sloshing import natural_frequencies, reference_point
+from taichi_mps.theory.waves import irregular_arrival, paddle_motion, runup_amplification, synolakis_runup, wavenumber
+from taichi_mps.viz.plots import plot_run
+from taichi_mps.viz.render import phases_image, render_run, write_vtk
 
 EXIT_OK, EXIT_INVALID, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 2, 3, 130
 
@@ -70,7 +90,6 @@ def _load(args):
 
 def _check_tank_motion(scene) -> None:
     """``check`` on a moving tank: the motion, the natural sloshing periods and linear theory's response."""
-    from .sloshing import linear_response, natural_frequencies, reference_point
 
     m = scene.tank.motion
     unit = "m" if m.type == "sway" else "deg"
@@ -95,8 +114,6 @@ def _check_tank_motion(scene) -> None:
 
 
 def cmd_check(args) -> int:
-    from .operators import LatticeConstants
-    from .scene import build_particles, lattice_geometry, particle_fill_level
 
     scene = _load(args)
     particles = build_particles(scene)
@@ -126,7 +143,6 @@ def cmd_check(args) -> int:
         print(f"  Courant (sqrt(gh)) {c0 * dt / dp:.3g}  (long-wave speed {c0:.3g} m/s)")
     print(f"  viscous number   {scene.physics.viscosity * dt / dp**2:.3g}")
     if scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
-        from .wavemaker import paddle_motion, synolakis_runup
 
         w = scene.wavemaker
         p = paddle_motion(scene)
@@ -141,8 +157,6 @@ def cmd_check(args) -> int:
                   f"{law['breaking_limit_height_ratio']:.3g}); the crest reaches its toe at "
                   f"{p.arrival(scene.beach.start):.3g} s")
     elif scene.wavemaker is not None and scene.wavemaker.wave == "irregular":
-        from .analysis import irregular_arrival
-        from .wavemaker import paddle_motion
 
         w = scene.wavemaker
         p = paddle_motion(scene)
@@ -162,7 +176,6 @@ def cmd_check(args) -> int:
                   f"{irregular_arrival(p, g.x):.3g} s: {(scene.time.end - irregular_arrival(p, g.x)) / w.period:.3g} "
                   f"peak periods to t = {scene.time.end:g} s")
     elif scene.wavemaker is not None:
-        from .wavemaker import paddle_motion
 
         w = scene.wavemaker
         p = paddle_motion(scene)
@@ -176,7 +189,6 @@ def cmd_check(args) -> int:
         else:
             print(f"  piston stroke    S = {p.stroke * 1000:.3f} mm (Biesel H/S = {w.height / p.stroke:.4f})")
         if scene.beach is not None and any(g.type == "runup" for g in scene.gauges):
-            from .analysis import runup_amplification
 
             b, h, g = scene.beach, scene.water.depth, scene.physics.gravity
             ratio = runup_amplification(p.omega, h, b.slope, g)
@@ -188,7 +200,6 @@ def cmd_check(args) -> int:
     if scene.tank.motion is not None:
         _check_tank_motion(scene)
     if scene.bodies:
-        from .bodies import hydrostatics, default_added_mass
 
         for b, (lo, hi) in zip(scene.bodies, particles.body_ranges):
             am = b.added_mass if b.added_mass is not None else default_added_mass(b, scene)
@@ -207,7 +218,6 @@ def cmd_check(args) -> int:
                     print(f"                   {where}: draft {h['draft']:.4g} m, buoyancy {h['buoyancy']:.4g} N/m "
                           f"(weight {b.body_mass * scene.physics.gravity:.4g}), GM {h['GM']:.4g} m, C44 {h['C44']:.4g} N m/rad")
                 if "roll" in b.free and b.motion is None:
-                    from .bodies import equilibrium_heel
 
                     heel = equilibrium_heel(b, scene)
                     if not math.isfinite(heel):
@@ -223,10 +233,6 @@ def cmd_check(args) -> int:
                 print(f"                   {line}")
             for line in _potential_flow_preview(b, scene, h):
                 print(f"                   {line}")
-    from .config import scene_warnings
-    from .operators import LatticeConstants
-    from .scene import lattice_geometry
-    from .solver import field_bytes_per_particle
     lattice = LatticeConstants.compute(scene.spacing, scene.discretisation.re_ratio, cell=lattice_geometry(scene))
     per = field_bytes_per_particle(lattice.neighbours)      # the model's list sizes (MPSModel.max_neighbours)
     print(f"  field memory     {c['total'] * per / 1e6:.1f} MB ({per} bytes per particle), plus Taichi's start-up")
@@ -244,7 +250,6 @@ def _mooring_lines(body, scene, hydrostatics: dict) -> list[str]:
     free, how far their pull sinks the body (``hydrostatics``: the body's, empty without water)."""
     if not body.moorings:
         return []
-    from .bodies import mooring_matrices, start_body
 
     rigid = start_body(body, scene)
     out = []
@@ -285,8 +290,6 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     """What linear potential flow expects of the body: its natural heave period (heave free), its natural
     roll period (G held; where it has a roll stiffness) and, in the scene's waves, the amplitudes of its
     free degrees of freedom, or held the wave loads on it, in open water and in this tank."""
-    from .roll_analysis import body_theory, potential_flow_decay, potential_flow_response
-    from .wavemaker import wavenumber
 
     box = body_theory(body, scene)
     if box is None or not hydro:
@@ -294,7 +297,6 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
     lines = []
     mooring = None
     if body.moorings:
-        from .bodies import spec_mooring_matrices
 
         mooring = spec_mooring_matrices(body, scene)
         if "surge" in body.free and body.motion is None and mooring[0][0, 0] > 0:
@@ -339,8 +341,6 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
             lines.append(f"  in this tank (the paddle {tank.paddle_distance:.3g} m away reflects the body's waves): "
                          + ", ".join(parts))
     elif w is not None and w.wave == "irregular" and body.free and body.motion is None:
-        from .roll_analysis import significant_response
-        from .wavemaker import paddle_motion
 
         motion = paddle_motion(scene)
         for label, theory in (("potential flow in this sea: significant", box),
@@ -353,7 +353,6 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
                                                  for dof, v in sig.items())
                          + (" (twice the standard deviation, over the band)" if theory is box else ""))
     elif w is not None and w.wave == "regular" and not body.free and body.motion is None:
-        from .potential_flow import MODES
 
         omega = 2 * math.pi / w.period
         for label, theory in (("potential flow, held in these waves", box),
@@ -374,20 +373,11 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
 
 
 def estimated_step_seconds(particles: int, preconditioner: str) -> float:
-    """Rough wall time of one step on 2 CPU cores, from the benchmarks (README, Performance).
+    """Rough wall time of one step on 2 CPU cores: ``t = c N`` for multigrid (its iteration count hardly
+    grows with N), ``t = c' N 1.5 sqrt(N)`` for Jacobi (about ``1.5 sqrt(N)`` warm-started iterations).
 
-    Jacobi: CG dominates, about 1.5 sqrt(N) warm-started iterations a step at 1.4e-8 s per particle-
-    iteration in parallel (bench/step.py: 136,788 particles, 1.08 s a step), about the same serially
-    (2026-12-24, bench/small_scene.py: 1,118 and 3,818 particles, 0.84 and 4.41 ms a step, 1.5e-8 and
-    1.25e-8 s; it was 5e-8 before the two running sums of 2026-12-19).  Multigrid: 10-23 iterations whatever the size, so about linear in N: 1.7 us a
-    particle in parallel (still water, bench/step.py, 136,788 particles: 150-220 ms a step on the AMD EPYC
-    host of 2026-12-17, 10.5-12 iterations; the box in waves shortened to 2.8 m, 141,607 particles: 286 ms
-    by the wall clock over its first 300 steps, 14.6 iterations, so a wave tank with a body costs more,
-    and the estimate is pitched between) and 1 us serially (2026-12-24, AMD EPYC host: bench/small_scene.py's
-    still water, 6-7 iterations, 0.61-0.63 us a particle from 1,118 to 14,018 particles; the swayed tank of
-    scenes/sloshing_sway.yaml, 5,658 particles, 11 iterations, 7.35 ms a step with its outputs, 1.3 us;
-    it was 6 us before the serial V-cycle's speed-ups of 2026-12-19 to 12-22)."""
-    from .solver import PARALLEL_THRESHOLD
+    The constants are fitted to ``bench/step.py`` (parallel) and ``bench/small_scene.py`` (serial); their
+    measurements, with host and commit, are in docs/performance.md."""
 
     n = particles
     if preconditioner == "multigrid":
@@ -396,7 +386,6 @@ def estimated_step_seconds(particles: int, preconditioner: str) -> float:
 
 
 def cmd_run(args) -> int:
-    from .simulation import Simulation
 
     scene = _load(args)
     if args.resume:
@@ -420,12 +409,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_render(args) -> int:
-    import json
 
-    from .config import validate
-    from .plots import plot_run
-    from .render import render_run
-    from .simulation import init_taichi
 
     run_dir = Path(args.run_dir)
     summary = run_dir / "summary.json"
@@ -438,7 +422,6 @@ def cmd_render(args) -> int:
         raise ConfigError([("--width", args.width, "must be a positive number of pixels")])
     scene = validate(json.loads(summary.read_text())["parameters"])
     init_taichi("cpu")
-    from .render import phases_image, write_vtk
 
     try:
         if args.phases:
@@ -744,10 +727,7 @@ def _print_bodies(result, scene) -> None:
 
 
 def cmd_analyze(args) -> int:
-    import json
 
-    from .analysis import analyze_run
-    from .config import validate
 
     run_dir = Path(args.run_dir)
     summary = run_dir / "summary.json"
@@ -803,8 +783,7 @@ def cmd_analyze(args) -> int:
 
 def cmd_sweep(args) -> int:
     try:
-        from .sweep import run_sweep
-        import dask.distributed  # noqa: F401
+        import dask.distributed  # noqa: F401, PLC0415
     except ImportError:
         print("error: sweep needs Dask: pip install 'taichi_mps[sweep]'", file=sys.stderr)
         return EXIT_INVALID

@@ -22,8 +22,16 @@ from typing import Optional
 
 import numpy as np
 
-from .config import ConfigError, load_scene
-from .probes import write_json_atomic
+from taichi_mps.analysis.bodies import LOADS, potential_flow_response, potential_flow_roll_amplitude
+from taichi_mps.analysis.run import analyze_run
+from taichi_mps.errors import ConfigError
+from taichi_mps.expectations.bodies import body_theory
+from taichi_mps.expectations.hydrostatics import hydrostatics
+from taichi_mps.io.files import write_json_atomic
+from taichi_mps.mps.rigid_body import spec_mooring_matrices
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.theory.potential_flow import MODES
+from taichi_mps.theory.waves import wavenumber
 
 
 def parse_range(text: str) -> tuple[str, list[float]]:
@@ -94,7 +102,7 @@ def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] 
     out.mkdir(parents=True, exist_ok=True)
     variants = [(v, str((out / variant_name(key, v)).resolve())) for v in values]
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client, LocalCluster  # noqa: PLC0415
 
     cluster = None
     if scheduler:
@@ -122,7 +130,6 @@ def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] 
 
 
 def gather(out: Path, scene_path: str, key: str, values: list[float], overrides: dict, outcomes: list[dict]) -> dict:
-    from .analysis import analyze_run
 
     rows = []
     for v, r in zip(values, outcomes):
@@ -210,17 +217,15 @@ def _plot_wave_loads(out: Path, key: str, rows: list[dict], scene_path: str, ove
     """``loads_<body>.png`` for each body held in the sweep's waves: Fx, Fy and M_B per unit wave
     amplitude against potential flow's exciting loads (open water, and the tank where that form
     applies)."""
-    from .roll_analysis import LOADS
 
     names = sorted({k.split(".")[0] for row in rows for k in row if k.endswith("_per_wave")})
     if not names:
         return
-    import matplotlib
+    import matplotlib  # noqa: PLC0415
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415
 
-    from .potential_flow import MODES
 
     scene = load_scene(scene_path, overrides)
     for name in names:
@@ -255,10 +260,10 @@ def _plot_solitary_runup(out: Path, key: str, rows: list[dict]):
     names = sorted({k[:-len(".runup_synolakis")] for row in rows for k in row if k.endswith(".runup_synolakis")})
     if key != "wavemaker.height" or not names:
         return
-    import matplotlib
+    import matplotlib  # noqa: PLC0415
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415
 
     for name in names:
         pts = [(r["value"], r[f"{name}.highest"], r[f"{name}.runup_synolakis"]) for r in rows
@@ -282,8 +287,6 @@ def _theory_curves(spec, scene, key: str, periods: list[float], response):
     """(tank, style, label, periods, values) of linear potential flow for a period sweep's plot, in open
     water and in the tank where that form applies: ``response(box, T, hydrostatics)`` at 60 periods (120
     in the tank, whose resonances are sharp) from 0.8 x the shortest swept to 1.2 x the longest."""
-    from .bodies import hydrostatics
-    from .roll_analysis import body_theory
 
     if key != "wavemaker.period" or not periods:
         return
@@ -304,10 +307,10 @@ def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str
                      if k.endswith(("surge_rao", "heave_rao"))})
     if not series:
         return
-    import matplotlib
+    import matplotlib  # noqa: PLC0415
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415
 
     scene = load_scene(scene_path, overrides)
     for name, dof in series:
@@ -317,8 +320,6 @@ def _plot_translation_rao(out: Path, key: str, rows: list[dict], scene_path: str
         spec = next(b for b in scene.bodies if b.name == name)
 
         def rao_of(box, T, h, dof=dof, spec=spec):
-            from .bodies import spec_mooring_matrices
-            from .roll_analysis import potential_flow_response
 
             return abs(potential_flow_response(box, 2 * math.pi / T, spec.free, spec.body_mass, spec.body_inertia,
                                                h["C44"], 1.0, mooring=spec_mooring_matrices(spec, scene)).get(dof, 0.0))
@@ -339,13 +340,11 @@ def _plot_rao(out: Path, key: str, rows: list[dict], scene_path: str, overrides:
     bodies = sorted({k.split(".")[0] for row in rows for k in row if k.endswith(".rao")})
     if not bodies:
         return
-    import matplotlib
+    import matplotlib  # noqa: PLC0415
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # noqa: PLC0415
 
-    from .roll_analysis import potential_flow_roll_amplitude
-    from .wavemaker import wavenumber
 
     scene = load_scene(scene_path, overrides)
     for name in bodies:

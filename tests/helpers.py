@@ -1,10 +1,11 @@
 """Shared builders for the tests: small scenes and models at coarse spacings."""
 import numpy as np
 
-from taichi_mps.config import load_scene
-from taichi_mps.scene import FLUID, build_particles
-from taichi_mps.simulation import init_taichi
-from taichi_mps.solver import MPSModel
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import FLUID
+from taichi_mps.setup.particles import build_particles
+from taichi_mps.run.simulation import init_taichi
+from taichi_mps.mps.model import MPSModel
 
 
 def box_scene(spacing, length=0.4, height=0.4, depth=0.4, dt=1e-3, end=1.0, **over):
@@ -40,7 +41,7 @@ def all_unknown(particles):
 def body_load_rows(scene, t_from=0.3):
     """Run ``scene`` and return, after ``t_from``, one row a step of body 0: ``t, Fx, Fy, M, x, y, theta,
     u, v, omega``, with the simulation."""
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.run.simulation import Simulation
 
     sim = Simulation(scene)
     body = sim.model.bodies[0]

@@ -4,8 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.config import ConfigError, load_scene
-from taichi_mps.simulation import Schedule, Simulation
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.run.simulation import Schedule, Simulation
 
 DAM_BREAK = {"name": "db", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.0005, "end": 0.3},
              "tank": {"length": 0.4, "height": 0.6}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},

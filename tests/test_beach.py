@@ -4,8 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.config import ConfigError, load_scene
-from taichi_mps.scene import BEACH, DUMMY, FLUID, TANK, WALL, boundary_layers, build_particles
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import BEACH, DUMMY, FLUID, TANK, WALL, boundary_layers
+from taichi_mps.setup.particles import build_particles
 
 
 def _scene(surface, lattice="square", dp=0.01, slope=0.3, **over):
@@ -66,8 +68,8 @@ def test_a_plane_beach_reflects_a_long_wave():
     docs/wave-tank.md, "Runup on the beach"), but a run there takes minutes."""
     import tempfile
 
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene({"name": "reflect", "discretisation": {"spacing": 0.02},
                         "solver": {"preconditioner": "multigrid"}, "time": {"dt": 0.002, "end": 8.0},
@@ -87,7 +89,7 @@ def test_a_plane_beach_reflects_a_long_wave():
 
 def test_check_warns_of_a_staircase_beach_under_a_runup_gauge():
     gauge = {"gauges": [{"name": "edge", "type": "runup"}]}
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     assert any(w.startswith("beach.surface = steps") for w in scene_warnings(_scene("steps", **gauge)))
     assert not any(w.startswith("beach.surface") for w in scene_warnings(_scene("plane", **gauge)))

@@ -1,4 +1,4 @@
-"""Floating bodies: geometry, hydrostatics (REFERENCE.md section 3), coupling stability, forced roll.
+"""Floating bodies: geometry, hydrostatics (docs/validation/references.md#hydrostatics), coupling stability, forced roll.
 
 Every fluid run here is the reference box (0.3 m x 0.1 m, density 500, G on the still waterline) at
 dp = 0.01 in a 0.9 m tank 0.2 m deep, held or free, for under a second of flow.  Tolerances come from
@@ -10,10 +10,13 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.bodies import box_particles, hydrostatics, wall_sided_moment
-from taichi_mps.config import ConfigError, load_scene
-from taichi_mps.scene import FIRST_BODY, FLUID, build_particles
-from taichi_mps.simulation import Simulation
+from taichi_mps.setup.bodies import box_particles
+from taichi_mps.expectations.hydrostatics import hydrostatics, wall_sided_moment
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import FIRST_BODY, FLUID
+from taichi_mps.setup.particles import build_particles
+from taichi_mps.run.simulation import Simulation
 
 from helpers import body_load_rows
 
@@ -35,7 +38,7 @@ def test_a_box_with_g_off_its_centreline_balances_at_a_heel():
     The linear estimate ``-rho g A e / C44`` is -9.2 deg; the exact balance (the box's outline rolled
     about G and clipped) is where the restoring moment vanishes, with a positive slope; on the
     centreline the balance is upright, and the clipped moment is the wall-sided one."""
-    from taichi_mps.bodies import equilibrium_heel, restoring_moment
+    from taichi_mps.expectations.hydrostatics import equilibrium_heel, restoring_moment
 
     scene = _scene()
     body = scene.bodies[0]
@@ -65,7 +68,7 @@ def test_box_lattice_owns_the_perimeter_in_face_segments():
 
 
 def test_reference_hydrostatics_of_the_box():
-    """REFERENCE.md section 3: draft, buoyancy, GM, C44 and the wall-sided moments at 5-18 deg."""
+    """docs/validation/references.md#hydrostatics: draft, buoyancy, GM, C44 and the wall-sided moments at 5-18 deg."""
     scene = _scene()
     h = hydrostatics(scene.bodies[0], load_scene({**scene.model_dump(), "physics": {"gravity": 9.81}}))
     assert h["draft"] == pytest.approx(0.05) and h["buoyancy"] == pytest.approx(147.15)
@@ -78,7 +81,7 @@ def test_reference_hydrostatics_of_the_box():
 def test_a_box_free_to_heave_rolls_about_its_floating_draft_not_its_placement():
     """A box placed off its floating draft: held (roll only) it keeps the placed draft; free to heave, the
     hydrostatics are those of weight = buoyancy, with G still at its height above the keel."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     # density 600 placed at a draft of 0.05 m; it floats at 0.06 m: KB 0.03, BM 0.09 / (12 0.06), KG 0.05
     held = _scene(density=600.0, free=["roll"]).bodies[0]
@@ -101,7 +104,7 @@ def test_check_warns_of_a_draft_under_two_spacings():
     """The draft a body floats at (free to heave) or is placed at (held) against the spacing: 0.05 m at
     dp = 0.02 is 2.5 spacings, no warning; a density-150 box floats at 0.015 m, 0.75 spacings; held at a
     placed draft of 0.03 m it is 1.5."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     def draft_warnings(**kw):
         return [w for w in scene_warnings(_scene(spacing=0.02, **kw)) if "spacings: fewer than" in w]
@@ -129,7 +132,7 @@ def _pairwise_reaction(state, scene, rho):
     from its particles: what a 'momentum-exact' coupling would give with this gradient."""
     from scipy.spatial import cKDTree
 
-    from taichi_mps.operators import kernel_weight_np
+    from taichi_mps.mps.operators import kernel_weight_np
 
     pos, p, kind = state["position"], np.maximum(state["pressure"], 0.0), state["kind"]
     body = np.flatnonzero(state["boundary"] >= FIRST_BODY)
@@ -243,7 +246,7 @@ def test_forced_roll_added_inertia_and_damping_against_potential_flow():
     face with the face's acceleration (``solver.face_pressure``) it was 0.1504 (+30.6 %): the carry
     without ``a_n`` adds ``rho (dp/2) B^3/12`` = 0.0225 kg m^2 at this spacing.  At dp = 0.01 over 20
     periods: 0.1282 (+11.3 %)."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     period = 0.8
     scene = load_scene({"name": "forced", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.004, "end": 8.0},
@@ -323,7 +326,7 @@ def test_free_heave_decay_against_potential_flow(tmp_path):
     high at this spacing (README), worth +4 % of period, and the draft is 2.5 spacings; the first
     overshoot (measured 0.41 of the release offset) no larger than radiation alone allows, +10 %; the box
     settles within a quarter spacing of the hydrostatic draft (measured +1.3 mm)."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = _roll_decay_tank({"name": "b", "size": [0.3, 0.1], "center": [1.05, 0.38], "density": 500.0,
                               "free": ["heave"]})
@@ -344,7 +347,7 @@ def test_free_heave_decay_against_potential_flow(tmp_path):
 def test_a_body_denser_than_water_sinks_to_the_floor_and_stays_in_the_tank(tmp_path):
     """Density 1500, heave free, dropped from the still level: it reaches the floor within the second and
     rests there on the fluid film under it, no particle through the floor; the analysis says it sank."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = _roll_decay_tank({"name": "brick", "size": [0.2, 0.1], "center": [1.05, 0.4], "density": 1500.0,
                               "free": ["heave"]}, end=1.2)
@@ -384,7 +387,7 @@ def test_bodies_csv_loads_are_means_over_the_output_interval(tmp_path):
 
 
 def test_interval_mean_loads_are_put_back_in_phase_with_the_row_times():
-    from taichi_mps.roll_analysis import loads_at_row_times
+    from taichi_mps.analysis.bodies import loads_at_row_times
 
     omega, dt_out = 2 * math.pi / 0.8, 0.01
     t = np.arange(0.0, 3.0 + 1e-9, dt_out)

@@ -12,9 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.bodies import make_bodies, mooring_matrices
-from taichi_mps.catenary import fairlead_tension, profile, suspended_spans, touchdown_spans
-from taichi_mps.config import ConfigError, load_scene
+from taichi_mps.mps.rigid_body import make_bodies, mooring_matrices
+from taichi_mps.theory.catenary import fairlead_tension, profile, suspended_spans, touchdown_spans
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
 
 W, L = 2.0, 2.0          # N/m of line, m
 
@@ -148,7 +149,7 @@ def test_two_catenaries_hold_a_body_with_faltinsens_stiffness_and_swing_it_at_th
 def test_a_stiff_catenary_pulled_taut_stops_the_run_with_a_diagnosis():
     """EA = 1e9 N is fine while the line hangs (its start stiffness is ~10 N/m), but pulled taut it is
     EA / L = 6e8 N/m, far beyond the explicit update at dt = 2 ms: the body's step says so."""
-    from taichi_mps.solver import DivergenceError
+    from taichi_mps.errors import DivergenceError
 
     [body] = make_bodies(_moored(), [(0, 0)])
     assert body.taut_too_stiff == [True, True]
@@ -180,7 +181,7 @@ def test_bad_catenaries_name_their_key():
 
 
 def test_frames_draw_a_catenary_as_it_hangs_from_the_turned_fairlead():
-    from taichi_mps.render import mooring_segments
+    from taichi_mps.viz.render import mooring_segments
 
     scene = _moored()
     left, right = mooring_segments(scene, np.array([[2.0, 0.9, 0.0]]))

@@ -12,9 +12,13 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.bodies import body_particles, circle_segment, equilibrium_draft, hydrostatics, restoring_moment
-from taichi_mps.config import ConfigError, body_outline, load_scene
-from taichi_mps.scene import FIRST_BODY, FLUID, build_particles
+from taichi_mps.setup.bodies import body_particles
+from taichi_mps.expectations.hydrostatics import circle_segment, equilibrium_draft, hydrostatics, restoring_moment
+from taichi_mps.errors import ConfigError
+from taichi_mps.geometry.outline import body_outline
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import FIRST_BODY, FLUID
+from taichi_mps.setup.particles import build_particles
 
 from helpers import body_load_rows
 

@@ -65,7 +65,7 @@ def test_diverging_run_exits_3_and_keeps_outputs(tmp_path):
 
 def test_check_previews_the_potential_flow_response_of_a_body():
     """The paper's box in its waves: natural roll period about 1.03 s and roll about 3.7 deg
-    (REFERENCE.md 4), printed before anything runs."""
+    (docs/validation/references.md#potential-flow), printed before anything runs."""
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml"],
                        capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
     assert r.returncode == 0, r.stderr
@@ -78,7 +78,7 @@ def test_check_previews_the_potential_flow_response_of_a_body():
 
 
 def test_check_previews_the_wave_loads_on_a_held_body():
-    """The paper's box held in its waves: the wave moment on it is REFERENCE.md 4's 49.45 N m per metre
+    """The paper's box held in its waves: the wave moment on it is docs/validation/references.md's 49.45 N m per metre
     of wave amplitude at T = 0.8 s, 0.717 N m/m for a = 0.0145 m, printed within 1 %, and the tank's
     loads beside it."""
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml",

@@ -6,7 +6,9 @@ import sys
 import pytest
 import yaml
 
-from taichi_mps.config import ConfigError, load_scene, parse_set_arguments
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.scene.overrides import parse_set_arguments
 
 BASE = {"name": "t", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.1},
         "tank": {"length": 0.8, "height": 0.6}, "water": {"depth": 0.4}}
@@ -98,7 +100,7 @@ def test_a_front_gauge_over_water_that_reaches_the_far_wall_warns():
     """A wet bed ahead of the column (or water over the whole floor) fills the front gauge's floor band
     to the far wall, so the front reads the tank's end: warned, with the bed's depth; a level above it,
     or a dry floor ahead, is not warned."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     def warnings(blocks=None, depth=None, **gauge):
         water = {"depth": depth} if depth else {"blocks": [{"x": list(x), "y": list(y)} for x, y in blocks]}
@@ -188,7 +190,7 @@ def test_beach_outside_and_wavemaker_without_depth():
 
 
 def test_near_breaking_wave_warns_in_check(tmp_path):
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     scene = load_scene(WAVES, {"wavemaker.height": "0.17"})     # limit 0.195 m at T = 1 s, h = 0.4 m
     assert any("breaking limit" in w for w in scene_warnings(scene))
@@ -199,8 +201,8 @@ def test_near_breaking_wave_warns_in_check(tmp_path):
 
 
 def test_a_wave_tank_without_a_far_sponge_warns_when_the_reflection_returns_in_the_run():
-    from taichi_mps.config import scene_warnings
-    from taichi_mps.wavemaker import group_velocity
+    from taichi_mps.scene_checks.warnings import scene_warnings
+    from taichi_mps.theory.waves import group_velocity
 
     waves = dict(WAVES, wavemaker={"period": 1.0, "height": 0.05})
     scene = load_scene(dict(waves, sponges=[]))
@@ -231,7 +233,7 @@ def test_every_shipped_scene_loads_and_is_named_after_its_file():
 def test_a_gauge_over_a_body_or_a_dry_beach_warns():
     """Under the box (0.45-0.75 m) at 0.6 m, beside it at 0.8 m; over the 1:2 beach from 1.5 m, which
     meets the still water at 1.5 + 0.4 / 0.5 = 2.3 m: under water at 1.8 m, dry at 2.4 m."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     scene = load_scene(dict(WAVES, wavemaker={"period": 1.0, "height": 0.05}, tank={"length": 2.5, "height": 0.8}, beach={"start": 1.5, "slope": 0.5},
                             bodies=[{"name": "box", "size": [0.3, 0.1], "center": [0.6, 0.4], "density": 500}],
@@ -252,8 +254,8 @@ def test_every_scene_file_loads_and_its_gauges_read_the_start():
 
     import numpy as np
 
-    from taichi_mps.probes import evaluate_gauges
-    from taichi_mps.scene import build_particles
+    from taichi_mps.run.probes import evaluate_gauges
+    from taichi_mps.setup.particles import build_particles
 
     paths = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.yaml"))
     assert len(paths) >= 9
@@ -270,7 +272,7 @@ def test_every_scene_file_loads_and_its_gauges_read_the_start():
 def test_convex_gap_is_the_distance_apart_and_negative_overlapping():
     import numpy as np
 
-    from taichi_mps.polygon import convex_gap
+    from taichi_mps.geometry.polygon import convex_gap
 
     square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     assert convex_gap(square, square + [1.5, 0.0]) == pytest.approx(0.5)
@@ -288,7 +290,7 @@ TWO_BODIES = dict(BASE, tank={"length": 2.0, "height": 0.8}, discretisation={"sp
 
 
 def test_bodies_that_overlap_each_other_or_the_beach_are_refused_and_near_ones_warned():
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     assert not [w for w in scene_warnings(load_scene(TWO_BODIES)) if w.startswith("bodies[")]
     with pytest.raises(ConfigError) as exc:                    # the box's left face 0.85 m, the circle's right 0.7
@@ -308,8 +310,9 @@ def test_bodies_that_overlap_each_other_or_the_beach_are_refused_and_near_ones_w
 def test_a_body_in_the_wave_makers_reach_is_refused_and_a_near_one_warned():
     """The piston's full stroke sweeps S/2 at every height; a flap's face reaches (y - l) S / 2 / (h - l)
     at height y, nothing below its hinge l."""
-    from taichi_mps.config import paddle_gaps, scene_warnings
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.scene_checks.gaps import paddle_gaps
+    from taichi_mps.scene_checks.warnings import scene_warnings
+    from taichi_mps.theory.waves import paddle_motion
 
     waves = dict(TWO_BODIES, wavemaker={"type": "piston", "period": 1.0, "height": 0.05})
     half = 0.5 * paddle_motion(load_scene(waves)).stroke
@@ -335,7 +338,7 @@ def test_a_body_in_the_wave_makers_reach_is_refused_and_a_near_one_warned():
 
 
 def test_a_pressure_gauge_inside_a_body_or_under_the_beach_warns():
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     scene = load_scene(dict(TWO_BODIES, beach={"start": 1.5, "slope": 0.5},
                             gauges=[{"name": "in_box", "type": "pressure", "point": [1.2, 0.4], "radius": 0.03},
@@ -350,7 +353,7 @@ def test_a_pressure_gauge_inside_a_body_or_under_the_beach_warns():
 
 
 def test_a_body_within_a_spacing_of_a_tank_wall_warns():
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     def near(**overrides):
         return [w for w in scene_warnings(load_scene(TWO_BODIES, overrides)) if w.startswith("bodies[")]
@@ -363,7 +366,7 @@ def test_a_body_within_a_spacing_of_a_tank_wall_warns():
 
 def test_the_collision_model_turned_off_warns():
     """``collision_distance: 0`` is legal (an experiment) but the dam break diverges without it: warned."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     assert not any("collision_distance" in w for w in scene_warnings(load_scene(BASE)))
     off = scene_warnings(load_scene(BASE, {"discretisation.collision_distance": "0"}))
@@ -374,7 +377,7 @@ def test_the_collision_model_turned_off_warns():
 def test_a_far_end_sponge_short_of_the_wavelength_warns():
     """The paper's tank: a 1.0 m sponge, one wavelength at T = 0.8 s, is quiet; at T = 1.5 s
     (L = 3.29 m) it is 0.3 of the wavelength and warns, naming the key and the ratio."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     quiet = [w for w in scene_warnings(load_scene("scenes/wave_making.yaml")) if w.startswith("sponges[")]
     assert quiet == []

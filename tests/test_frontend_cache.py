@@ -3,8 +3,8 @@ import pytest
 import taichi as ti
 from taichi.lang.ast.ast_transformer_utils import ASTTransformerContext
 
-from taichi_mps import frontend_cache
-from taichi_mps.simulation import init_taichi
+from taichi_mps.run import frontend_cache
+from taichi_mps.run.simulation import init_taichi
 
 
 def _kernels():

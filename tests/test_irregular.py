@@ -6,10 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.analysis import (irregular_arrival, irregular_statistics, spectral_peak_period, welch_spectrum,
-                                 zero_down_crossing_heights)
-from taichi_mps.config import ConfigError, load_scene, scene_warnings
-from taichi_mps.wavemaker import IrregularMotion, PistonMotion, biesel_ratio, flap_ratio, jonswap, wavenumber
+from taichi_mps.theory.waves import irregular_arrival
+from taichi_mps.analysis.waves import irregular_statistics, spectral_peak_period, welch_spectrum, zero_down_crossing_heights
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.scene_checks.warnings import scene_warnings
+from taichi_mps.theory.waves import IrregularMotion, PistonMotion, biesel_ratio, flap_ratio, jonswap, wavenumber
 
 
 def test_jonswap_peaks_at_the_peak_frequency_and_gamma_scales_the_peak():
@@ -139,7 +141,8 @@ def test_the_incident_and_reflected_seas_are_split_frequency_by_frequency():
     0.016, -0.07 %); gauges half a peak wavelength apart leave out the peak (a smaller share separated),
     and ``check`` says so.  A sign slip in the waves' phases (a_I e^{+ikx}) swaps incident and
     reflected, K_r above 1."""
-    from taichi_mps.analysis import reflection_irregular, resolved_variance_fraction
+    from taichi_mps.analysis.waves import reflection_irregular
+    from taichi_mps.theory.waves import resolved_variance_fraction
 
     m = IrregularMotion(0.05, 1.2, 0.5, components=128, seed=5)
     lp = 2 * math.pi / m.k
@@ -174,9 +177,9 @@ def test_a_bodys_transfer_function_in_an_irregular_sea_is_read_from_its_record()
     """A synthetic roll record, 8 deg per m of the incident wave at G a tenth of a second late, reads
     8 deg/m with a coherence of 1 in every bin; potential flow's open-water and tank gains come beside it
     for the box, and its significant roll is that of the same incident wave."""
-    from taichi_mps.bodies import hydrostatics
-    from taichi_mps.roll_analysis import irregular_response
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.expectations.hydrostatics import hydrostatics
+    from taichi_mps.analysis.bodies import irregular_response
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene("scenes/box_in_waves.yaml", {"wavemaker.wave": "irregular", "wavemaker.period": 1.0,
                                                     "wavemaker.height": 0.03, "time.end": 40.0})
@@ -216,8 +219,8 @@ def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path, capsys):
     superposition of the same components is above 0.9 and its H_m0 within 20 % of theory's on the same
     window (measured when written: correlation 0.991 / 0.965, H_m0 -6.1 / +3.2 %; 13.8 s of wall time).
     A paddle whose phases or amplitudes were wrong (a sign, a factor 2) fails one or the other."""
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene({"name": "sea", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.004, "end": 8.5},
                         "solver": {"preconditioner": "multigrid"}, "tank": {"length": 2.4, "height": 0.5},

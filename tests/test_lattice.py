@@ -9,9 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.config import load_scene
-from taichi_mps.operators import LatticeConstants, kernel_weight_np
-from taichi_mps.scene import DUMMY, FLUID, HEX_A, HEX_H, PISTON, WALL, build_particles, lattice_geometry
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.mps.operators import LatticeConstants, kernel_weight_np
+from taichi_mps.geometry.lattice import DUMMY, FLUID, HEX_A, HEX_H, PISTON, WALL
+from taichi_mps.setup.particles import build_particles, lattice_geometry
 
 
 def _tank(**over):
@@ -40,8 +41,8 @@ def test_hexagonal_scene_fills_the_water_exactly_and_starts_at_n0():
     """The fitted lattice fills length x depth exactly (whole rows and sites), close to the ideal aspect;
     the lattice runs on into the walls, so every particle of the full support (fluid and wall, away from
     the free surface) starts at n0 exactly, as on the square lattice."""
-    from taichi_mps.simulation import init_taichi
-    from taichi_mps.solver import MPSModel
+    from taichi_mps.run.simulation import init_taichi
+    from taichi_mps.mps.model import MPSModel
 
     scene = _tank()
     a, h = lattice_geometry(scene)
@@ -75,7 +76,7 @@ def test_operators_on_the_hexagonal_lattice():
     (measured 0.11 / 0.25 / 0.18 % on x^2 at aspect errors -0.28 / -0.65 / -0.46 %, dp = 0.02 / 0.01 /
     0.005; bound: half the aspect error); both are second order on a smooth field (error ratios per
     halving 3.6 / 4.0 and 3.7 / 3.9)."""
-    from helpers import all_unknown, box_scene, interior, model_for
+    from helpers import box_scene, interior, model_for
 
     k = 2 * np.pi / 0.2
     lap, grad = [], []
@@ -99,7 +100,7 @@ def test_operators_on_the_hexagonal_lattice():
 
 
 def test_hexagonal_wave_tank_has_its_piston_and_beach_and_reads_the_still_depth():
-    from taichi_mps.probes import evaluate_gauges
+    from taichi_mps.run.probes import evaluate_gauges
 
     scene = _tank(tank={"length": 5.5, "height": 1.5},
                   wavemaker={"type": "piston", "period": 0.8, "height": 0.05},
@@ -135,8 +136,8 @@ def test_stirred_hexagonal_water_keeps_its_volume():
 
     from scipy.spatial import Voronoi, cKDTree
 
-    from taichi_mps.roll_analysis import analyze_bodies
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.analysis.bodies import analyze_bodies
+    from taichi_mps.run.simulation import Simulation
 
     period, dp = 0.8, 0.02
     gauges = [{"name": f"g{k}", "type": "elevation", "x": x} for k, x in enumerate((0.35, 0.6, 1.5, 1.75))]
@@ -182,7 +183,7 @@ def test_stirred_hexagonal_water_keeps_its_volume():
 
 def test_a_box_on_the_hexagonal_lattice_owns_its_perimeter():
     """The box's sites are the lattice's inside its outline; the face segments add up to each face."""
-    from taichi_mps.bodies import box_particles
+    from taichi_mps.setup.bodies import box_particles
 
     scene = _tank(bodies=[{"name": "box", "size": [0.3, 0.1], "center": [1.05, 0.9], "density": 500, "free": []}])
     bp = box_particles(scene.bodies[0], 0.02, lattice_geometry(scene))
@@ -204,8 +205,8 @@ def test_box_on_the_hexagonal_lattice_feels_the_hydrostatic_load(degrees):
     upright, rho g A within 2 % and no moment (measured -0.39 %, -0.004 N m); heeled 10 deg, the
     wall-sided restoring moment within 5 % (+0.31 %).  Before the box was put on the fluid's lattice
     (its own square lattice in a hexagonal fluid), the upright box felt 9 % less than rho g A."""
-    from taichi_mps.bodies import hydrostatics, wall_sided_moment
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.expectations.hydrostatics import hydrostatics, wall_sided_moment
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene({"name": "hold", "discretisation": {"spacing": 0.01, "lattice": "hexagonal"},
                         "time": {"dt": 1e-3, "end": 0.8}, "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2},
@@ -231,7 +232,7 @@ def test_the_level_the_particles_fill_beside_a_box_is_reported(dy):
     """Sites are cleared whole round a body, so the water's volume is not the nominal one: for a box
     piercing the surface of a tank of length L, the particles fill the level h with
     L h = N dp^2 + B keel (the box displacing B (h - keel)).  Aligned (dy = 0) the level is the depth."""
-    from taichi_mps.scene import particle_fill_level
+    from taichi_mps.setup.particles import particle_fill_level
 
     s = load_scene({"name": "b", "discretisation": {"spacing": 0.01}, "time": {"dt": 1e-3, "end": 0.8},
                     "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2},

@@ -11,8 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps.bodies import make_bodies, mooring_matrices, spec_mooring_matrices
-from taichi_mps.config import ConfigError, load_scene
+from taichi_mps.mps.rigid_body import make_bodies, mooring_matrices, spec_mooring_matrices
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
 
 
 def _scene(moorings, free=("surge",), dt=0.002, end=1.0, tank=3.0, sponge=None, spacing=0.02, output=None, **body):
@@ -127,7 +128,8 @@ def test_potential_flow_of_a_moored_body_resonates_at_its_mooring_period():
     """The moorings' stiffness joins the restoring matrix: the moored box's surge RAO in waves peaks at
     the natural surge period of :func:`potential_flow_decay` (1.266 s on 2 x 300 N/m), where unmoored
     surge has no resonance."""
-    from taichi_mps.roll_analysis import body_theory, potential_flow_decay, potential_flow_response
+    from taichi_mps.expectations.bodies import body_theory
+    from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response
 
     scene = _scene(_pair(300.0, 0.30, 0.34, xc=2.05), tank=4.1)
     spec = scene.bodies[0]
@@ -153,8 +155,8 @@ def test_a_moored_box_swings_in_surge_at_potential_flows_period(tmp_path, capsys
     left a cycle against 0.71; measured in docs/floating-bodies.md), so only the decay's sign is held:
     each swing smaller.  ``moorings.csv`` holds each line's tension, which matches ``k (l - l0)`` of the
     body's own track in ``bodies.csv``."""
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.run.simulation import Simulation
 
     scene = _scene(_pair(300.0, 0.30, 0.34, xc=2.05), tank=4.1, sponge=1.0, end=1.6)
     sim = Simulation(scene, out_dir=tmp_path, frames=False)
@@ -192,7 +194,7 @@ def test_a_moored_box_swings_in_surge_at_potential_flows_period(tmp_path, capsys
 def test_a_resumed_run_keeps_one_mooring_row_per_output_time(tmp_path):
     """Rows the killed run wrote after its checkpoint are dropped on ``--resume`` (as for bodies.csv):
     one row a line at each output time, in order, and the rows up to the checkpoint as first written."""
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.run.simulation import Simulation
 
     scene = _scene(_pair(300.0, 0.30, 0.34, xc=1.0), tank=2.0, end=0.1, dt=0.002,
                    output={"interval": 0.01, "checkpoint_interval": 0.05})
@@ -218,8 +220,9 @@ def test_potential_flows_line_tension_is_the_moorings_stiffness_along_the_line()
     (:func:`mooring_matrices`, whose geometric part acts across the line) for potential flow's motions.
     The measured figures (scenes/moored_box_in_waves.yaml at dp = 0.01): 4.15 / 4.11 N/m against 4.09 /
     4.14 in the tank."""
-    from taichi_mps.bodies import hydrostatics
-    from taichi_mps.roll_analysis import _tension_theory, body_theory, potential_flow_response
+    from taichi_mps.expectations.hydrostatics import hydrostatics
+    from taichi_mps.analysis.bodies import _tension_theory, potential_flow_response
+    from taichi_mps.expectations.bodies import body_theory
 
     scene = load_scene("scenes/moored_box_in_waves.yaml")
     spec = scene.bodies[0]

@@ -4,8 +4,8 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from helpers import box_scene, model_for
-from taichi_mps.config import load_scene
-from taichi_mps.simulation import Simulation
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.run.simulation import Simulation
 
 
 def _assembled(scene, steps=3):
@@ -45,7 +45,7 @@ def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
     neighbour."""
     import taichi as ti
 
-    from taichi_mps.multigrid import CellMultigrid
+    from taichi_mps.mps.multigrid import CellMultigrid
 
     scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": "multigrid"})
     model = _assembled(scene, steps=2)
@@ -182,9 +182,9 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
     in the serial hierarchy's order, so that preconditioner is another one: the CG still stops at the
     same tolerance, within an iteration of the serial one each step, and the positions agree to far below
     what the tolerance allows (1e-8 of the pressure equation's right-hand side)."""
-    from taichi_mps.scene import build_particles
-    from taichi_mps.simulation import init_taichi
-    from taichi_mps.solver import MPSModel
+    from taichi_mps.setup.particles import build_particles
+    from taichi_mps.run.simulation import init_taichi
+    from taichi_mps.mps.model import MPSModel
 
     scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": preconditioner})
     init_taichi("cpu")

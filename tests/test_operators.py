@@ -1,10 +1,10 @@
-"""Operators of DESIGN 3.2 on analytic fields: exactness on the lattice, convergence, jitter, PPE MMS."""
+"""Operators of docs/method/mps-step.md on analytic fields: exactness on the lattice, convergence, jitter, PPE MMS."""
 import numpy as np
 import pytest
 
 from helpers import all_unknown, box_scene, interior, model_for
-from taichi_mps.operators import LatticeConstants
-from taichi_mps.scene import FLUID, WALL
+from taichi_mps.mps.operators import LatticeConstants
+from taichi_mps.geometry.lattice import FLUID, WALL
 
 K = 2 * np.pi / 0.2
 
@@ -38,7 +38,7 @@ def test_lattice_constants_match_the_paper_kernel():
 def test_exact_on_the_lattice_and_second_order_for_smooth_fields():
     results = [_errors(dp) for dp in (0.02, 0.01, 0.005)]
     for lap_s, lap_q, grad_l, grad_s in results:
-        assert lap_q < 1e-8 * 8          # quadratic: round-off only (normalisation of DESIGN 3.2)
+        assert lap_q < 1e-8 * 8          # quadratic: round-off only (the normalisation of docs/method/mps-step.md)
         assert grad_l < 1e-9 * 94        # linear gradient: round-off only
     lap = [r[0] for r in results]
     grad = [r[3] for r in results]
@@ -70,7 +70,7 @@ def test_paper_laplacian_is_selectable(laplacian):
     value = model.laplacian(x**2 + y**2)[sel].mean()
     if laplacian == "normalised":
         assert value == pytest.approx(4.0, rel=1e-9)
-    else:   # eq. 10 with 1/n0 is inconsistent on the lattice (DESIGN 3.2)
+    else:   # eq. 10 with 1/n0 is inconsistent on the lattice (docs/method/mps-step.md)
         assert abs(value - 4.0) > 0.5
 
 

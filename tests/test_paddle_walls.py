@@ -3,9 +3,9 @@ check in the paddle's own frame (docs/floating-bodies.md: the piston-corner leak
 import numpy as np
 import pytest
 
-from taichi_mps.config import load_scene
-from taichi_mps.scene import FLUID, PISTON
-from taichi_mps.simulation import Simulation
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import FLUID, PISTON
+from taichi_mps.run.simulation import Simulation
 
 from test_wave_tank import SCENE
 
@@ -67,8 +67,8 @@ def test_fluid_behind_the_paddles_wall_layer_stops_the_run_at_once(paddle):
     """A fluid particle put a tenth of a spacing behind the paddle's wall layer, at the paddle's furthest
     advance (t = 1.25 T), is caught at once, where the paddle is then: the fixed bound at the furthest
     retreat alone caught the dp = 0.006 run's leak 0.3 s after it entered."""
-    from taichi_mps.scene import WALL
-    from taichi_mps.solver import DivergenceError
+    from taichi_mps.geometry.lattice import WALL
+    from taichi_mps.errors import DivergenceError
 
     data = {**SCENE, "discretisation": {"spacing": 0.02}, "time": {"dt": 0.004, "end": 2.0},
             "wavemaker": {**SCENE["wavemaker"], **paddle}}

@@ -6,9 +6,9 @@ import pytest
 import scipy.sparse.linalg as spla
 
 from helpers import box_scene
-from taichi_mps.config import Body
-from taichi_mps.scene import FLUID
-from taichi_mps.simulation import Simulation
+from taichi_mps.scene.schema import Body
+from taichi_mps.geometry.lattice import FLUID
+from taichi_mps.run.simulation import Simulation
 
 
 def _still(spacing, end, depth=0.4):
@@ -55,7 +55,7 @@ def test_still_water_is_hydrostatic_over_the_first_fifth_of_a_second(spacing):
 def ten_seconds_of_still_water(request):
     """0.8 m x 0.4 m of water at dp = 0.02, and 0.8 m x 0.3 m at dp = 0.025 (issue 2: 0.3-0.5 m deep, two
     coarse spacings), 10 s each; samples every 0.1 s after the first 0.2 s."""
-    from taichi_mps.probes import surface_height
+    from taichi_mps.geometry.surface import surface_height
     spacing, depth = request.param
     sim, scene = _still(spacing, 10.0, depth)
     dp = scene.spacing
@@ -213,7 +213,7 @@ def test_a_dam_break_released_leftward_mirrors_the_rightward_one():
     wall height and every particle mirror the usual dam break's up to the impact (the solver has no
     preferred side; the probe walks from the other end).  Measured: fronts within 1e-14 m, heights
     1e-13 m, particles 1.3e-12 m after 300 steps; 1e-6 m leaves room for rounding to grow."""
-    from taichi_mps.config import load_scene
+    from taichi_mps.scene_checks.problems import load_scene
 
     def run(x0, x1, sign):
         L = 0.4
@@ -243,7 +243,7 @@ def test_a_dam_break_released_leftward_mirrors_the_rightward_one():
 def test_dam_break_front_advances_monotonically():
     """Column 0.1 m x 0.2 m at dp = 0.005 through the impact on the far wall (0.4 m) to t = 0.6 s.
     The front gauge resolves one particle spacing, so 'monotonic' allows one spacing back."""
-    from taichi_mps.config import load_scene
+    from taichi_mps.scene_checks.problems import load_scene
     scene = load_scene("scenes/dam_break.yaml")
     sim = Simulation(scene)
     n_fluid = sim.particles.count["fluid"]
@@ -267,7 +267,7 @@ def test_fluid_rows_see_the_boundary_velocities_the_option_names(mode):
     or to a held box's, changes the wall rows' right-hand side in every mode, and the fluid rows' only
     where the mode names that boundary."""
     from helpers import model_for
-    from taichi_mps.scene import FIRST_BODY, WALL
+    from taichi_mps.geometry.lattice import FIRST_BODY, WALL
 
     scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3, **{"discretisation.fluid_rows_see_boundary_velocity": mode})
     scene = scene.model_copy(update={"bodies": [Body(name="box", size=(0.2, 0.1), center=(0.3, 0.3), density=500.0)]})
@@ -318,7 +318,8 @@ def test_a_dam_break_over_a_wet_bed_runs_a_bore_of_stokers_depth_and_speed():
     front by up to 0.25 m at once, which shallow-water theory has no part in: +4, +12 and +14 % in
     runs of this tank at three output intervals, +1.5 % in a 2 m tank (the dry bed's front, 2 sqrt(g h0),
     would be +106 %)."""
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     data = {"name": "wet_bed", "discretisation": {"spacing": 0.01},
             "time": {"dt": 0.002, "end": 0.7, "adaptive": True, "courant": 0.2},
@@ -355,9 +356,10 @@ def test_the_runup_gauge_reads_the_waters_edge_on_the_beach(lattice):
     to within a row; a swash tongue two particles thick run up the slope reads its top, and neither a
     drop beyond a gap along the slope nor a single stranded layer above it counts (the default
     thickness, one spacing); with ``level: 0`` the stranded layer is read as the edge."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.probes import evaluate_gauges, runup_elevation
-    from taichi_mps.scene import build_particles, lattice_geometry
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.run.probes import evaluate_gauges
+    from taichi_mps.geometry.surface import runup_elevation
+    from taichi_mps.setup.particles import build_particles, lattice_geometry
 
     dp, depth, start, slope = 0.01, 0.25, 1.0, 0.3
     scene = load_scene({"name": "beach", "discretisation": {"spacing": dp, "lattice": lattice},

@@ -11,13 +11,15 @@ import math
 import numpy as np
 import pytest
 
-from taichi_mps import polygon as pg
-from taichi_mps.bodies import (body_particles, box_particles, equilibrium_draft, hydrostatics, restoring_moment,
-                               wall_sided_moment, wetted_hull)
-from taichi_mps.config import ConfigError, load_scene
-from taichi_mps.potential_flow import FloatingSection
-from taichi_mps.roll_analysis import body_theory
-from taichi_mps.scene import FIRST_BODY, FLUID, build_particles
+from taichi_mps.geometry import polygon as pg
+from taichi_mps.setup.bodies import body_particles, box_particles
+from taichi_mps.expectations.hydrostatics import equilibrium_draft, hydrostatics, restoring_moment, wall_sided_moment, wetted_hull
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.theory.potential_flow import FloatingSection
+from taichi_mps.expectations.bodies import body_theory
+from taichi_mps.geometry.lattice import FIRST_BODY, FLUID
+from taichi_mps.setup.particles import build_particles
 
 from helpers import body_load_rows
 
@@ -207,7 +209,7 @@ def test_an_unbalanced_section_released_upright_is_warned_of():
     """A right-angled triangle, G at its centroid, roll free: upright, its buoyancy acts 11 mm off G's
     line, and it balances at 22.4 deg (``bodies.equilibrium_heel``).  Its GM is 0 (KB + BM = KG; rounding
     gave -1.4e-17 m, which warned of an unstable body)."""
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     lopsided = [[-0.1, -0.05], [0.1, -0.05], [-0.1, 0.05]]
     scene = _scene(lopsided, center=(0.45, 0.2), free=("roll",))
@@ -221,7 +223,8 @@ def test_an_unbalanced_section_released_upright_is_warned_of():
 def test_a_body_unstable_or_neutral_upright_is_warned_of():
     """Free to roll with G above the metacentre (GM < 0) a body capsizes, and with GM = 0 (a circle with G
     at its centre) it has no natural roll period: check says so; the paper's box (GM = 0.125 m) is quiet."""
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     tall_g = load_scene("scenes/roll_decay.yaml", {"bodies[0].size": [0.15, 0.1],
                                                    "bodies[0].center_of_gravity": [1.05, 0.49]})

@@ -1,16 +1,17 @@
-"""The potential-flow theory of a floating box (taichi_mps.potential_flow) against REFERENCE.md section 4
+"""The potential-flow theory of a floating box (taichi_mps.theory.potential_flow) against docs/validation/references.md#potential-flow
 (Capytaine) and against the identities every linear radiation solution must satisfy."""
 import math
 
 import numpy as np
 import pytest
 
-from taichi_mps.config import load_scene
-from taichi_mps.potential_flow import FloatingBox, FloatingSection, evanescent_wavenumbers
-from taichi_mps.roll_analysis import body_theory, potential_flow_decay, potential_flow_response
-from taichi_mps.wavemaker import group_velocity, wavenumber
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.theory.potential_flow import FloatingBox, FloatingSection, evanescent_wavenumbers
+from taichi_mps.expectations.bodies import body_theory
+from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response
+from taichi_mps.theory.waves import group_velocity, wavenumber
 
-#: REFERENCE.md section 4: omega (rad/s), a44 (kg m^2), b44 (N m s), wave moment per unit amplitude (N m / m)
+#: docs/validation/references.md#potential-flow: omega (rad/s), a44 (kg m^2), b44 (N m s), wave moment per unit amplitude (N m / m)
 CAPYTAINE = np.array([
     [5.0, 0.1383, 0.0788, 42.23],
     [6.0, 0.1324, 0.1409, 49.59],
@@ -142,7 +143,7 @@ def test_paddle_problem_obeys_reciprocity_and_energy(distance, hinge):
 def test_paddle_wave_of_the_tank_theory_is_biesels(hinge):
     """The open-water wave the theory normalises by (a unit paddle velocity's progressive mode) has the
     height-to-stroke ratio of wavemaker.biesel_ratio / flap_ratio (closed forms)."""
-    from taichi_mps.wavemaker import biesel_ratio, flap_ratio
+    from taichi_mps.theory.waves import biesel_ratio, flap_ratio
 
     T = 1.1
     om = 2 * math.pi / T
@@ -160,7 +161,7 @@ def test_the_paper_tank_reflects_the_box_waves_back():
     free roll radiates almost nothing at its natural frequency (the paddle's echo cancels it).  Far from
     such a cavity resonance, a body that hardly reflects (0.02 m x 5 mm) feels the open-water loads within
     the few per cent its weak reflection, bounced between paddle and body, makes."""
-    from taichi_mps.roll_analysis import potential_flow_decay
+    from taichi_mps.analysis.bodies import potential_flow_decay
 
     scene = load_scene("scenes/box_in_waves.yaml")
     spec = scene.bodies[0]
@@ -170,8 +171,8 @@ def test_the_paper_tank_reflects_the_box_waves_back():
     xi = potential_flow_response(tank, om, ["roll"], spec.body_mass, spec.body_inertia, 18.375, 0.0145)["roll"]
     assert math.degrees(abs(xi)) == pytest.approx(2.36, abs=0.01)
     assert tank.coefficients(om).transmission == pytest.approx(0.307, abs=0.002)
-    from taichi_mps.roll_analysis import _theory_in_waves
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.analysis.bodies import _theory_in_waves
+    from taichi_mps.theory.waves import paddle_motion
 
     theory = _theory_in_waves(tank, paddle_motion(scene), spec, spec.body_inertia, 18.375, 0.0145)
     assert theory["amplitude_deg"] == pytest.approx(2.36, abs=0.01)

@@ -9,9 +9,9 @@ import pytest
 import yaml
 from PIL import Image
 
-from taichi_mps.render import BACKGROUND, WALL_COLOUR, Renderer, _RAMP
-from taichi_mps.scene import FLUID, WALL
-from taichi_mps.simulation import init_taichi
+from taichi_mps.viz.render import BACKGROUND, WALL_COLOUR, Renderer, _RAMP
+from taichi_mps.geometry.lattice import FLUID, WALL
+from taichi_mps.run.simulation import init_taichi
 
 
 def test_renderer_draws_particles_at_their_positions():
@@ -39,7 +39,7 @@ def test_vorticity_is_drawn_on_a_diverging_ramp_symmetric_about_zero():
     """Solid-body rotation at +2 1/s (vorticity +4) in the left half of a patch and -2 1/s (vorticity
     -4) in the right: the range is -4..4, the left reads the ramp's red end, the right its blue end,
     and a value of zero its grey middle; speed keeps the sequential ramp."""
-    from taichi_mps.render import _DIVERGING, colour_range, render_state, renderer_for
+    from taichi_mps.viz.render import _DIVERGING, colour_range, render_state, renderer_for
     from helpers import box_scene
 
     init_taichi("cpu")
@@ -107,7 +107,7 @@ def test_run_writes_frames_video_plots_and_render_reproduces_a_frame(tmp_path):
 
 
 def test_materials_sponges_and_body_outline_are_drawn():
-    from taichi_mps.render import MATERIAL_COLOURS, SPONGE_BACKGROUND, annotate
+    from taichi_mps.viz.render import MATERIAL_COLOURS, SPONGE_BACKGROUND, annotate
 
     init_taichi("cpu")
     r = Renderer(4, (0.0, 0.0, 1.0, 0.5), 200, 0.05, sponges=[(0.8, 1.0)])
@@ -130,9 +130,9 @@ def test_materials_sponges_and_body_outline_are_drawn():
 def test_phases_image_and_vtk_files_from_a_body_run(tmp_path):
     import meshio
 
-    from taichi_mps.config import load_scene
-    from taichi_mps.render import phases_image, write_vtk
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.viz.render import phases_image, write_vtk
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene({"name": "ph", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.2},
                         "tank": {"length": 1.0, "height": 0.4}, "water": {"depth": 0.2},
@@ -156,9 +156,9 @@ def test_phases_image_and_vtk_files_from_a_body_run(tmp_path):
 def test_default_view_includes_the_pistons_full_retreat():
     """A 3-s wave in 0.2 m of water needs a 264-mm stroke: the frame reaches past the piston's rearmost
     position (132 mm behind x = 0), where it used to end at the tank's wall layers and lose the piston."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.render import default_view
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.viz.render import default_view
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 3.0, "water.depth": 0.2,
                                                    "wavemaker.height": 0.08, "discretisation.spacing": 0.02})
@@ -172,8 +172,8 @@ def test_default_view_includes_the_pistons_full_retreat():
 def test_a_body_that_never_rolls_is_labelled_by_its_heave():
     """The frame's label says what the body does: a roll for the box that rolls, the heave from the
     start for the cylinder that only heaves (it read "roll +0.00 deg"), "held" for a held body."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.render import body_outlines
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.viz.render import body_outlines
 
     scene = load_scene("scenes/two_bodies_flap.yaml")
     box, cyl = scene.bodies
@@ -188,8 +188,8 @@ def test_a_body_that_never_rolls_is_labelled_by_its_heave():
 def test_mooring_lines_are_drawn_from_anchor_to_fairlead_turned_with_the_body():
     """A line from (0.2, 0.0) to the box's corner 0.1 m left of and 0.05 m below G: upright its
     midpoint is painted in ``MOORING_COLOUR``; rolled 90 deg about G the fairlead is at (x + 0.05, y - 0.1)."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.render import MOORING_COLOUR, annotate, mooring_segments
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.viz.render import MOORING_COLOUR, annotate, mooring_segments
 
     scene = load_scene({"name": "m", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
                         "tank": {"length": 1.0, "height": 0.5}, "water": {"depth": 0.3},

@@ -126,7 +126,7 @@ def test_divergence_keeps_the_last_good_state(tmp_path):
 def test_a_pressure_matrix_beyond_its_capacity_stops_with_a_diagnosis(monkeypatch):
     """The packed PPE matrix holds MATRIX_ENTRIES_PER_PARTICLE entries a particle on average; a step that
     would need more stops with a DivergenceError instead of writing past the end."""
-    import taichi_mps.solver as solver
+    import taichi_mps.mps.model as solver
     from helpers import box_scene, model_for
 
     monkeypatch.setattr(solver, "MATRIX_ENTRIES_PER_PARTICLE", 4)   # the lattice needs ~20 a row
@@ -141,7 +141,7 @@ def test_a_large_cutoff_radius_gets_lists_long_enough():
     and the packed matrix are sized from the lattice's count (solver.list_capacities), so still water
     there runs instead of stopping at its first step with "particles are clustering" (as it did with 48
     fixed slots); the default lattice keeps the constants."""
-    import taichi_mps.solver as solver
+    import taichi_mps.mps.model as solver
     from helpers import box_scene, model_for
 
     assert solver.list_capacities() == (solver.MAX_NEIGHBOURS, solver.MATRIX_ENTRIES_PER_PARTICLE)
@@ -160,9 +160,9 @@ def test_a_checkpoints_neighbour_lists_load_into_another_capacity(tmp_path):
     restores: its lists are padded or cut to the model's slots, each list kept up to its count."""
     import numpy as np
 
-    from taichi_mps import checkpoint
-    from taichi_mps.config import load_scene
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.run import checkpoint
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene(json.loads(json.dumps(SCENE)), {"time.end": 0.01})
     sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
@@ -185,8 +185,8 @@ def test_a_warning_that_recurs_every_step_is_listed_a_few_times_then_counted(tmp
     """CG stopped short of its tolerance at every step (``solver.max_iterations: 1``): the summary
     and the log list the first REPEATED_WARNINGS_SHOWN steps and then one line with the count and the
     first and last step, instead of a line a step (25,000 on the paper's box in waves)."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.simulation import REPEATED_WARNINGS_SHOWN, Simulation
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.run.simulation import REPEATED_WARNINGS_SHOWN, Simulation
 
     scene = load_scene(json.loads(json.dumps(SCENE)), {"time.end": 0.01, "solver.max_iterations": 1})
     sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
@@ -204,8 +204,8 @@ def test_a_checkpoint_from_before_a_new_key_still_matches_its_scene():
     value, or a key the schema no longer has, is still reported."""
     from types import SimpleNamespace
 
-    from taichi_mps.checkpoint import scene_mismatch
-    from taichi_mps.config import load_scene
+    from taichi_mps.run.checkpoint import scene_mismatch
+    from taichi_mps.scene_checks.problems import load_scene
 
     scene = load_scene(json.loads(json.dumps(SCENE)))
     written = scene.model_dump(mode="json")
@@ -227,7 +227,7 @@ def test_state_and_restart_copies_are_the_fields_themselves():
     slots past the count are zero and never read)."""
     import numpy as np
 
-    import taichi_mps.solver as solver
+    import taichi_mps.mps.model as solver
     from helpers import box_scene, model_for
 
     scene = box_scene(0.02, length=0.6, depth=0.3)
@@ -254,10 +254,10 @@ def test_a_splash_over_the_wall_top_is_diagnosed_as_such():
     """A fluid particle put above the tank's top and past the right wall stops the step with the
     escape diagnosis, which then names the wall height; one through the floor does not."""
     import numpy as np
-    from taichi_mps.config import load_scene
-    from taichi_mps.scene import FLUID
-    from taichi_mps.simulation import Simulation
-    from taichi_mps.solver import DivergenceError
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.geometry.lattice import FLUID
+    from taichi_mps.run.simulation import Simulation
+    from taichi_mps.errors import DivergenceError
 
     data = {**SCENE, "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.1},
             "tank": {"length": 0.4, "height": 0.3}}
@@ -279,8 +279,8 @@ def test_a_missing_gpu_backend_is_warned_and_the_summary_names_the_one_that_ran(
     """``--arch cuda`` where there is no CUDA: Taichi falls back to the CPU by itself.  The run says so
     in run.log and summary.json's warnings, and the provenance records the backend that ran beside the
     one asked for (it used to record the one asked for).  On a machine with CUDA: no warning."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene(dict(SCENE, time={"dt": 0.0005, "end": 0.001}))
     sim = Simulation(scene, out_dir=tmp_path / "run", arch="cuda", frames=False)
@@ -304,8 +304,8 @@ def test_a_drop_resting_on_a_dry_deck_takes_zero_pressure():
     Dirichlet weight (0 = 0), while its number density, 0.40 n0, just above the half row's floor, kept
     it an unknown; CG broke down on it (NaN at the first step).  Such a row takes P = 0 and the step
     converges."""
-    from taichi_mps.config import load_scene
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.run.simulation import Simulation
 
     dp, theta, centre = 0.015, math.radians(-30.59), np.array([0.5, 0.3])
     scene = load_scene({"name": "deck", "discretisation": {"spacing": dp}, "time": {"dt": 1.5e-3, "end": 0.01},

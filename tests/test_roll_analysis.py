@@ -1,13 +1,12 @@
-"""Roll analyses on synthetic records with known answers, and the potential-flow numbers of REFERENCE.md 4."""
+"""Roll analyses on synthetic records with known answers, and the potential-flow numbers of docs/validation/references.md#potential-flow."""
 import math
 
 import numpy as np
 import pytest
 
-from taichi_mps.potential_flow import FloatingBox
-from taichi_mps.roll_analysis import (decay_analysis, forced_motion_coefficients, potential_flow_decay,
-                                      potential_flow_roll_amplitude, response_in_waves,
-                                      translation_decay_analysis)
+from taichi_mps.theory.potential_flow import FloatingBox
+from taichi_mps.analysis.signals import decay_analysis, translation_decay_analysis
+from taichi_mps.analysis.bodies import forced_motion_coefficients, potential_flow_decay, potential_flow_roll_amplitude, response_in_waves
 
 
 def test_decay_analysis_recovers_period_and_damping_of_a_damped_cosine():
@@ -112,7 +111,7 @@ def test_free_transient_is_separated_from_the_steady_roll(t0, t1, zeta):
     noise: the plain harmonic fit is off by up to 14 % over these windows (under two beats of 3.6 s); the
     two-part fit gets the steady amplitude within 1 %, the free period within 1 % and zeta within 0.01,
     from a natural-period guess 3 % off."""
-    from taichi_mps.roll_analysis import free_transient_model, response_with_free_transient
+    from taichi_mps.analysis.bodies import free_transient_model, response_with_free_transient
 
     omega = 2 * math.pi / 0.8
     t = np.arange(0, 10, 0.01)
@@ -140,7 +139,7 @@ def test_free_transient_is_separated_from_the_steady_roll(t0, t1, zeta):
 def test_free_transient_refuses_a_window_too_short_to_tell_the_two_apart():
     """Over 1.5 s, with the wave period and the guess both 1 s, no period of 0.8-1.25 times the guess is
     half a beat (1/3 Hz) away from the wave's; under 1.25 natural periods the window is refused first."""
-    from taichi_mps.roll_analysis import response_with_free_transient
+    from taichi_mps.analysis.bodies import response_with_free_transient
 
     t = np.arange(0, 1.51, 0.01)
     with pytest.raises(ValueError, match="separable"):
@@ -150,12 +149,12 @@ def test_free_transient_refuses_a_window_too_short_to_tell_the_two_apart():
 
 
 def test_reference_potential_flow_numbers():
-    """REFERENCE.md 4: natural period 1.03 s, radiation-only ratio 0.857 per cycle, 3.7 deg and M_B about
+    """docs/validation/references.md#potential-flow: natural period 1.03 s, radiation-only ratio 0.857 per cycle, 3.7 deg and M_B about
     1.45 N m at T = 0.8 s, from our own potential-flow solution of the paper's box (depth 0.9 m)."""
     box = FloatingBox(0.3, 0.05, 0.9, gravity=9.81)
     d = potential_flow_decay(box, 18.394, 0.36)
     assert d["period"] == pytest.approx(1.03, abs=0.005)
-    # 0.857 in REFERENCE.md comes from the table's b44, which sits 5-12 % below the 2-D radiated energy
+    # 0.857 in docs/validation/references.md comes from the table's b44, which sits 5-12 % below the 2-D radiated energy
     # flux (test_potential_flow); the 2-D damping decays a little faster
     assert d["radiation_amplitude_ratio_per_cycle"] == pytest.approx(0.847, abs=0.003)
     amp = potential_flow_roll_amplitude(box, 2 * math.pi / 0.8, 0.36, 18.394, 0.0145)
@@ -168,10 +167,10 @@ def test_analyze_bodies_reports_each_free_dof_in_waves_against_its_theory(tmp_pa
     back, and the theory names the same degrees of freedom."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
-    from taichi_mps.wavemaker import PistonMotion
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
+    from taichi_mps.theory.waves import PistonMotion
 
     scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": ["heave", "roll"],
                                                     "bodies[0].center": [1.05, 0.9]})
@@ -204,9 +203,9 @@ def test_analyze_says_when_a_record_ends_before_the_wave_has_reached_the_gauges_
     import csv
     import json
 
-    from taichi_mps.bodies import BODY_COLUMNS
+    from taichi_mps.io.columns import BODY_COLUMNS
     from taichi_mps.cli import main
-    from taichi_mps.config import load_scene
+    from taichi_mps.scene_checks.problems import load_scene
 
     scene = load_scene("scenes/box_in_waves.yaml")
     (tmp_path / "summary.json").write_text(json.dumps({"parameters": scene.model_dump(mode="json")}))
@@ -234,9 +233,9 @@ def test_a_body_released_at_its_floating_draft_reports_no_heave_decay(tmp_path):
     frequency, from the heel) is not a free heave decay, so only the draft it floats at is reported."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = load_scene("scenes/roll_decay.yaml", {"bodies[0].free": ["heave", "roll"]})
     t = np.arange(0, 3, 0.01)
@@ -260,10 +259,10 @@ def test_analyze_gives_a_circle_heaving_in_waves_its_boundary_element_theory(tmp
     tank, the gauges' wave heights."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
-    from taichi_mps.wavemaker import PistonMotion
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
+    from taichi_mps.theory.waves import PistonMotion
 
     scene = load_scene("scenes/cylinder_in_waves.yaml")
     w = scene.wavemaker
@@ -292,9 +291,9 @@ def test_analyze_gives_a_circle_heaving_in_waves_its_boundary_element_theory(tmp
 def test_the_measured_wave_rao_takes_the_nearest_gauge_upstream_of_any_section(body):
     """analyze's roll RAO on the measured wave: the gauge nearest the paddle side of the outline's
     leftmost point (0.9 m for the circle, 0.85 m for the others), for circles and polygons as for boxes."""
-    from taichi_mps.analysis import _bodies_against_measured_waves
-    from taichi_mps.config import load_scene
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.analysis.run import _bodies_against_measured_waves
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene({"name": "rao", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 10.0},
                         "tank": {"length": 3.0, "height": 0.8}, "water": {"depth": 0.4},
@@ -323,9 +322,9 @@ def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window
     (with G at the centre, GM came out 2.8e-17 m and the fit printed a free roll of 1.6e5 deg)."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies, response_with_free_transient
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies, response_with_free_transient
 
     scene = load_scene("scenes/cylinder_in_waves.yaml", {"bodies[0].free": ["heave", "roll"],
                                                          "bodies[0].center_of_gravity": [1.0, 0.3995]})
@@ -369,9 +368,9 @@ def test_a_body_that_heaves_but_never_rolls_gets_a_motion_plot_not_a_roll_plot(t
     says nothing; one left from an earlier analysis is removed), and the heave's amplitude read back."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = load_scene("scenes/cylinder_in_waves.yaml")
     omega = 2 * math.pi / scene.wavemaker.period
@@ -395,9 +394,9 @@ def test_no_roll_decay_is_read_from_a_body_in_water_given_as_blocks(tmp_path):
     (a dam-break run of this box gave a "damped period" of 0.92 s), so analyze says why it gives none."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = load_scene({"name": "dam_box", "discretisation": {"spacing": 0.01}, "time": {"dt": 5e-4, "end": 1.5},
                         "tank": {"length": 1.6, "height": 0.8},
@@ -420,9 +419,10 @@ def test_a_forced_roll_in_waves_is_not_read_as_still_water_coefficients(tmp_path
     coefficients come with a note and no potential-flow comparison; `check` warns beforehand."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene, scene_warnings
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     forced = {"bodies[0].free": [], "bodies[0].motion": {"dof": "roll", "amplitude": 5.0, "period": 0.8}}
     scene = load_scene("scenes/box_in_waves.yaml", forced)
@@ -447,9 +447,9 @@ def _drifting_box_run(tmp_path, speed, start=2.0):
     at the frequency it meets the crests; the gauges read the linear wave.  Returns (scene, omega_e)."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.wavemaker import PistonMotion
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.theory.waves import PistonMotion
 
     scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": ["surge", "heave", "roll"],
                                                     "bodies[0].center": [1.05, 0.9]})
@@ -480,7 +480,7 @@ def test_a_drifting_body_is_fitted_at_the_frequency_it_meets_the_waves(tmp_path)
     omega - k U: at 0.2 m/s the heave with the wave at its own position and the roll come back within
     1 % at that frequency, the heave in phase with that wave, and the tank theory (the body at its
     distance from the paddle) is not given."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene, omega_e = _drifting_box_run(tmp_path, 0.2)
     entry = analyze_bodies(tmp_path, scene)["box"]
@@ -498,7 +498,7 @@ def test_a_drifting_body_is_fitted_at_the_frequency_it_meets_the_waves(tmp_path)
 def test_a_body_at_rest_on_average_keeps_the_wave_frequency(tmp_path):
     """A drift of 2 mm/s (the two-body scene's) slips the phase by under a tenth of a cycle over the
     window: no encounter frequency, the tank theory given."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene, _ = _drifting_box_run(tmp_path, 0.002)
     entry = analyze_bodies(tmp_path, scene)["box"]
@@ -510,7 +510,7 @@ def test_gauges_a_drifting_body_passed_over_are_flagged_and_left_out_of_the_refl
     """The box drifting at 0.2 m/s from 1.05 m crosses the gauges at 2.0 and 2.25 m: each is flagged with
     the times the body lay over it, the reflection pair (those two) is not formed, and the upstream gauge
     at 0.6 m stays open.  Held in place, the same box flags none."""
-    from taichi_mps.analysis import analyze_run
+    from taichi_mps.analysis.run import analyze_run
 
     scene, _ = _drifting_box_run(tmp_path, 0.2)
     result = analyze_run(tmp_path, scene)
@@ -533,7 +533,7 @@ def test_the_steady_window_ends_where_a_drifting_body_reaches_the_beach(tmp_path
     """Drifting at 0.5 m/s from 2 s, the box's right side reaches the beach's toe at 4.0 m at 7.6 s: over
     the slope the depth changes and the waves shoal, so the window ends there (a run of the density-150
     box over 25 s drifted onto the beach and into the sponge)."""
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene, _ = _drifting_box_run(tmp_path, 0.5)
     entry = analyze_bodies(tmp_path, scene)["box"]
@@ -552,9 +552,9 @@ def test_a_body_struck_by_a_bore_gets_its_extremes_and_a_motion_plot(tmp_path):
     plots the track."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = load_scene({"name": "dam_body", "discretisation": {"spacing": 0.01},
                         "time": {"dt": 0.001, "end": 3.0}, "tank": {"length": 1.6, "height": 1.2},
@@ -588,10 +588,11 @@ def test_a_body_held_in_waves_gets_its_wave_loads_against_the_exciting_loads(tmp
     36.8 / 1.00 against the tank theory's 11.6 / 38.1 / 0.922, phases within 0.01 T.)"""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies, body_theory
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
+    from taichi_mps.expectations.bodies import body_theory
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene("scenes/box_in_waves.yaml", {"bodies[0].free": []})
     piston = paddle_motion(scene)
@@ -624,9 +625,9 @@ def test_a_body_held_in_a_solitary_wave_gets_its_peak_loads(tmp_path):
     in Fy from 61.2): each load's largest rise and fall from its level before the wave, and when."""
     import csv
 
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.roll_analysis import analyze_bodies
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.analysis.bodies import analyze_bodies
 
     scene = load_scene("scenes/solitary_runup.yaml", {"bodies": [{"name": "box", "size": [0.2, 0.06],
                                                                   "center": [2.0, 0.2], "density": 500.0}]})

@@ -4,7 +4,9 @@ import copy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from taichi_mps.config import ConfigError, Scene, load_scene
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene.schema import Scene
+from taichi_mps.scene_checks.problems import load_scene
 
 VALID = {"name": "t", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.1},
          "tank": {"length": 0.8, "height": 0.6}, "water": {"depth": 0.4},
@@ -119,8 +121,9 @@ SLOSHING = {"name": "s", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.0
 def test_mutated_moving_tank_scene(data):
     """The same on a rolled tank (tank.motion's keys and their checks); an accepted scene's linear theory
     and warnings are computed without an exception."""
-    from taichi_mps.config import scene_warnings
-    from taichi_mps.sloshing import TankMotionHistory, linear_response
+    from taichi_mps.scene_checks.warnings import scene_warnings
+    from taichi_mps.theory.sloshing import TankMotionHistory
+    from taichi_mps.expectations.tank import linear_response
 
     def sway(scene):
         scene["tank"]["motion"] = {"type": "sway", "amplitude": data.draw(st.floats(0.0001, 0.2)),

@@ -5,10 +5,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from taichi_mps.config import ConfigError, load_scene
-from taichi_mps.simulation import Simulation
-from taichi_mps.sloshing import (TankMotionHistory, fit_harmonic, natural_frequencies, quasi_static_roll_moment,
-                                 roll_response, sway_response)
+from taichi_mps.errors import ConfigError
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.run.simulation import Simulation
+from taichi_mps.theory.sloshing import TankMotionHistory, natural_frequencies, quasi_static_roll_moment, roll_response, sway_response
+from taichi_mps.analysis.tank import fit_harmonic
 
 ROOT = Path(__file__).resolve().parents[1]
 LENGTH, DEPTH = 0.6, 0.2
@@ -94,7 +95,7 @@ def test_a_swayed_tank_sloshes_as_linear_theory_says(tmp_path):
     assert tank["Fy"][window].mean() == pytest.approx(-weight, rel=1e-3)
     assert np.array_equal(tank["x"], [sim.model.tank_motion.pose(t)[0] for t in tank["t"]])
     # analyze: the same fits from the run directory, against the theory at each gauge
-    from taichi_mps.analysis import analyze_run
+    from taichi_mps.analysis.run import analyze_run
 
     result = analyze_run(tmp_path, scene)["tank"]
     assert result["load"]["column"] == "Fx" and abs(result["load"]["error"]) < 0.06
@@ -242,7 +243,7 @@ def test_check_previews_the_sloshing_and_a_body_in_a_moving_tank_exits_2(tmp_pat
 
 
 def test_a_tank_forced_at_a_natural_period_is_warned_of():
-    from taichi_mps.config import scene_warnings
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     T1 = float(2 * math.pi / natural_frequencies(LENGTH, DEPTH, 1)[0])
     resonant = _tank(0.02, 0.002, 1.0, {"type": "sway", "amplitude": 0.005, "period": 1.02 * T1})
@@ -252,7 +253,7 @@ def test_a_tank_forced_at_a_natural_period_is_warned_of():
 
 
 def test_frames_of_a_moving_tank_say_its_pose():
-    from taichi_mps.render import tank_caption
+    from taichi_mps.viz.render import tank_caption
 
     roll = _tank(0.02, 0.002, 1.0, {"type": "roll", "amplitude": 3.0, "period": 1.0, "ramp_periods": 0})
     assert tank_caption(roll, 0.25) == "tank roll  +3.00 deg (drawn in the tank's frame)"
@@ -265,7 +266,7 @@ def test_the_water_sloshes_freely_at_the_first_natural_period_once_the_motion_st
     at rest to 8 s, dp = 0.01.  The walls' free sloshing after the stop (analyze) has the first natural
     period of linear theory, 0.992 s; measured (to 9 s) 0.9965 and 1.001 s (+0.4 / +0.9 %), damping
     ratios 0.017 and 0.011.  The motion is at rest from the stop on, and continuous through the ramp down."""
-    from taichi_mps.analysis import analyze_run
+    from taichi_mps.analysis.run import analyze_run
 
     scene = _tank(0.01, 0.001, 8.0, {"type": "sway", "amplitude": 0.01, "period": 1.24, "ramp_periods": 1,
                                      "cycles": 3})

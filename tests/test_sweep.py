@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from taichi_mps.config import ConfigError
+from taichi_mps.errors import ConfigError
 from taichi_mps.sweep import parse_range
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,8 +55,9 @@ def test_resume_with_a_body_is_bit_identical(tmp_path):
     """Deterministic run to 0.1 s, interrupted at 0.06 s (checkpoint), resumed: the same bodies.csv.
     In one process through the Python API that ``run --resume`` calls (the CLI's own resume after a
     SIGKILL is test_robustness's)."""
-    from taichi_mps.config import load_scene, parse_set_arguments
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene.overrides import parse_set_arguments
+    from taichi_mps.run.simulation import Simulation
 
     sets = [TINY[i + 1] for i in range(0, len(TINY), 2)] + ["output.checkpoint_interval=0.06"]
     path = str(ROOT / "scenes" / "roll_decay.yaml")
@@ -94,14 +95,14 @@ def test_a_variant_with_no_steady_response_says_why_in_the_table(tmp_path, monke
     (``box.note``) instead of blank RAO cells; the other variants' rows are unchanged.  The reflection
     coefficient is gathered where the analysis gave one.  (A swept key
     other than the period: the RAO plot then draws no theory, which keeps the test short.)"""
-    import taichi_mps.analysis
+    import taichi_mps.sweep
     from taichi_mps.sweep import gather
 
     note = "no steady response: the window would start at 4.97 s and the record ends at 4 s"
     results = {0.3: {"bodies": {"box": {"waves": {"amplitude_deg": 2.0, "rao": 0.9}}},
                      "reflection": {"gauges": ["g1", "g2"], "reflection_coefficient": 0.12}},
                0.4: {"bodies": {"box": {"waves_note": note}}, "reflection": {"gauges": [], "error": "no pair"}}}
-    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+    monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     summary = gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "bodies[0].inertia", list(results), {},
@@ -119,18 +120,17 @@ def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, mon
     its heave amplitude and RAO (a roll-only table had nothing for it), and ``rao_cylinder_heave.png``
     draws them against potential flow (stubbed here: the circle's boundary elements at 180 periods take
     40 s)."""
-    import taichi_mps.analysis
-    import taichi_mps.roll_analysis
+    import taichi_mps.sweep
     from taichi_mps.sweep import gather
 
     drawn = []
-    monkeypatch.setattr(taichi_mps.roll_analysis, "potential_flow_response",
+    monkeypatch.setattr(taichi_mps.sweep, "potential_flow_response",
                         lambda box, omega, free, *args, **kw: drawn.append(omega) or {"heave": 1.0 + 0j})
 
     results = {T: {"bodies": {"cylinder": {"waves_translation": {"heave": {"amplitude": 0.01 * T, "rao": T}},
                                            "potential_flow": {"heave_rao": 0.9 * T}}}}
                for T in (0.8, 1.0, 1.2)}
-    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+    monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "cylinder_in_waves.yaml"), "wavemaker.period", list(results), {},
@@ -146,15 +146,15 @@ def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, mon
 def test_a_solitary_wave_height_sweep_gathers_the_runup_against_synolakis(tmp_path, monkeypatch):
     """``wavemaker.height`` swept for ``scenes/solitary_runup.yaml``: the table takes each gauge's crest
     and the highest edge with Synolakis's runup, and ``runup_edge.png`` plots them (analysis stubbed)."""
-    import taichi_mps.analysis
+    import taichi_mps.sweep
     from taichi_mps.sweep import gather
-    from taichi_mps.wavemaker import synolakis_runup
+    from taichi_mps.theory.waves import synolakis_runup
 
     results = {H: {"gauges": {"g100": {"crest": 1.05 * H}},
                    "runup": {"edge": {"highest": 0.7 * synolakis_runup(H, 0.2, 1 / 3)["runup"],
                                       "theory": synolakis_runup(H, 0.2, 1 / 3)}}}
                for H in (0.02, 0.03, 0.04)}
-    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+    monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "solitary_runup.yaml"), "wavemaker.height", list(results), {},
@@ -170,7 +170,7 @@ def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
     """A body held in the waves: the sweep's table takes each load's amplitude and both theories', and
     ``loads_box.png`` plots them per unit wave amplitude (a swept key other than the period draws no
     theory curve, which keeps the test short)."""
-    import taichi_mps.analysis
+    import taichi_mps.sweep
     from taichi_mps.sweep import gather
 
     results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0],
@@ -178,7 +178,7 @@ def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
                                       "potential_flow": {"exciting": {"M_B": {"amplitude": 2 * T}}},
                                       "potential_flow_tank": {"exciting": {"M_B": {"amplitude": 3 * T}}}}}}
                for T in (0.8, 1.2)}
-    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+    monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "bodies[0].inertia", list(results), {},
@@ -191,19 +191,19 @@ def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
 def test_a_held_body_period_sweep_draws_the_exciting_loads(tmp_path, monkeypatch):
     """Swept over the period, the loads plot draws potential flow's exciting loads in open water and in
     the tank (the box's eigenfunction expansion, cheap enough to draw whole)."""
-    import taichi_mps.analysis
-    import taichi_mps.potential_flow
+    import taichi_mps.sweep
+    import taichi_mps.theory.potential_flow
     from taichi_mps.sweep import gather
 
     calls = []
-    real = taichi_mps.potential_flow.FloatingBox.coefficients
-    monkeypatch.setattr(taichi_mps.potential_flow.FloatingBox, "coefficients",
+    real = taichi_mps.theory.potential_flow.FloatingBox.coefficients
+    monkeypatch.setattr(taichi_mps.theory.potential_flow.FloatingBox, "coefficients",
                         lambda self, omega: calls.append(omega) or real(self, omega))
     results = {T: {"bodies": {"box": {"wave_loads": {"window": [4.0, 10.0],
                                                      **{c: {"amplitude": 1.0, "per_wave_amplitude": 50.0}
                                                         for c in ("Fx", "Fy", "M_B")}}}}}
                for T in (0.8, 1.2)}
-    monkeypatch.setattr(taichi_mps.analysis, "analyze_run",
+    monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
                         lambda run_dir, scene: results[float(Path(run_dir).name)])
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "wavemaker.period", list(results),

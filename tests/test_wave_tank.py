@@ -18,10 +18,10 @@ number 0.34): T = 1.007 / 0.999 s, H = 0.0394 / 0.0411 m, phase +0.008 / +0.004 
 import numpy as np
 import pytest
 
-from taichi_mps.analysis import wave_statistics
-from taichi_mps.config import load_scene
-from taichi_mps.scene import FLUID, PISTON
-from taichi_mps.simulation import Simulation
+from taichi_mps.analysis.waves import wave_statistics
+from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.geometry.lattice import FLUID, PISTON
+from taichi_mps.run.simulation import Simulation
 
 SCENE = {"name": "coarse_tank", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.002, "end": 5.0},
          "solver": {"preconditioner": "multigrid"},
@@ -96,9 +96,9 @@ def test_no_fluid_lost_and_none_below_the_beach(tank_run):
 def test_sponge_damps_velocity_at_its_rate():
     """One explicit stage in a sponge: u* = u / (1 + dt phi) + dt a, phi = strength |x - x0| / length:
     the carried velocity is damped, gravity's increment is not."""
-    from taichi_mps.simulation import init_taichi
-    from taichi_mps.scene import build_particles
-    from taichi_mps.solver import MPSModel
+    from taichi_mps.run.simulation import init_taichi
+    from taichi_mps.setup.particles import build_particles
+    from taichi_mps.mps.model import MPSModel
 
     scene = load_scene({"name": "s", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 1},
                         "tank": {"length": 1.0, "height": 0.5}, "water": {"depth": 0.3}, "physics": {"viscosity": 0.0},
@@ -159,8 +159,8 @@ def test_a_flap_hinged_above_the_bottom_makes_the_target_wave(tmp_path):
     The paddle turns rigidly about its hinge and the wall below stays put."""
     import copy
 
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.scene import TANK
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.geometry.lattice import TANK
 
     scene_data = copy.deepcopy(SCENE)
     scene_data["wavemaker"].update(type="flap", hinge_height=0.1)
@@ -197,7 +197,7 @@ def test_a_solitary_wave_from_gorings_piston_keeps_its_height_and_speed(tmp_path
     them within 8 % of sqrt(g (h + H)) = 1.129 m/s (measured when written: +9.4 / -5.9 %, +40 / +73 ms,
     -4.5 %).  The wave's speed over the linear sqrt(g h) is 14 % here, so a wave travelling at the
     linear speed, a linear piston's stroke or a wave that lost its form fails it."""
-    from taichi_mps.analysis import analyze_run
+    from taichi_mps.analysis.run import analyze_run
 
     scene = load_scene({"name": "solitary", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 2.4},
                         "solver": {"preconditioner": "multigrid"}, "tank": {"length": 3.0, "height": 0.4},

@@ -1,13 +1,13 @@
-"""Wave-maker theory against REFERENCE.md section 2, and the wave analyses on synthetic signals."""
+"""Wave-maker theory against docs/validation/references.md#wave-maker, and the wave analyses on synthetic signals."""
 import math
 
 import numpy as np
 import pytest
 
-from taichi_mps.analysis import phase_lag, reflection_two_gauges, wave_statistics
-from taichi_mps.wavemaker import FlapMotion, PistonMotion, biesel_ratio, flap_ratio, group_velocity, wavenumber
+from taichi_mps.analysis.waves import phase_lag, reflection_two_gauges, wave_statistics
+from taichi_mps.theory.waves import FlapMotion, PistonMotion, biesel_ratio, flap_ratio, group_velocity, wavenumber
 
-# REFERENCE.md section 2: depth 0.9 m, g = 9.81
+# docs/validation/references.md#wave-maker: depth 0.9 m, g = 9.81
 TABLE = [  # T, k, L, kh, H/S, S (mm) for H = 0.029, group speed
     (0.7, 8.213, 0.765, 7.39, 2.0000, 14.50, 0.547),
     (0.8, 6.288, 0.999, 5.66, 1.9994, 14.50, 0.625),
@@ -126,7 +126,7 @@ def test_wave_period_is_not_shortened_by_a_rising_mean_level():
     """The paper case's 1.05 m gauge: a 14.3 mm wave of T = 0.8 s on a mean level rising 0.9 mm/s (the
     water's expansion).  Zero up-crossings about the plain mean read the period 0.9 % short there
     (0.793 s); about the running mean over one period, within 0.1 %."""
-    from taichi_mps.analysis import upcrossings
+    from taichi_mps.analysis.waves import upcrossings
 
     T, a = 0.8, 0.0143
     t = np.arange(3.3, 10.0, 0.01)
@@ -139,7 +139,8 @@ def test_wave_period_is_not_shortened_by_a_rising_mean_level():
 
 
 def test_check_warns_when_no_gauge_pair_can_separate_the_reflection():
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     over = {"wavemaker.period": 0.7, "water.depth": 0.6,
             "gauges": [{"name": "g1", "type": "elevation", "x": 0.8}, {"name": "g2", "type": "elevation", "x": 1.2}]}
@@ -149,7 +150,8 @@ def test_check_warns_when_no_gauge_pair_can_separate_the_reflection():
 
 def test_check_warns_of_a_shallow_water_wave_beyond_linear_theory():
     """Ursell number H L^2 / h^3 above 26: a 3-s, 8-cm wave in 0.2 m of water (U = 171)."""
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     steep = load_scene("scenes/wave_making.yaml", {"wavemaker.period": 3.0, "water.depth": 0.2,
                                                    "wavemaker.height": 0.08, "discretisation.spacing": 0.01})
@@ -164,7 +166,7 @@ def test_runup_theory_is_keller_and_kellers_standing_wave_on_a_plane_beach():
 
     from scipy.special import j0, j1
 
-    from taichi_mps.analysis import bessel_j, runup_amplification
+    from taichi_mps.theory.waves import bessel_j, runup_amplification
 
     for x in (0.0, 0.7, 3.3, 12.0, 55.0):
         assert bessel_j(0, x) == pytest.approx(j0(x), abs=1e-13) and bessel_j(1, x) == pytest.approx(j1(x), abs=1e-13)
@@ -181,7 +183,7 @@ def test_runup_statistics_of_a_swash_are_its_crests_and_troughs():
     """An edge ``m + A sin(omega t)`` with a slow rise: runup m + A, rundown m - A, amplitude A."""
     import math
 
-    from taichi_mps.analysis import runup_statistics
+    from taichi_mps.analysis.waves import runup_statistics
 
     t = np.arange(0.0, 12.0, 0.005)
     T, A, m = 1.5, 0.03, 0.004
@@ -195,8 +197,8 @@ def test_runup_statistics_of_a_swash_are_its_crests_and_troughs():
 
 def test_runup_without_a_wavemaker_reports_the_highest_edge(tmp_path):
     """No waves to compare with (a body dropped near a beach, say): the highest edge and its time."""
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.config import load_scene
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.scene_checks.problems import load_scene
 
     scene = load_scene({"name": "r", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 1.0},
                         "tank": {"length": 2.0, "height": 0.6}, "water": {"depth": 0.3},
@@ -215,9 +217,9 @@ def test_analyze_a_wave_tank_without_a_beach(tmp_path):
     """A piston tank ending in a sponge (no beach, so no runup gauge): the gauges' waves and the
     two-gauge reflection, from a record of the linear theory's own progressive wave (it crashed on the
     missing beach until 2026-12-21)."""
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.config import load_scene
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 8.0},
                         "tank": {"length": 4.0, "height": 0.6}, "water": {"depth": 0.3},
@@ -243,9 +245,9 @@ def test_analysis_json_is_strict_json_when_a_record_has_no_waves(tmp_path):
     where there is no number."""
     import json
 
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.config import load_scene
-    from taichi_mps.probes import write_json_atomic
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.io.files import write_json_atomic
 
     scene = load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 1.0},
                         "tank": {"length": 4.0, "height": 0.6}, "water": {"depth": 0.3},
@@ -273,8 +275,9 @@ def test_the_reflection_pair_has_open_water_between_its_gauges():
     cylinder scene's gauges at 0.5 m and 1.6 m, the cylinder at 1.0 m) gave a coefficient of 1.10."""
     from types import SimpleNamespace
 
-    from taichi_mps.analysis import reflection_gauge_pairs
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.theory.waves import reflection_gauge_pairs
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     biw = load_scene("scenes/box_in_waves.yaml")
     names = [(a.name, b.name) for a, b in reflection_gauge_pairs(biw.gauges, biw.bodies)]
@@ -295,7 +298,7 @@ def test_goring_piston_moves_with_the_solitary_wave_at_its_face():
     own face, the integrated displacement has that derivative, it starts and ends at 0.2 % of its peak
     speed, and its stroke is within 1 % of 4 sqrt(H h / 3) (the small-amplitude limit; the exact integral
     is smaller by the h + eta in the denominator)."""
-    from taichi_mps.wavemaker import SolitaryMotion
+    from taichi_mps.theory.waves import SolitaryMotion
 
     m = SolitaryMotion(0.04, 0.2, 9.81)
     assert m.celerity == pytest.approx(math.sqrt(9.81 * 0.24)) and m.kappa == pytest.approx(math.sqrt(3 * 0.04 / (4 * 0.008)))
@@ -315,7 +318,7 @@ def test_goring_piston_moves_with_the_solitary_wave_at_its_face():
 def test_synolakis_runup_law_and_breaking_criterion():
     """R / h = 2.831 sqrt(cot b) (H / h)^(5/4): on a 1:3 beach, H/h = 0.2 runs up 0.6558 h; the criterion
     0.818 (cot b)^(-10/9) is 0.2413 there, and on Synolakis's 1:19.85 beach 0.0296."""
-    from taichi_mps.wavemaker import synolakis_runup
+    from taichi_mps.theory.waves import synolakis_runup
 
     law = synolakis_runup(0.04, 0.2, 1 / 3)
     assert law["runup"] == pytest.approx(0.2 * 2.831 * math.sqrt(3) * 0.2 ** 1.25, rel=1e-12)
@@ -332,7 +335,8 @@ def test_synolakis_runup_law_and_breaking_criterion():
     ({"type": "piston", "height": 0.04}, "wavemaker.period", "regular waves need a period"),
 ])
 def test_a_solitary_wave_scene_is_checked(wavemaker, key, words):
-    from taichi_mps.config import ConfigError, load_scene
+    from taichi_mps.errors import ConfigError
+    from taichi_mps.scene_checks.problems import load_scene
 
     with pytest.raises(ConfigError) as err:
         load_scene({"name": "s", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.001, "end": 1.0},
@@ -341,7 +345,8 @@ def test_a_solitary_wave_scene_is_checked(wavemaker, key, words):
 
 
 def test_check_warns_of_a_solitary_wave_that_breaks_on_the_beach_or_a_run_too_short():
-    from taichi_mps.config import load_scene, scene_warnings
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.scene_checks.warnings import scene_warnings
 
     base = {"name": "s", "discretisation": {"spacing": 0.005}, "time": {"dt": 0.0005, "end": 4.5},
             "tank": {"length": 4.3, "height": 0.6}, "water": {"depth": 0.2},
@@ -361,10 +366,10 @@ def test_analyze_a_solitary_wave_record_against_boussinesq_and_synolakis(tmp_pat
     a box held over the 2.0-m gauge that gauge is flagged and the celerity taken from the other two."""
     import csv
 
-    from taichi_mps.analysis import analyze_run
-    from taichi_mps.bodies import BODY_COLUMNS
-    from taichi_mps.config import load_scene
-    from taichi_mps.wavemaker import paddle_motion
+    from taichi_mps.analysis.run import analyze_run
+    from taichi_mps.io.columns import BODY_COLUMNS
+    from taichi_mps.scene_checks.problems import load_scene
+    from taichi_mps.theory.waves import paddle_motion
 
     scene = load_scene("scenes/solitary_runup.yaml")
     motion = paddle_motion(scene)

@@ -30,7 +30,7 @@ def run_case(name, extra=None):
     """(t, theta_deg, M_B) arrays of a case, run in this process (``extra``: more overrides)."""
     import numpy as np
 
-    from taichi_mps.simulation import Simulation
+    from taichi_mps.run.simulation import Simulation
 
     scene, overrides = CASES[name]
     sim = Simulation.from_file(ROOT / scene, overrides={**overrides, **(extra or {})}, deterministic=True)

@@ -1,0 +1,702 @@
+"""A run: a model advanced to ``time.end`` with a fixed ``dt`` (or an adaptive, Courant-limited one), with
+writers and callbacks on schedules.
+
+``Simulation`` owns the output side (run directory, progress line, summary); ``MPSModel`` owns the
+physics.  Use it from scripts::
+
+    sim = Simulation.from_file("scenes/still_water.yaml", overrides={"time.end": 0.5})
+    sim.add_callback(lambda s: print(s.time), interval=0.1)
+    sim.run()
+    state = sim.state()            # numpy copies: position, velocity, pressure, ...
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time as _time
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+import taichi as ti
+
+from taichi_mps import __version__
+from taichi_mps.analysis.run import analyze_run
+from taichi_mps.errors import ConfigError, DivergenceError
+from taichi_mps.expectations.hydrostatics import hydrostatics
+from taichi_mps.io.columns import BODY_COLUMNS, DIAGNOSTIC_COLUMNS, MOORING_COLUMNS, TANK_COLUMNS
+from taichi_mps.io.files import CsvWriter, truncate_csv, write_json_atomic
+from taichi_mps.mps.model import MPSModel
+from taichi_mps.run import checkpoint, frontend_cache
+from taichi_mps.run.probes import diagnostics, evaluate_gauges
+from taichi_mps.run.tank_load import TankLoad
+from taichi_mps.scene.overrides import apply_overrides
+from taichi_mps.scene.schema import Scene
+from taichi_mps.scene_checks.problems import load_scene, validate
+from taichi_mps.scene_checks.warnings import scene_warnings
+from taichi_mps.setup.particles import build_particles
+from taichi_mps.theory.waves import paddle_motion
+from taichi_mps.viz.plots import plot_run
+from taichi_mps.viz.render import phases_image, render_state, renderer_for, save_png, save_snapshot, write_video
+
+_ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
+
+
+#: warnings that can recur every step are logged this many times each, then counted (Simulation._warn_each_step)
+REPEATED_WARNINGS_SHOWN = 5
+
+
+def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
+    """(Re)initialise Taichi in float64 with the offline kernel cache on, its frontend's source reads
+    and excerpts memoised (:mod:`taichi_mps.frontend_cache`), and Taichi's own control-flow-graph
+    optimisation of its IR off (``cfg_optimization``: store forwarding and dead-store elimination
+    across the kernel, which LLVM does again after it): it cuts the cold compile by about a third and
+    changes neither the step's cost nor its results (docs/performance.md).
+    ``TAICHI_MPS_CFG_OPTIMIZATION=1`` turns it back on."""
+    frontend_cache.install()
+    kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN,
+                  cfg_optimization=os.environ.get("TAICHI_MPS_CFG_OPTIMIZATION", "0") == "1")
+    if threads:
+        kwargs["cpu_max_num_threads"] = int(threads)
+    ti.init(**kwargs)
+    return running_arch()
+
+
+def running_arch() -> str:
+    """The backend Taichi runs on now, in ``--arch``'s words (``cpu``, ``cuda``, ``vulkan``): where the
+    one asked for is missing (no GPU, no driver) Taichi falls back to the CPU."""
+    arch = ti.lang.impl.current_cfg().arch
+    return "cpu" if arch in (ti.x64, ti.arm64) else str(arch).split(".")[-1]
+
+
+def _git_commit() -> Optional[str]:
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None
+    except Exception:
+        return None
+
+
+class Schedule:
+    """Every ``interval`` seconds of simulated time (every step when ``interval`` is None).
+
+    With a fixed step it fires every ``round(interval / dt)`` steps, counted from step 0, or, given
+    ``step`` (the step count at ``now``, after a change of dt), from the step nearest the next time
+    ``k * interval``; with an adaptive step it fires at the times ``k * interval``, which the step is cut
+    to land on exactly (:meth:`Simulation.next_dt`)."""
+
+    def __init__(self, interval: Optional[float], dt: float, adaptive: bool, now: float = 0.0,
+                 step: Optional[int] = None):
+        self.interval = interval
+        self.adaptive = adaptive
+        self.every = 1 if interval is None else max(1, int(round(interval / dt)))
+        self.next_time = math.inf if interval is None else (math.floor(now / interval + 1e-9) + 1) * interval
+        self.origin = 0
+        if step is not None and interval is not None:
+            self.origin = (step + max(1, int(round((self.next_time - now) / dt)))) % self.every
+
+    def due(self, step: int, time: float) -> bool:
+        """Whether the schedule fires after ``step`` at ``time`` (call once per step)."""
+        if self.interval is None:
+            return True
+        if not self.adaptive:
+            return (step - self.origin) % self.every == 0
+        if time >= self.next_time - 1e-9 * self.interval:
+            self.next_time = (round(time / self.interval) + 1) * self.interval
+            return True
+        return False
+
+
+class Simulation:
+    """Advance ``scene`` with its ``dt`` (fixed, or adaptive with ``time.adaptive``); write the run
+    directory if ``out_dir`` is given."""
+
+    def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
+                 threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
+                 resume: bool = False, frames: bool = True):
+        self.scene = scene
+        #: the backend asked for and the one Taichi runs on (the CPU where a GPU backend is missing)
+        self.arch_requested = arch
+        self.threads = threads
+        self.echo = echo
+        self.deterministic = deterministic
+        self.arch = init_taichi(arch, threads)
+        self.particles = build_particles(scene)
+        # deterministic: every loop (reductions included) runs serially, in particle order
+        self.model = MPSModel(scene, self.particles, serial=True if deterministic else None)
+        self.dt = scene.time.dt
+        self.stop_time = scene.time.end
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.status = "created"
+
+        self.warnings: list[str] = list(scene_warnings(scene))
+        if self.arch != arch:
+            self.warnings.insert(0, f"arch = {arch!r}: not available on this machine; Taichi fell back to "
+                                    f"{self.arch!r}, so this run's timings are the {self.arch.upper()}'s")
+        self.diagnosis: Optional[str] = None
+        self.history: dict[str, list] = {"t": []}
+        self.callbacks: list[tuple[Callable, int]] = []
+        self._cg_iterations: list[int] = []
+        self._cg_residual_max = 0.0
+        self._wall_time = 0.0
+        #: the step count this process started from (non-zero after ``resume``); ``_wall_time`` and the
+        #: CG statistics cover the steps since then
+        self._steps_at_start = 0
+        self._dt_taken: list[float] = []
+        self._courant_warned = False
+        #: per kind of warning that can recur every step: its count and first and last step
+        self._repeated_warnings: dict[str, dict[str, int]] = {}
+        self._log = None
+        self._gauge_writer = None
+        self._diag_writer = None
+        self._body_writer = None
+        self._mooring_writer = None
+        self._tank_writer = None
+        #: a moving tank (tank.motion): the fluid's load on it (sloshing.TankLoad) and ``tank.csv``'s columns
+        self.tank_load = None
+        self.tank_history: dict[str, list] = {}
+        if self.model.tank_motion is not None:
+
+            self.tank_load = TankLoad(scene, self.particles, self.model.tank_motion, self.model.particle_area)
+        #: per body name: {column: list} sampled at the output interval
+        self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
+        #: per moored body, per line: the ``moorings.csv`` columns at every output time
+        self.mooring_history: dict[str, dict[int, dict[str, list]]] = {
+            b.name: {} for b in self.model.bodies if b.spec.moorings}
+        self._make_schedules()
+        self.frames = frames and out_dir is not None
+        self.renderer = None
+        self.frame_time_s = 0.0
+        self.frame_count = 0
+        self._last_good = None
+        self._stop_requested = None
+        self._state_copy = None
+        self._state_step = -1
+        self.resumed_from = None
+        if self.out_dir is not None:
+            (self.out_dir / "snapshots").mkdir(parents=True, exist_ok=True)
+            if self.frames:
+
+                (self.out_dir / "frames").mkdir(parents=True, exist_ok=True)
+                self.renderer = renderer_for(scene, self.model.n)
+        if resume:
+            if self.out_dir is None:
+                raise ConfigError([("--resume", None, "needs the run directory to resume")])
+            self._resume()
+            self._make_schedules()
+        else:
+            if self.out_dir is not None:
+                self._open_outputs()
+            self._record_outputs()
+            self._write_frame()
+        self._last_good = checkpoint.capture(self)
+
+    @classmethod
+    def from_file(cls, path: str | Path, overrides: Optional[dict] = None, **kwargs) -> "Simulation":
+        return cls(load_scene(path, overrides), **kwargs)
+
+    # ------------------------------------------------------------------ state and schedules
+    @property
+    def time(self) -> float:
+        return self.model.time
+
+    @property
+    def steps(self) -> int:
+        return self.model.step_count
+
+    def state(self) -> dict:
+        """Numpy copies of the particle state (positions, velocities, pressure, number density, ...)."""
+        return self.model.state()
+
+    def _current_state(self) -> dict:
+        """One numpy copy per step, shared by the writers that fall on the same step (read-only use)."""
+        if self._state_step != self.steps or self._state_copy is None:
+            self._state_copy = self.model.state()
+            self._state_step = self.steps
+        return self._state_copy
+
+    def histories(self) -> dict[str, np.ndarray]:
+        """Gauge histories sampled at the output interval, as numpy arrays keyed by gauge name."""
+        return {k: np.asarray(v, dtype=float) for k, v in self.history.items()}
+
+    def add_callback(self, fn: Callable[["Simulation"], None], interval: Optional[float] = None):
+        """Call ``fn(sim)`` every ``interval`` seconds of simulated time (every step if None)."""
+        self.callbacks.append((fn, Schedule(interval, self.dt, self.adaptive, self.time)))
+
+    @property
+    def adaptive(self) -> bool:
+        return self.scene.time.adaptive
+
+    def _make_schedules(self, anchor: bool = False):
+        """The writers' and callbacks' schedules; ``anchor``: counted from the current step (after a
+        change of dt), not from step 0."""
+        out, now = self.scene.output, self.time
+        step = self.steps if anchor else None
+        self._outputs = Schedule(out.interval, self.dt, self.adaptive, now, step)
+        self._frames = Schedule(out.frames.interval, self.dt, self.adaptive, now, step)
+        self._checkpoints = Schedule(out.checkpoint_interval, self.dt, self.adaptive, now, step)
+        self.callbacks = [(fn, Schedule(s.interval, self.dt, self.adaptive, now, step)) for fn, s in self.callbacks]
+
+    def next_dt(self, target: float = math.inf) -> float:
+        """The next step: ``time.dt``, or with ``time.adaptive`` ``min(time.dt, courant * dp / max speed)``
+        (the fastest fluid particle after the last step), cut to land on the next output, frame,
+        checkpoint or callback time or on ``target``; a remainder under two steps is split in halves, so
+        no sliver step follows.  Raises :class:`DivergenceError` below ``time.dt_min``."""
+        if not self.adaptive:
+            self.model.dt_limit = self.dt
+            return self.dt
+        t = self.scene.time
+        dt = self.dt
+        speed = self.model.max_speed
+        if speed > 0.0:
+            dt = min(dt, t.courant * self.scene.spacing / speed)
+        dt_min = t.smallest_step
+        if dt < dt_min:
+            raise DivergenceError(f"step {self.steps}, t = {self.time:.5g} s: the adaptive step {dt:.3g} s fell below "
+                                  f"time.dt_min = {dt_min:.3g} s (max speed {speed:.3g} m/s)")
+        self.model.dt_limit = dt
+        events = [target, self._outputs.next_time, self._frames.next_time, self._checkpoints.next_time]
+        events += [s.next_time for _, s in self.callbacks]
+        remaining = min(events) - self.time
+        if remaining <= dt * (1.0 + 1e-9):
+            return remaining
+        if remaining < 2.0 * dt:
+            return 0.5 * remaining
+        return dt
+
+    # ------------------------------------------------------------------ changing parameters between runs
+    #: keys that take effect at the next step; everything else is compiled into the kernels
+    RUNTIME_KEYS = ("time.dt", "time.end", "time.adaptive", "time.courant", "time.dt_min", "solver.tolerance",
+                    "solver.max_iterations", "wavemaker.height", "wavemaker.period", "bodies[i].mass",
+                    "bodies[i].inertia", "bodies[i].free", "sponges[i].strength", "output.*")
+
+    def set_parameter(self, key: str, value):
+        """Change a parameter between ``run`` calls, e.g. ``sim.set_parameter("wavemaker.height", 0.04)``.
+
+        Allowed: ``time.dt``, ``time.end``, ``time.adaptive``, ``.courant``, ``.dt_min``, ``solver.tolerance``,
+        ``solver.max_iterations``, ``wavemaker.height``
+        and ``wavemaker.period`` (the piston continues from its current phase-free formula, so a change makes
+        a jump unless made at a zero of the motion), ``bodies[i].mass``, ``.inertia``, ``.free``,
+        ``sponges[i].strength`` and any ``output.*`` key.  Physical constants, the discretisation and the
+        geometry are compiled into the kernels or the particles: changing them needs a new Simulation
+        (:class:`ConfigError` says so).  The new scene is validated as a whole; ``summary.json`` records it."""
+
+
+        generic = re.sub(r"\[\d+\]", "[i]", key)
+        allowed = generic in self.RUNTIME_KEYS or generic.startswith("output.")
+        if not allowed:
+            raise ConfigError([(key, value, "fixed for the life of a Simulation (compiled into the kernels or the "
+                                "particles); build a new Simulation to change it. Changeable: "
+                                + ", ".join(self.RUNTIME_KEYS))])
+        scene = validate(apply_overrides(self.scene.model_dump(mode="json"), {key: value}))
+        self.scene = scene
+        self.model.scene = scene
+        self.dt = scene.time.dt
+        self.stop_time = scene.time.end
+        self._make_schedules(anchor=True)
+        if generic.startswith("wavemaker.") and scene.wavemaker is not None:
+
+            self.model.piston = paddle_motion(scene)
+        if generic.startswith("sponges["):
+            self.model.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
+            self.model.has_sponges = any(st > 0 for _, _, st in self.model.sponges)
+            self.model.update_sponges()
+        if generic.startswith("bodies["):
+            for body, spec in zip(self.model.bodies, scene.bodies):
+                body.spec = spec
+                body.mass = spec.body_mass
+                body.inertia = spec.body_inertia
+        self.log(f"parameter {key} = {value!r} from t = {self.time:.6g} s")
+        self.write_summary()
+
+    # ------------------------------------------------------------------ outputs
+    def log(self, message: str):
+        if self.echo:
+            print(message, file=sys.stderr, flush=True)
+        if self._log is not None:
+            self._log.write(message + "\n")
+            self._log.flush()
+
+    def _open_outputs(self):
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        self._log = open(self.out_dir / "run.log", "w")
+        names = [g.name for g in self.scene.gauges]
+        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names)
+        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS)
+        if self.model.bodies:
+            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS)
+        if self._moored:
+            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS)
+        if self.tank_load is not None:
+            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS)
+        c = self.particles.count
+        self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
+                 f"dt = {self.dt}, end = {self.stop_time}")
+        for w in self.warnings:             # the scene's (those of `check`) and the backend's
+            self.log("warning: " + w)
+        self.write_summary()
+
+    def _resume(self):
+        try:
+            state = checkpoint.read(self.out_dir)
+        except (FileNotFoundError, ValueError) as exc:
+            raise ConfigError([("--resume", str(self.out_dir), str(exc))]) from None
+        mismatch = checkpoint.scene_mismatch(self, state)
+        if mismatch:
+            raise ConfigError([("--resume", str(self.out_dir), "the scene differs from the checkpoint's: "
+                                + "; ".join(mismatch[:5]))])
+        checkpoint.restore(self, state)
+        self.resumed_from = self.time
+        self._steps_at_start = self.steps
+        half = 0.5 * self.dt
+        rows = truncate_csv(self.out_dir / "gauges.csv", self.time + half)
+        truncate_csv(self.out_dir / "diagnostics.csv", self.time + half)
+        if self.model.bodies:
+            for row in truncate_csv(self.out_dir / "bodies.csv", self.time + half):
+                hist = self.body_history.setdefault(row["body"], {})
+                for k, v in row.items():
+                    if k != "body":
+                        hist.setdefault(k, []).append(float(v))
+            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS, append=True)
+        if self._moored:
+            for row in truncate_csv(self.out_dir / "moorings.csv", self.time + half):
+                self._keep_mooring_row(row)
+            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS, append=True)
+        if self.tank_load is not None:
+            for row in truncate_csv(self.out_dir / "tank.csv", self.time + half):
+                for k, v in row.items():
+                    self.tank_history.setdefault(k, []).append(float(v))
+            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS, append=True)
+            if self.tank_load.saved().size == 0:       # a checkpoint without the previous row's moments
+                self.tank_load.reset(self._current_state(), self.time)
+        for row in rows:
+            for k, v in row.items():
+                self.history.setdefault(k, []).append(float(v))
+        self._log = open(self.out_dir / "run.log", "a")
+        names = [g.name for g in self.scene.gauges]
+        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names, append=True)
+        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS, append=True)
+        self.log(f"resumed from the checkpoint at t = {self.time:.6g} s (step {self.steps})")
+        self.write_summary()
+
+    def render_frame(self, colour_by: str = "speed", width: Optional[int] = None) -> np.ndarray:
+        """The current state as an RGB array (height, width, 3), as the frames are drawn."""
+
+        renderer = self.renderer
+        if renderer is None or (width and width != renderer.width):
+            renderer = renderer_for(self.scene, self.model.n, width)
+            if self.renderer is None:
+                self.renderer = renderer
+        return render_state(renderer, self.scene, self._current_state(), self.time, colour_by)
+
+    def _write_frame(self):
+        """Snapshot (always, with a run directory) and frame (unless frames are off) at the frame interval."""
+        if self.out_dir is None:
+            return
+
+        t0 = _time.perf_counter()
+        if self.adaptive:
+            index = int(round(self.time / self.scene.output.frames.interval))
+        else:
+            index = int(round(self.steps / self._frames.every))
+        save_snapshot(self.out_dir / "snapshots" / f"snapshot_{index:05d}.npz", self._current_state(), self.time)
+        if self.frames:
+            save_png(self.out_dir / "frames" / f"frame_{index:05d}.png", self.render_frame())
+        self.frame_time_s += _time.perf_counter() - t0
+        self.frame_count += 1
+
+    def finish(self):
+        """Video and plots from what the run wrote (called by the CLI at the end of a run)."""
+        if self.out_dir is None:
+            return
+
+        if self.frames:
+            video = write_video(self.out_dir, 1.0 / self.scene.output.frames.interval)
+            if video:
+                self.log(f"video: {video}")
+        for path in plot_run(self.out_dir, self.scene):
+            self.log(f"plot: {path}")
+        if self.model.bodies or self.tank_load is not None:
+            self._finish_analysis()
+        if self.frame_count:
+            what = "frames" if self.frames else "snapshots (no frames rendered)"
+            cost = "snapshot + render + PNG" if self.frames else "snapshot"
+            self.log(f"{what}: {self.frame_count}, {self.frame_time_s / self.frame_count * 1e3:.1f} ms each "
+                     f"({cost}); steps: {self._wall_time / max(self.steps - self._steps_at_start, 1) * 1e3:.2f} ms each")
+
+    def _finish_analysis(self):
+        """``analyze`` at the end of a run with bodies or a moving tank (roll analyses and plots; the
+        sloshing against theory), and with bodies in regular waves the phase image."""
+
+        try:
+            analyze_run(self.out_dir, self.scene)
+            self.log(f"analysis: {self.out_dir / 'analysis.json'}")
+            w = self.scene.wavemaker
+            if (self.model.bodies and w is not None and w.wave == "regular"
+                    and self.time >= w.period + self.scene.output.frames.interval):
+                self.log(f"phases: {phases_image(self.out_dir, self.scene)}")
+        except Exception as exc:          # an analysis problem must not fail a finished run
+            self._warn(f"end-of-run analysis failed: {exc}")
+
+    def write_checkpoint(self, state: Optional[dict] = None):
+        """Write ``checkpoints/latest.npz`` (the current state, or a captured one)."""
+        if self.out_dir is not None:
+            path = checkpoint.write(self.out_dir, state if state is not None else checkpoint.capture(self))
+            self.log(f"checkpoint at t = {float((state or {}).get('time', self.time)):.6g} s: {path}")
+
+    def _record_outputs(self):
+        state = self._current_state()
+        gauges = evaluate_gauges(self.scene, state)
+        self.history["t"].append(self.time)
+        for k, v in gauges.items():
+            self.history.setdefault(k, []).append(v)
+        if self._gauge_writer is not None:
+            self._gauge_writer.write({"t": self.time, **gauges})
+            self._diag_writer.write({"t": self.time, **diagnostics(self.scene, self.model, state)})
+        if self.tank_load is not None:
+            row = self.tank_load.row(state, self.time)
+            for k, v in row.items():
+                self.tank_history.setdefault(k, []).append(v)
+            if self._tank_writer is not None:
+                self._tank_writer.write(row)
+        for body in self.model.bodies:
+            row = body.row(self.time)
+            hist = self.body_history[body.name]
+            for k, v in row.items():
+                if k != "body":
+                    hist.setdefault(k, []).append(v)
+            if self._body_writer is not None:
+                self._body_writer.write(row)
+            if body.spec.moorings:
+                for line in body.mooring_rows(self.time):
+                    self._keep_mooring_row(line)
+                    if self._mooring_writer is not None:
+                        self._mooring_writer.write(line)
+
+    def _keep_mooring_row(self, row: dict):
+        """Append one ``moorings.csv`` row (as written, or as read back on resume) to the histories."""
+        hist = self.mooring_history[row["body"]].setdefault(int(row["line"]), {})
+        for k in MOORING_COLUMNS:
+            if k not in ("body", "line"):
+                hist.setdefault(k, []).append(float(row[k]))
+
+    @property
+    def _moored(self) -> bool:
+        return any(b.spec.moorings for b in self.model.bodies)
+
+    def mooring_histories(self) -> dict[str, dict[int, dict[str, np.ndarray]]]:
+        """Per moored body, per line (numbered as in its ``moorings``): the columns of ``moorings.csv``
+        (t, tension, length, Fx, Fy, M) as arrays, kept whether or not the run writes a directory."""
+        return {name: {j: {k: np.asarray(v, dtype=float) for k, v in h.items()} for j, h in lines.items()}
+                for name, lines in self.mooring_history.items()}
+
+    def body_histories(self) -> dict[str, dict[str, np.ndarray]]:
+        """Per body: the columns of ``bodies.csv`` (t, x, y, theta_deg, u, v, omega, Fx, Fy, M_B) as arrays."""
+        return {name: {k: np.asarray(v, dtype=float) for k, v in h.items()} for name, h in self.body_history.items()}
+
+    def summary(self) -> dict:
+        its = self._cg_iterations
+        return {
+            "scene": self.scene.name,
+            "status": self.status,
+            "diagnosis": self.diagnosis,
+            "parameters": self.scene.model_dump(mode="json"),
+            "particles": self.particles.count,
+            "dt": self.dt,
+            "adaptive_dt": {"courant": self.scene.time.courant, "min": float(min(self._dt_taken)),
+                            "max": float(max(self._dt_taken)), "mean": float(np.mean(self._dt_taken))}
+            if self.adaptive and self._dt_taken else None,
+            "steps": self.steps,
+            "t_end": self.time,
+            "wall_time_s": self._wall_time,
+            "steps_run": self.steps - self._steps_at_start,
+            "cg_iterations_mean": float(np.mean(its)) if its else 0.0,
+            "cg_iterations_max": int(np.max(its)) if its else 0,
+            "cg_residual_max": self._cg_residual_max,
+            "warnings": self.warnings + self._repeated_warning_lines(),
+            "resumed_from": self.resumed_from,
+            "frames": {"count": self.frame_count, "ms_per_frame": self.frame_time_s / self.frame_count * 1e3
+                       if self.frame_count else None},
+            "derived": {
+                "n0": self.model.n0,
+                "lambda": self.model.constants.lam,
+                "laplacian_scale": self.model.constants.laplacian_scale,
+                "surface_asymmetry0": self.model.constants.surface_asymmetry0,
+                "cutoff_radius": self.scene.cutoff_radius,
+                **self._derived_bodies(),
+            },
+            "provenance": {
+                "package_version": __version__,
+                "git_commit": _git_commit(),
+                "float_precision": "float64",
+                "arch": self.arch,
+                "arch_requested": self.arch_requested,
+                "threads": self.threads,
+                "serial_loops": self.model.serial,
+                "deterministic": self.deterministic,
+                "taichi_version": ".".join(map(str, ti.__version__)),
+            },
+        }
+
+    def _derived_bodies(self) -> dict:
+        if not self.model.bodies:
+            return {}
+        out = {}
+        for body in self.model.bodies:
+            out[body.name] = {"mass": body.mass, "inertia": body.inertia, "added_mass_estimate": list(body.added_mass),
+                              "particles": body.end - body.start,
+                              "hydrostatics": hydrostatics(body.spec, self.scene)}
+        return {"bodies": out}
+
+    def write_summary(self):
+        if self.out_dir is not None:
+            write_json_atomic(self.out_dir / "summary.json", self.summary())
+
+    def close(self):
+        for w in (self._gauge_writer, self._diag_writer, self._body_writer, self._mooring_writer, self._tank_writer):
+            if w is not None:
+                w.close()
+        if self._log is not None:
+            self._log.close()
+            self._log = None
+
+    # ------------------------------------------------------------------ the loop
+    def _warn(self, message: str):
+        self.warnings.append(message)
+        self.log("warning: " + message)
+
+    def _warn_each_step(self, kind: str, message: str):
+        """A warning that can recur every step (``kind`` names it): the first REPEATED_WARNINGS_SHOWN
+        are logged and kept as they come, the rest only counted, and :meth:`summary` adds one line
+        with the count and the steps of the first and last (so a run of 25,000 such steps writes a
+        summary of a few lines, not 25,000)."""
+        seen = self._repeated_warnings.setdefault(kind, {"count": 0, "first": self.steps, "last": self.steps})
+        seen["count"] += 1
+        seen["last"] = self.steps
+        if seen["count"] <= REPEATED_WARNINGS_SHOWN:
+            self._warn(message)
+        if seen["count"] == REPEATED_WARNINGS_SHOWN:
+            self.log(f"warning: {kind}: {REPEATED_WARNINGS_SHOWN} steps so far; further ones are counted in the summary")
+
+    def _repeated_warning_lines(self) -> list[str]:
+        return [f"{kind}: {seen['count']} steps in all, steps {seen['first']} to {seen['last']} (the first "
+                f"{REPEATED_WARNINGS_SHOWN} listed above)"
+                for kind, seen in self._repeated_warnings.items() if seen["count"] > REPEATED_WARNINGS_SHOWN]
+
+    def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
+        """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
+        (``completed``, ``diverged`` or ``interrupted``).  May be called again to continue."""
+        target = self.stop_time if until is None else until
+        if steps is None and not self.adaptive:
+            steps = max(0, int(round((target - self.time) / self.dt)))
+        elif steps is not None:
+            target = math.inf
+        self.status = "running"
+        start = _time.perf_counter()
+        last_progress = start
+        progress_every = self.scene.output.progress_interval_s
+        steps_at_progress, time_at_progress = self.steps, self.time
+        total_steps = self.steps + steps if steps is not None else None
+        courant_warning = max(0.2, 1.25 * self.scene.time.courant) if self.adaptive else 0.2
+        previous_handlers = self._install_signal_handlers()
+        try:
+            while (self.steps < total_steps if total_steps is not None
+                   else self.time < target - 1e-9 * self.dt):
+                if self._stop_requested:
+                    raise KeyboardInterrupt
+                dt = self.next_dt(target)
+                self.model.step(dt)
+                self._dt_taken.append(dt)
+                self._cg_iterations.append(self.model.last_cg_iterations)
+                self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
+                if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
+                    self._warn_each_step(
+                        "CG short of the tolerance",
+                        f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
+                        f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
+                if self.model.last_courant > courant_warning and not self._courant_warned:
+                    self._courant_warned = True
+                    c = self.model.last_courant
+                    below = dt * courant_warning / c
+                    below = math.floor(below / 10 ** math.floor(math.log10(below) - 1)) * 10 ** math.floor(math.log10(below) - 1)
+                    advice = ("" if self.adaptive else f": time.dt = {below:.2g} s, or time.adaptive: true, keeps it under")
+                    self._warn(f"t = {self.time:.4g} s: Courant number {c:.4g} above {courant_warning:.3g}{advice}")
+                if self.model.last_floating_groups:
+                    self._warn_each_step(
+                        "pinned PPE groups",
+                        f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
+                        "free-surface neighbour were pinned")
+                output_due = self._outputs.due(self.steps, self.time)
+                if output_due:
+                    self._record_outputs()
+                    self._last_good = checkpoint.capture(self, self._current_state())
+                if self._frames.due(self.steps, self.time):
+                    self._write_frame()
+                if self._checkpoints.due(self.steps, self.time):
+                    self.write_checkpoint(self._last_good if output_due else None)
+                for fn, schedule in self.callbacks:
+                    if schedule.due(self.steps, self.time):
+                        fn(self)
+                now = _time.perf_counter()
+                if now - last_progress >= progress_every:
+                    self._progress(now - last_progress, self.steps - steps_at_progress, self.time - time_at_progress,
+                                   total_steps, target)
+                    last_progress, steps_at_progress, time_at_progress = now, self.steps, self.time
+            self.status = "completed"
+        except DivergenceError as exc:
+            self.status = "diverged"
+            self.diagnosis = exc.diagnosis
+            self.log("diverged: " + exc.diagnosis)
+            if self._last_good is not None:
+                self.write_checkpoint(self._last_good)      # the last good state, at the last output
+        except KeyboardInterrupt:
+            self.status = "interrupted"
+            self.log(f"interrupted at t = {self.time:.5g} s")
+            self.write_checkpoint()
+        finally:
+            self._restore_signal_handlers(previous_handlers)
+            self._stop_requested = None
+            self._wall_time += _time.perf_counter() - start
+            for line in self._repeated_warning_lines():
+                self.log("warning: " + line)
+            self.write_summary()
+        return self.status
+
+    def _progress(self, wall: float, steps: int, simulated: float, total_steps: Optional[int], target: float):
+        """The progress line: simulated time, steps/s, CG iterations, Courant number (and dt), ETA."""
+        rate = steps / wall
+        if total_steps is not None:
+            eta = (total_steps - self.steps) / rate if rate > 0 else math.inf
+            where = f"step {self.steps:7d}/{total_steps}"
+        else:
+            eta = (target - self.time) / (simulated / wall) if simulated > 0 else math.inf
+            where = f"step {self.steps:7d}  dt {self._dt_taken[-1]:.3g} s"
+        self.log(f"t = {self.time:8.4f} s  {where}  {rate:7.1f} steps/s  CG {self.model.last_cg_iterations:4d} it  "
+                 f"Courant {self.model.last_courant:.3f}  ETA {eta:7.0f} s")
+
+    def _install_signal_handlers(self):
+        """SIGINT and SIGTERM finish the current step, then stop with a checkpoint (main thread only)."""
+
+        if threading.current_thread() is not threading.main_thread():
+            return None
+        self._stop_requested = None
+
+        def request_stop(signum, frame):
+            self._stop_requested = signum
+
+        previous = {}
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, request_stop)
+        return previous
+
+    @staticmethod
+    def _restore_signal_handlers(previous):
+
+        for sig, handler in (previous or {}).items():
+            signal.signal(sig, handler)

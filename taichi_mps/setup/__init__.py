@@ -1,0 +1,1 @@
+"""Setup: a Scene into numpy particle arrays (fluid lattice, walls, dummies, paddle, beach, bodies)."""

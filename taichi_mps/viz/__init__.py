@@ -1,0 +1,1 @@
+"""Visualisation: frames, video, phase images, VTK files and plots of a run directory."""
