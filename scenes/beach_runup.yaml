@@ -1,4 +1,4 @@
-# Runup of regular long waves on a plane 1:3.3 beach (docs/wave-tank.md, "Runup on the beach"): a 3.8 m tank,
+# Runup of regular long waves on a plane 1:3.3 beach (docs/journal/wave-tank.md, "Runup on the beach"): a 3.8 m tank,
 # 0.25 m of water, the beach from 2.5 m (the still shoreline at 3.33 m), a piston making T = 2 s,
 # H = 24 mm (kh = 0.52), no sponge.  `taichi-mps check` prints the linear shallow-water runup of Keller
 # & Keller (R/a = 4.91 here) and the breaking parameter (0.66); `taichi-mps analyze` gives each swash's

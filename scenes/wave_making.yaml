@@ -4,7 +4,7 @@
 # under water); sponge over the last 1.0 m, strength 10 /s. Gauges: 1.05 m (the paper's), and a
 # pair a quarter wavelength apart at 2.0 / 2.25 m for the Goda-Suzuki reflection coefficient.
 # Run at dp = 0.004 in full on 2026-12-17 (25,000 steps, 4 h 32 min on 2 cores): at 1.05 m H -1.9 %,
-# T -0.14 %, phase -0.014 T against linear theory, reflection 0.032 (docs/wave-tank.md).
+# T -0.14 %, phase -0.014 T against linear theory, reflection 0.032 (docs/journal/wave-tank.md).
 name: wave_making
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.004}

@@ -65,7 +65,7 @@ def test_a_plane_beach_reflects_a_long_wave():
     shoreline; bound 0.5.  The staircase (``surface: steps``) gave 0.454 / 0.516 / 0.503 here, too near
     to test against: a 1:2 staircase of 0.02-m rows is a mild one.  At dp = 0.012 on the 1:3.3 beach of
     ``scenes/beach_runup.yaml`` the gap is wide (plane 0.652, staircase 0.196, vertical wall 0.665;
-    docs/wave-tank.md, "Runup on the beach"), but a run there takes minutes."""
+    docs/journal/wave-tank.md, "Runup on the beach"), but a run there takes minutes."""
     import tempfile
 
     from taichi_mps.analysis.run import analyze_run

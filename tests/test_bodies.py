@@ -361,7 +361,7 @@ def test_a_body_denser_than_water_sinks_to_the_floor_and_stays_in_the_tank(tmp_p
 
 def test_bodies_csv_loads_are_means_over_the_output_interval(tmp_path):
     """A row's Fx, Fy, M_B are the step-duration-weighted means of the steps since the previous row, so a
-    load that alternates from step to step is not sampled in one phase (docs/floating-bodies.md)."""
+    load that alternates from step to step is not sampled in one phase (docs/journal/floating-bodies.md)."""
     scene = load_scene({"name": "mean", "discretisation": {"spacing": 0.02},
                         "time": {"dt": 0.002, "end": 0.3}, "output": {"interval": 0.02},
                         "tank": {"length": 0.9, "height": 0.4}, "water": {"depth": 0.2},

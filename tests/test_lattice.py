@@ -1,6 +1,6 @@
 """The hexagonal initial lattice (``discretisation.lattice: hexagonal``) against the square one.
 
-Why it exists (docs/floating-bodies.md): stirred water recrystallises from the square lattice into a
+Why it exists (docs/journal/floating-bodies.md): stirred water recrystallises from the square lattice into a
 hexagonal one, and at the paper's re = 2.3 dp a hexagonal lattice of the same area per particle has a
 number density 2.28 % above the square lattice's n0, so water held at n = n0 expands by 1.52 % in area.
 """

@@ -152,7 +152,7 @@ def test_a_moored_box_swings_in_surge_at_potential_flows_period(tmp_path, capsys
     20 mm off the lines' balance in still water, dp = 0.02, dt 2 ms, 4.1 m tank with 1 m sponges:
     ``analyze``'s first swing lasts 1.278 s against potential flow's damped 1.266 s (+0.9 %; a11 =
     9.29 kg/m; the first swing of an 8-s run; this one stops at 1.6 s, after it), within 5 %.  It damps faster than radiation alone would (about 0.42 of the amplitude
-    left a cycle against 0.71; measured in docs/floating-bodies.md), so only the decay's sign is held:
+    left a cycle against 0.71; measured in docs/journal/floating-bodies.md), so only the decay's sign is held:
     each swing smaller.  ``moorings.csv`` holds each line's tension, which matches ``k (l - l0)`` of the
     body's own track in ``bodies.csv``."""
     from taichi_mps.analysis.run import analyze_run

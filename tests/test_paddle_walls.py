@@ -1,5 +1,5 @@
 """Fluid against the wave-maker's walls: the wall collisions at the piston's bottom corner and the escape
-check in the paddle's own frame (docs/floating-bodies.md: the piston-corner leak)."""
+check in the paddle's own frame (docs/journal/floating-bodies.md: the piston-corner leak)."""
 import numpy as np
 import pytest
 

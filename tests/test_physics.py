@@ -92,7 +92,7 @@ def test_still_water_stays_hydrostatic_and_flat_for_ten_seconds(ten_seconds_of_s
 
 
 def test_still_water_maximum_speed_below_one_percent(ten_seconds_of_still_water):
-    """Issue 2's criterion, met since ``free_surface: half_row`` (docs/stability.md, round 10: 0.62 % at
+    """Issue 2's criterion, met since ``free_surface: half_row`` (docs/journal/stability.md, round 10: 0.62 % at
     dp = 0.02; with the paper's P = 0 at the surface particles 2.2-3.0 %)."""
     status, scene, s = ten_seconds_of_still_water
     assert s["vmax"].max() < 0.01 * math.sqrt(scene.physics.gravity * scene.water.depth)

@@ -13,7 +13,7 @@ Choices the paper leaves open, stated once here and tested in ``tests/``:
   bodies``, the default; ``none`` is the wall-rows-only rule everywhere, ``all`` extends it to the tank's
   walls and the wave-maker): counted in the fluid rows as well, the body's motion no longer feeds the
   period-2 swing of its load, and the forced roll's added inertia comes to within a few per cent of
-  potential flow (docs/floating-bodies.md).
+  potential flow (docs/journal/floating-bodies.md).
 * **Free surface** (``discretisation.free_surface``).  The paper fixes ``P = 0`` at the surface
   particles (eqs. 17-19 pick them); by default (``half_row``) they solve the PPE too, with ``P = 0`` half a
   row beyond them extrapolated linearly into their empty support, in the PPE row and the gradient alike
@@ -348,7 +348,7 @@ class MPSModel:
         ``rho g r`` offset of the discrete free surface.  Without ``a_n`` the carried pressure
         overstates the pressure a face's acceleration makes, by ``rho a_n dp/2``: for the paper's box in
         roll that is an added inertia of ``rho (dp/2) B^3/12``, +20 % of the potential-flow value at
-        dp = 0.02 and +10 % at 0.01 (docs/floating-bodies.md)."""
+        dp = 0.02 and +10 % at 0.01 (docs/journal/floating-bodies.md)."""
         p = ti.max(self.pressure[i], 0.0)
         wetted = p > 0.0
         if not wetted:
@@ -1297,7 +1297,7 @@ class MPSModel:
         a linear field exact on any support: a surface particle then feels exactly ``rho g`` in still
         water instead of 75 % of it, the top row no longer sinks, and the surface waves that sinking
         excited at the walls never start.  Without it, ``gradient_density: local`` divides by the
-        particle's own sum instead of the lattice's (docs/stability.md).
+        particle's own sum instead of the lattice's (docs/journal/stability.md).
 
         Dry boundary particles (wall, dummy or body particles with zero pressure: above the free surface,
         Dirichlet or clipped) can be left out of the sums and of ``M_i`` (``gradient_dry_boundary:

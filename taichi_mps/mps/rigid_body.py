@@ -183,7 +183,7 @@ class RigidBody:
         the last step's where none was taken; the average restarts.
 
         ``bodies.csv`` writes this mean over each output interval, not the last step's load: a load that
-        swings from step to step (the pressure's period-2 mode under a body, docs/floating-bodies.md)
+        swings from step to step (the pressure's period-2 mode under a body, docs/journal/floating-bodies.md)
         would otherwise be sampled in one phase whenever the interval holds an even number of steps.
         The mean over ``(t_prev, t]`` is centred half an interval before the row's ``t``;
         :func:`roll_analysis.loads_at_row_times` puts it back at the row times."""

@@ -19,8 +19,8 @@ class _Section(BaseModel):
 
 
 class Physics(_Section):
-    gravity: float = Field(9.81, gt=0)
-    density: float = Field(1000.0, gt=0)
+    gravity: float = Field(9.81, gt=0, description="gravitational acceleration, m/s^2")
+    density: float = Field(1000.0, gt=0, description="water density, kg/m^3")
     viscosity: float = Field(1.0e-6, ge=0, description="kinematic viscosity, m^2/s")
 
 
@@ -30,7 +30,7 @@ class Discretisation(_Section):
     gamma: float = Field(0.01, ge=0, le=1, description="mixed-source blending parameter of eq. 12")
     lattice: Literal["square", "hexagonal"] = Field(
         "square", description="initial particle lattice of the fluid, tank walls and beach: square (the "
-        "paper's), or hexagonal, the packing a stirred fluid recrystallises into (docs/floating-bodies.md)")
+        "paper's), or hexagonal, the packing a stirred fluid recrystallises into (docs/journal/floating-bodies.md)")
     laplacian: Literal["normalised", "paper"] = Field(
         "normalised", description="PPE Laplacian: exact eq.-9 weight normalised on the lattice, or eq. 10 as printed")
     pressure_gradient: Literal["min_reference", "conservative"] = Field(
@@ -71,7 +71,7 @@ class Solver(_Section):
     preconditioner: Literal["jacobi", "multigrid"] = Field(
         "jacobi", description="Jacobi (the reference) or the cell-aggregation multigrid V-cycle (multigrid.py)")
     tolerance: float = Field(1.0e-8, gt=0, lt=1, description="CG residual relative to ||b||")
-    max_iterations: int = Field(5000, gt=0)
+    max_iterations: int = Field(5000, gt=0, description="CG iterations a step before it gives up (a warning)")
     warm_start: Literal["projection", "previous"] = Field(
         "projection", description="CG's first guess: the combination of the last two pressures closest to "
         "the solution in the A-norm, or the last pressure")
@@ -81,8 +81,8 @@ class Time(_Section):
     """``dt`` is the step; with ``adaptive`` it is the largest step and each step is
     ``min(dt, courant * dp / max speed)``, cut to land on every output time (off by default: the paper
     fixes dt).  ``dt_min`` is the step below which an adaptive run stops as diverging."""
-    dt: float = Field(gt=0)
-    end: float = Field(gt=0)
+    dt: float = Field(gt=0, description="time step, s (with adaptive: the largest step)")
+    end: float = Field(gt=0, description="simulated time to run to, s")
     adaptive: bool = Field(False, description="Courant-limited step, time.dt the largest")
     courant: float = Field(0.2, gt=0, le=0.5, description="target Courant number of the adaptive step")
     dt_min: Optional[float] = Field(None, gt=0, description="adaptive: stop below this step (default dt / 1000)")
@@ -97,7 +97,7 @@ class TankMotion(_Section):
     """The whole tank moved, for sloshing (``taichi_mps/sloshing.py``): a harmonic sway ``x(t) = r(t) A
     sin(omega t)`` or roll ``theta(t) = r(t) A sin(omega t)`` about ``axis``, with the wave-maker's
     half-cosine ramp ``r`` over ``ramp_periods`` periods.  The fluid is solved in the tank's frame."""
-    type: Literal["sway", "roll"]
+    type: Literal["sway", "roll"] = Field(description="a harmonic sway (x) or roll (about axis)")
     amplitude: float = Field(gt=0, description="sway: m; roll: deg")
     period: float = Field(gt=0, description="s")
     ramp_periods: float = Field(2.0, ge=0, description="periods of the half-cosine ramp (0: none)")
@@ -109,19 +109,19 @@ class TankMotion(_Section):
 
 
 class Tank(_Section):
-    length: float = Field(gt=0)
-    height: float = Field(gt=0)
-    motion: Optional[TankMotion] = None
+    length: float = Field(gt=0, description="inner length, m (x from 0 at the left wall)")
+    height: float = Field(gt=0, description="inner height, m (y from 0 at the floor)")
+    motion: Optional[TankMotion] = Field(None, description="the whole tank swayed or rolled (sloshing)")
 
 
 class WaterBlock(_Section):
-    x: tuple[float, float]
-    y: tuple[float, float]
+    x: tuple[float, float] = Field(description="x range of the block, m")
+    y: tuple[float, float] = Field(description="y range of the block, m")
 
 
 class Water(_Section):
-    depth: Optional[float] = Field(None, gt=0)
-    blocks: Optional[list[WaterBlock]] = None
+    depth: Optional[float] = Field(None, gt=0, description="still water depth, m (or give blocks)")
+    blocks: Optional[list[WaterBlock]] = Field(None, description="rectangles of water (a dam break), instead of a depth")
 
     @model_validator(mode="after")
     def _one_of(self):
@@ -140,7 +140,7 @@ class Wavemaker(_Section):
     with ``wave: irregular`` a JONSWAP sea of significant height ``height`` (H_m0) and peak period
     ``period`` (T_p), ``components`` linear waves over ``band`` times the peak frequency with random
     phases from ``seed`` (``wavemaker.IrregularMotion``)."""
-    type: Literal["piston", "flap"] = "piston"
+    type: Literal["piston", "flap"] = Field("piston", description="the paddle: a piston, or a flap hinged at hinge_height")
     wave: Literal["regular", "solitary", "irregular"] = Field(
         "regular", description="regular waves, one solitary wave, or an irregular (JONSWAP) sea")
     period: Optional[float] = Field(None, gt=0, description="target wave period, s (regular waves; the peak "
@@ -162,7 +162,7 @@ class Beach(_Section):
     from the lattice's own sites under the line, a staircase one row high; ``plane`` from layers parallel
     to the slope, ``(k + 1/2) dp`` below it (the fluid is the lattice's sites above the line either
     way).  ``steps`` is the default the stored results were made with; ``plane`` reflects a wave the
-    way a plane slope does (docs/wave-tank.md, "Runup on the beach")."""
+    way a plane slope does (docs/journal/wave-tank.md, "Runup on the beach")."""
     start: float = Field(gt=0, description="x where the slope leaves the bottom, m")
     slope: float = Field(gt=0, description="rise over run")
     surface: Literal["steps", "plane"] = Field("steps", description="the lattice's sites under the line "
@@ -170,18 +170,18 @@ class Beach(_Section):
 
 
 class Sponge(_Section):
-    side: Literal["left", "right"]
-    length: float = Field(gt=0)
+    side: Literal["left", "right"] = Field(description="the tank end the layer starts from")
+    length: float = Field(gt=0, description="length of the layer, m")
     strength: float = Field(ge=0, description="phi at the outer end, 1/s (eq. 21)")
 
 
 class BodyMotion(_Section):
     """A prescribed sinusoid ``amplitude sin(2 pi t / period)`` of one degree of freedom, ramped in
     with a half-cosine over ``ramp_periods`` (the forced-roll and forced-heave experiments)."""
-    dof: Literal["surge", "heave", "roll"]
+    dof: Literal["surge", "heave", "roll"] = Field(description="the degree of freedom prescribed")
     amplitude: float = Field(gt=0, description="m for surge and heave, degrees for roll")
     period: float = Field(gt=0, description="s")
-    ramp_periods: float = Field(1.0, ge=0)
+    ramp_periods: float = Field(1.0, ge=0, description="periods of the half-cosine ramp (0: none)")
 
 
 class Mooring(_Section):
@@ -199,9 +199,9 @@ class Mooring(_Section):
     and axial stiffness ``axial_stiffness`` (EA) hanging in static equilibrium at every step
     (:mod:`taichi_mps.catenary`: the elastic catenary, with the part that lies on a frictionless seabed
     through the anchor where ``on_seabed``, by default an anchor on the floor, y = 0)."""
-    anchor: tuple[float, float]
-    fairlead: tuple[float, float]
-    type: Literal["spring", "catenary"] = "spring"
+    anchor: tuple[float, float] = Field(description="the line's fixed end, m")
+    fairlead: tuple[float, float] = Field(description="where it holds the body, m, in the upright start pose")
+    type: Literal["spring", "catenary"] = Field("spring", description="a linear spring, or an elastic catenary")
     stiffness: Optional[float] = Field(None, gt=0, description="spring: N/m per metre of span (EA / length of the line)")
     rest_length: Optional[float] = Field(None, gt=0, description="spring: unstretched length, m (default: the start pose's)")
     damping: float = Field(0.0, ge=0, description="spring: N s/m per metre of span, along the line")
@@ -241,20 +241,20 @@ class Body(_Section):
     polygon's reference point; ``center_of_gravity`` is G (by default the centre, a polygon's centroid),
     both in the upright pose; the body is then rotated by ``initial_roll_deg`` about G.  Mass from
     ``mass`` or ``density`` (per metre of span); ``inertia`` about G defaults to a uniform body's."""
-    name: str = Field(min_length=1)
-    shape: Literal["box", "circle", "polygon"] = "box"
+    name: str = Field(min_length=1, description="names its rows in bodies.csv and its plots")
+    shape: Literal["box", "circle", "polygon"] = Field("box", description="box (size), circle (radius) or convex polygon (vertices)")
     size: Optional[tuple[float, float]] = Field(None, description="box: width, height, m")
     radius: Optional[float] = Field(None, gt=0, description="circle: radius, m")
     vertices: Optional[list[tuple[float, float]]] = Field(
         None, description="polygon: the corners relative to center, m (convex)")
-    center: tuple[float, float]
-    center_of_gravity: Optional[tuple[float, float]] = None
+    center: tuple[float, float] = Field(description="geometric centre in the upright pose, m")
+    center_of_gravity: Optional[tuple[float, float]] = Field(None, description="G in the upright pose, m (default: the centroid)")
     mass: Optional[float] = Field(None, gt=0, description="kg per metre of span")
     density: Optional[float] = Field(None, gt=0, description="kg/m^3")
     inertia: Optional[float] = Field(None, gt=0, description="kg m^2 per metre, about G")
-    initial_roll_deg: float = Field(0.0, ge=-60, le=60)
-    free: list[Literal["surge", "heave", "roll"]] = []
-    motion: Optional[BodyMotion] = None
+    initial_roll_deg: float = Field(0.0, ge=-60, le=60, description="start heel about G, deg, positive anticlockwise")
+    free: list[Literal["surge", "heave", "roll"]] = Field([], description="degrees of freedom left free ([]: held)")
+    motion: Optional[BodyMotion] = Field(None, description="one degree of freedom prescribed harmonically (forced motion)")
     added_mass: Optional[tuple[float, float, float]] = Field(
         None, description="surge, heave, roll added-mass estimates of the coupling (auto if omitted; 0 0 0 off)")
     moorings: list[Mooring] = Field([], description="lines from anchors to the body (linear springs or catenaries)")
@@ -336,11 +336,12 @@ class Body(_Section):
 
 
 class Gauge(_Section):
-    name: str
-    type: Literal["elevation", "front", "column_height", "pressure", "runup"]
-    x: Optional[float] = None
-    point: Optional[tuple[float, float]] = None
-    radius: Optional[float] = Field(None, gt=0)
+    name: str = Field(description="the column of gauges.csv")
+    type: Literal["elevation", "front", "column_height", "pressure", "runup"] = Field(
+        description="surface elevation or water column height at x, the front, the mean pressure about point, the run-up edge")
+    x: Optional[float] = Field(None, description="elevation, column_height: where, m")
+    point: Optional[tuple[float, float]] = Field(None, description="pressure: the disc's centre, m")
+    radius: Optional[float] = Field(None, gt=0, description="pressure: the disc's radius, m (default two spacings)")
     direction: Optional[Literal["right", "left"]] = Field(
         None, description="front gauges: the way the front runs (default right, +x)")
     level: Optional[float] = Field(
@@ -350,31 +351,31 @@ class Gauge(_Section):
 
 
 class Frames(_Section):
-    interval: float = Field(0.04, gt=0)
-    width: int = Field(1280, gt=0)
+    interval: float = Field(0.04, gt=0, description="simulated time between frames and snapshots, s")
+    width: int = Field(1280, gt=0, description="frame width, pixels")
 
 
 class Output(_Section):
-    interval: float = Field(0.01, gt=0)
-    frames: Frames = Frames()
-    checkpoint_interval: float = Field(1.0, gt=0)
+    interval: float = Field(0.01, gt=0, description="simulated time between CSV rows, s")
+    frames: Frames = Field(Frames(), description="frames and snapshots")
+    checkpoint_interval: float = Field(1.0, gt=0, description="simulated time between checkpoints, s")
     progress_interval_s: float = Field(2.0, gt=0, description="seconds of wall time between progress lines")
 
 
 class Scene(_Section):
-    name: str = Field(min_length=1)
-    physics: Physics = Physics()
-    discretisation: Discretisation
-    solver: Solver = Solver()
-    time: Time
-    tank: Tank
-    water: Water
-    wavemaker: Optional[Wavemaker] = None
-    beach: Optional[Beach] = None
-    sponges: list[Sponge] = []
-    bodies: list[Body] = []
-    gauges: list[Gauge] = []
-    output: Output = Output()
+    name: str = Field(min_length=1, description="the scene's name; the default run directory is renders/<name>/")
+    physics: Physics = Field(Physics(), description="the water's properties")
+    discretisation: Discretisation = Field(description="particle spacing and the method's parameters")
+    solver: Solver = Field(Solver(), description="the pressure equation's solver")
+    time: Time = Field(description="the step and the end")
+    tank: Tank = Field(description="the tank's inner size, and its motion")
+    water: Water = Field(description="where the water starts")
+    wavemaker: Optional[Wavemaker] = Field(None, description="a paddle at the left wall")
+    beach: Optional[Beach] = Field(None, description="a slope at the right end")
+    sponges: list[Sponge] = Field([], description="damping layers (eq. 21)")
+    bodies: list[Body] = Field([], description="rigid bodies, held, free or forced")
+    gauges: list[Gauge] = Field([], description="probes written to gauges.csv")
+    output: Output = Field(Output(), description="what is written, and how often")
 
     # --- derived quantities -------------------------------------------------------------------------
     @property

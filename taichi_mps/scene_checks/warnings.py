@@ -81,7 +81,7 @@ def scene_warnings(scene: Scene) -> list[str]:
                    "apart where the pressure cannot (scenes/dam_break.yaml diverges at t = 0.28 s without it)")
     if scene.beach is not None and scene.beach.surface == "steps" and any(g.type == "runup" for g in scene.gauges):
         out.append("beach.surface = steps with a runup gauge: the staircase of lattice sites takes much of a wave's "
-                   "energy (reflection 0.20 against a plane slope's 0.65, docs/wave-tank.md, \"Runup on the beach\"); "
+                   "energy (reflection 0.20 against a plane slope's 0.65, docs/journal/wave-tank.md, \"Runup on the beach\"); "
                    "beach.surface: plane builds the slope from layers parallel to it")
     if scene.wavemaker is not None and scene.water.depth is not None and scene.wavemaker.wave == "solitary":
         out.extend(_solitary_warnings(scene))
@@ -126,7 +126,7 @@ def scene_warnings(scene: Scene) -> list[str]:
             if sp.side == "right" and sp.strength > 0 and sp.length < SPONGE_WAVELENGTHS * wavelength:
                 out.append(f"sponges[{i}].length = {sp.length}: {sp.length / wavelength:.2g} of the wavelength "
                            f"{wavelength:.4g} m; measured, a far-end sponge of 0.68 wavelengths reflected 13 % "
-                           f"of the wave and one of 1.02 wavelengths 7.3 % (docs/wave-tank.md), so under "
+                           f"of the wave and one of 1.02 wavelengths 7.3 % (docs/journal/wave-tank.md), so under "
                            f"{SPONGE_WAVELENGTHS} wavelengths it may reflect more than 10 %")
         if not any(sp.side == "right" and sp.strength > 0 for sp in scene.sponges):
 

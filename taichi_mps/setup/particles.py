@@ -406,7 +406,7 @@ def particle_fill_level(scene: Scene, particles: ParticleSet) -> Optional[dict]:
     Removing the fluid lattice's sites inside and next to a body (``BODY_CLEARANCE``) and under a beach
     takes whole sites, so the water's volume is not exactly the nominal one: by up to half a row over a
     body's flat face.  In a small tank that moves the level, and with it a floating body's buoyancy, by
-    per cent (measured in the docs/floating-bodies.md).  Returns ``{"level", "offset", "volume",
+    per cent (measured in the docs/journal/floating-bodies.md).  Returns ``{"level", "offset", "volume",
     "nominal_volume"}`` (m and m^2 per metre), the level from ``(V_particles - V_nominal) / free-surface
     length``; None for water given as blocks."""
 
