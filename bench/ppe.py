@@ -30,19 +30,19 @@ model = MPSModel(scene, particles)
 print(f"particles: {particles.count}, serial loops: {model.serial}, threads: {args.threads}")
 dt = scene.time.dt
 model.step(dt)                        # one real step so the system is a real one
-model.viscous_and_body_forces()
-model.advance_explicit(dt)
-model.update_neighbours()
-model.detect_surface()
-model.assemble_pressure_equation(dt)
-A, b, unknown = model.export_matrix()
-rhs = model.rhs.to_numpy()
+model.explicit.forces()
+model.explicit.advance_by(dt)
+model.cells.update()
+model.surface.update()
+model.operators.assemble(None, dt)
+A, b, unknown = model.operators.export_matrix()
+rhs = model.matrix.rhs.to_numpy()
 tol = scene.solver.tolerance
 print(f"unknowns: {A.shape[0]}, nonzeros: {A.nnz}, tolerance {tol} of ||b||")
 
-model.solve_with_rhs(rhs)             # compile and warm caches
+model.operators.solve_with_rhs(rhs)             # compile and warm caches
 t = time.perf_counter()
-p, its, res = model.solve_with_rhs(rhs)
+p, its, res = model.operators.solve_with_rhs(rhs)
 ti.sync()
 t_taichi = time.perf_counter() - t
 

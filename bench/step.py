@@ -66,15 +66,15 @@ def timed(name, fn):
 def staged_step():
     """One step through the stage kernels (model.step runs fused ones), each phase timed."""
     global iterations
-    timed("explicit", lambda: (model.viscous_and_body_forces(), model.advance_explicit(dt)))
-    timed("neighbours+density", model.update_neighbours)
-    timed("surface", model.detect_surface)
-    timed("assembly", lambda: model.assemble_pressure_equation(dt))
-    timed("groups", model.pin_floating_groups)
-    its, _ = timed("cg", model.solve_pressure)
+    timed("explicit", lambda: (model.explicit.forces(), model.explicit.advance_by(dt)))
+    timed("neighbours+density", model.cells.update)
+    timed("surface", model.surface.update)
+    timed("assembly", lambda: model.operators.assemble(None, dt))
+    timed("groups", model.equation.pin)
+    its, _ = timed("cg", model.operators.solve)
     iterations += its
-    timed("correction", lambda: (model.extrapolate_dummy_pressure(), model.pressure_acceleration(), model.correct(dt)))
-    timed("collisions", lambda: (model.collision_impulses(model.collision_restitution), model.apply_collisions(dt)))
+    timed("correction", lambda: (model.correction.dummies(), model.correction.gradient(), model.correction.correct_by(dt)))
+    timed("collisions", lambda: model.collisions.resolve_alone(dt, model.collisions.restitution))
 
 
 # The stage kernels are not the ones model.step launches: one untimed staged step compiles them.
@@ -111,20 +111,21 @@ def timing(name, fn):
     return wrapped
 
 
-names = {"predict": "predict (sponges, explicit, neighbours, density, surface, row sizes)",
-         "fill_pressure_equation": "PPE fill", "pin_floating_groups": "singular groups",
-         "cg_start": "CG start", "finish_step": "finish (gradient, correction, collisions, checks)"}
-if model.piston is not None:
-    names.update({"move_piston": "wave-maker", "move_flap": "wave-maker"})
-if model.has_bodies:
-    names["advance_bodies"] = "bodies (loads, integration, moving the particles)"
+launches = [(model, "predict", "predict (sponges, explicit, neighbours, density, surface, row sizes)"),
+            (model.equation, "fill_rows", "PPE fill"), (model.equation, "pin", "singular groups"),
+            (model.pcg, "start_alone", "CG start"),
+            (model, "finish", "finish (gradient, correction, collisions, checks)")]
+if model.paddle is not None:
+    launches += [(model.paddle, "move_piston", "wave-maker"), (model.paddle, "move_flap", "wave-maker")]
+if model.coupling is not None:
+    launches.append((model.coupling, "advance", "bodies (loads, integration, moving the particles)"))
 if model.mg is not None:
-    model.mg.build = timing("multigrid setup", model.mg.build)
-    names.update({"mg_step_precondition": "CG: V-cycle half", "mg_step_matrix": "CG: matrix half"})
+    launches += [(model.mg, "build", "multigrid setup"), (model.pcg, "precondition_step", "CG: V-cycle half"),
+                 (model.pcg, "matrix_step", "CG: matrix half")]
 else:
-    names["solve_pressure"] = "CG"
-for attr, name in names.items():
-    setattr(model, attr, timing(name, getattr(model, attr)))
+    launches.append((model.pcg, "pointwise_iterations", "CG"))
+for owner, attr, name in launches:
+    setattr(owner, attr, timing(name, getattr(owner, attr)))
 t = time.perf_counter()
 for _ in range(args.steps):
     model.step(dt)

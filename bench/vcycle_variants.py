@@ -53,12 +53,12 @@ def export(scene_file, overrides, skip, threads):
     model = MPSModel(scene, build_particles(scene))
     for _ in range(skip):
         model.step(scene.time.dt)
-    last, before = model.pressure.to_numpy(), model.pressure_previous.to_numpy()
+    last, before = model.fields.pressure.to_numpy(), model.fields.pressure_previous.to_numpy()
     model.step(scene.time.dt)
-    A, b, unknown = model.export_matrix()
+    A, b, unknown = model.operators.export_matrix()
     mg = model.mg
     grid = (mg.x0, mg.y0, mg.h1, mg.shape[0][0], mg.shape[0][1])
-    return (A, b, model.position.to_numpy()[unknown], last[unknown], before[unknown], grid,
+    return (A, b, model.fields.position.to_numpy()[unknown], last[unknown], before[unknown], grid,
             scene.solver.tolerance, model.last_cg_iterations, model.n)
 
 

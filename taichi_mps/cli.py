@@ -119,7 +119,7 @@ def cmd_check(args) -> int:
     particles = build_particles(scene)
     c = particles.count
     cell = lattice_geometry(scene)
-    k = LatticeConstants.compute(scene.spacing, scene.discretisation.re_ratio, scene.discretisation.laplacian, cell=cell)
+    k = LatticeConstants.compute(scene.spacing, scene.discretisation.re_ratio, cell=cell)
     dp, dt = scene.spacing, scene.time.dt
     steps = int(round(scene.time.end / dt))
     print(f"scene {scene.name}: valid")

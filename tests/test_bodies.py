@@ -283,11 +283,11 @@ def test_face_pressure_is_carried_with_the_face_acceleration():
     m, body = sim.model, sim.model.bodies[0]
     dp, rho, width = 0.02, 1000.0, 0.3
     body.acceleration[:] = 0.0
-    rest = m.body_load(body)
+    rest = m.coupling.load(body)
     body.acceleration[:] = (0.0, 1.0, 0.0)
-    heave = m.body_load(body)
+    heave = m.coupling.load(body)
     body.acceleration[:] = (0.0, 0.0, 1.0)
-    roll = m.body_load(body)
+    roll = m.coupling.load(body)
     assert heave[1] - rest[1] == pytest.approx(rho * 0.5 * dp * 1.0 * width, rel=1e-9)
     assert heave[0] == pytest.approx(rest[0], abs=1e-9) and heave[2] == pytest.approx(rest[2], abs=1e-9)
     bottom = rho * 0.5 * dp * width ** 3 / 12
@@ -397,40 +397,3 @@ def test_interval_mean_loads_are_put_back_in_phase_with_the_row_times():
     inner = t > 0.05
     assert np.abs(aligned[inner] - np.sin(omega * t[inner])).max() < 2e-3
     assert np.abs(mean[inner] - np.sin(omega * t[inner])).max() > 3e-2      # the half-interval lag it removes
-
-
-def test_collision_load_balances_the_pair_collisions_momentum():
-    """``discretisation.collision_load``: the collision model's reaction on body particles goes into the
-    body's load, so the fluid's change of momentum and of angular momentum about G is the body's,
-    reversed.  The fluid row under a held box is moved to 0.9 dp below its lowest particles (the
-    collision model acts within 0.98 dp) and moves up at 0.5 m/s."""
-    scene = _scene(spacing=0.02, **{})
-    scene = load_scene({**scene.model_dump(), "discretisation": {**scene.discretisation.model_dump(),
-                                                                 "collision_load": True}})
-    sim = Simulation(scene, frames=False)
-    model = sim.model
-    body = model.bodies[0]
-    pos = model.position.to_numpy()
-    vel = model.velocity.to_numpy()
-    fluid = model.particles.kind == FLUID
-    lowest = pos[model.particles.boundary >= FIRST_BODY, 1].min()
-    row = fluid & (np.abs(pos[:, 0] - body.state[0]) < 0.14) & (pos[:, 1] > lowest - 2 * scene.spacing) \
-        & (pos[:, 1] < lowest)
-    assert row.sum() >= 10
-    pos[row, 1] = lowest - 0.9 * scene.spacing
-    vel[row, 1] = 0.5
-    model.position.from_numpy(pos)
-    model.velocity.from_numpy(vel)
-    model.update_neighbours()
-    model.collision_impulses(scene.discretisation.collision_restitution)
-    du = model.acceleration.to_numpy()[fluid]
-    mass = scene.physics.density * model.particle_area
-    fluid_impulse = mass * du.sum(axis=0)
-    arm = pos[fluid] - body.state[:2]
-    fluid_moment = mass * np.sum(arm[:, 0] * du[:, 1] - arm[:, 1] * du[:, 0])
-    jx, jy, jm = model.read_body_collision(body.index)
-    assert jy > 0.5 * mass * 0.5 * row.sum()            # the lifted row pushes the box up
-    assert fluid_impulse == pytest.approx([-jx, -jy], abs=1e-12 * jy)
-    assert fluid_moment == pytest.approx(-jm, abs=1e-12 * jy)
-    dt = scene.time.dt
-    assert model.body_load(body, dt) - model.body_load(body) == pytest.approx(np.array([jx, jy, jm]) / dt)

@@ -50,7 +50,7 @@ def test_a_list_item_is_addressed_by_brackets_or_by_a_dotted_index():
     ({"tank.length": "-1"}, "tank.length"),
     ({"nosuch.section": "1"}, "nosuch"),
     ({"discretisation.surface_beta_low": "0.98"}, "discretisation.surface_beta_low"),  # above surface_beta 0.97
-    # free_surface: half_row (the default) completes the surface particles' (P_j - P_hat_i) gradient
+    # method switches deleted from the schema (docs/performance.md, "Method variants deleted") are unknown keys
     ({"discretisation.pressure_gradient": "conservative"}, "discretisation.pressure_gradient"),
     ({"discretisation.gradient_correction": "false"}, "discretisation.gradient_correction"),
     ({"discretisation.free_surface": "ghost"}, "discretisation.free_surface"),

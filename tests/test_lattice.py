@@ -54,7 +54,7 @@ def test_hexagonal_scene_fills_the_water_exactly_and_starts_at_n0():
     fluid = ps.kind == FLUID
     assert fluid.sum() * model.particle_area == pytest.approx(2.1 * 0.9, rel=1e-12)
     assert ps.position[fluid, 1].max() == pytest.approx(0.9 - 0.5 * h * 0.02, rel=1e-12)
-    n = model.number_density.to_numpy() / model.n0
+    n = model.fields.number_density.to_numpy() / model.n0
     deep = (ps.kind != DUMMY) & (ps.position[:, 1] < 0.9 - 3.5 * 0.02)
     assert np.abs(n[deep] - 1.0).max() < 1e-12
     # one wall layer: every wall particle has a fluid-side lattice neighbour, no dummy does
@@ -85,14 +85,14 @@ def test_operators_on_the_hexagonal_lattice():
         a, h = lattice_geometry(scene)
         aspect_error = abs(h / a / (math.sqrt(3) / 2) - 1)
         model, particles = model_for(scene)
-        model.assemble(np.zeros(particles.kind.size, dtype=np.int32))
-        x, y = model.position.to_numpy().T
+        model.operators.assemble(np.zeros(particles.kind.size, dtype=np.int32))
+        x, y = model.fields.position.to_numpy().T
         sel = interior(particles, scene, 4)
-        assert np.abs(model.laplacian(x**2)[sel] - 2.0).max() / 2.0 < 0.5 * aspect_error + 1e-9
-        assert np.abs(model.pressure_gradient(1000 + 50 * x + 80 * y)[sel] - [50.0, 80.0]).max() < 1e-9
+        assert np.abs(model.operators.laplacian(x**2)[sel] - 2.0).max() / 2.0 < 0.5 * aspect_error + 1e-9
+        assert np.abs(model.operators.pressure_gradient(1000 + 50 * x + 80 * y)[sel] - [50.0, 80.0]).max() < 1e-9
         smooth = np.sin(k * x) * np.cos(k * y)
-        lap.append(np.abs(model.laplacian(smooth)[sel] + 2 * k * k * smooth[sel]).max() / (2 * k * k))
-        g = model.pressure_gradient(2.0 + smooth)
+        lap.append(np.abs(model.operators.laplacian(smooth)[sel] + 2 * k * k * smooth[sel]).max() / (2 * k * k))
+        g = model.operators.pressure_gradient(2.0 + smooth)
         exact = np.column_stack([k * np.cos(k * x) * np.cos(k * y), -k * np.sin(k * x) * np.sin(k * y)])
         grad.append(np.abs(g[sel] - exact[sel]).max() / k)
     for errors in (lap, grad):

@@ -13,11 +13,11 @@ def _assembled(scene, steps=3):
     dt = scene.time.dt
     for _ in range(steps):
         model.step(dt)
-    model.viscous_and_body_forces()
-    model.advance_explicit(dt)
-    model.update_neighbours()
-    model.detect_surface()
-    model.assemble_pressure_equation(dt)
+    model.explicit.forces()
+    model.explicit.advance_by(dt)
+    model.cells.update()
+    model.surface.update()
+    model.operators.assemble(None, dt)
     return model
 
 
@@ -26,8 +26,8 @@ def test_multigrid_pcg_solves_the_same_system_in_far_fewer_iterations(spacing):
     results = {}
     for pre in ("jacobi", "multigrid"):
         model = _assembled(box_scene(spacing, length=0.8, height=0.6, depth=0.4, **{"solver.preconditioner": pre}))
-        A, b, unknown = model.export_matrix()
-        p, its, res = model.solve_with_rhs(model.rhs.to_numpy())
+        A, b, unknown = model.operators.export_matrix()
+        p, its, res = model.operators.solve_with_rhs(model.matrix.rhs.to_numpy())
         results[pre] = (p[unknown], its, res)
     x = spla.spsolve(A.tocsc(), b)
     for pre, (p, its, res) in results.items():
@@ -36,7 +36,7 @@ def test_multigrid_pcg_solves_the_same_system_in_far_fewer_iterations(spacing):
     assert results["multigrid"][1] * 4 < results["jacobi"][1]
 
 
-@pytest.mark.parametrize("variant", ["gauss-seidel", "jacobi", "gauss-seidel, finest level in colours"])
+@pytest.mark.parametrize("variant", ["gauss-seidel", "gauss-seidel, finest level in colours"])
 def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
     """CG needs ``M`` symmetric and positive definite: ``x.(M y) = y.(M x)`` and ``x.(M x) > 0`` for random
     vectors on the unknowns of a dam break (water on part of the floor, so the occupied box is not the
@@ -49,7 +49,7 @@ def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
 
     scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": "multigrid"})
     model = _assembled(scene, steps=2)
-    model.mg = mg = CellMultigrid(model, smoother=variant.split(",")[0])
+    model.mg = mg = CellMultigrid(model.fields, model.cells, model.matrix, model.pcg.Ap, scene.spacing)
     if variant.endswith("colours"):
         mg.first_serial_level, mg.level_serial[0] = 1, False
     mg.build()
@@ -61,7 +61,7 @@ def test_the_v_cycle_is_a_symmetric_positive_definite_preconditioner(variant):
     def apply():
         mg.vcycle(r, z)
 
-    unknown = model.is_unknown.to_numpy() == 1
+    unknown = model.fields.is_unknown.to_numpy() == 1
     rng = np.random.default_rng(3)
     x, y = (np.where(unknown, rng.standard_normal(model.n), 0.0) for _ in range(2))
 
@@ -86,17 +86,17 @@ def test_the_second_sweeps_coarse_term_is_the_prolonged_correction_times_a():
 
     scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3, **{"solver.preconditioner": "multigrid"})
     model, _ = model_for(scene)
-    fluid = model.kind.to_numpy() == 0
-    x = model.position.to_numpy()
+    fluid = model.fields.kind.to_numpy() == 0
+    x = model.fields.position.to_numpy()
     rng = np.random.default_rng(5)
     x[fluid] += rng.uniform(-0.4, 0.4, (fluid.sum(), 2)) * scene.spacing
-    model.position.from_numpy(x)
-    model.update_neighbours()
-    model.detect_surface()
-    model.assemble_pressure_equation(scene.time.dt)
+    model.fields.position.from_numpy(x)
+    model.cells.update()
+    model.surface.update()
+    model.operators.assemble(None, scene.time.dt)
     mg = model.mg
     mg.build()
-    A, _, unknown = model.export_matrix()
+    A, _, unknown = model.operators.export_matrix()
     far = mg.has_far_pair.to_numpy()[unknown] == 1
     assert 0 < far.sum() < far.size
     cell = mg.fine_cell.to_numpy()
@@ -199,7 +199,7 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
         for _ in range(40):
             model.step(scene.time.dt)
             its.append(model.last_cg_iterations)
-        runs.append((variant, model.position.to_numpy(), its, model.max_speed))
+        runs.append((variant, model.fields.position.to_numpy(), its, model.max_speed))
     _, x_serial, its_serial, v_serial = runs[0]
     assert min(its_serial) > 0 and v_serial > 0.1
     for variant, x_parallel, its_parallel, v_parallel in runs[1:]:

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from helpers import all_unknown, box_scene, interior, model_for
-from taichi_mps.mps.operators import LatticeConstants
+from taichi_mps.mps.operators import LatticeConstants, laplacian_weight_np, lattice_offsets
 from taichi_mps.geometry.lattice import FLUID, WALL
 
 K = 2 * np.pi / 0.2
@@ -12,14 +12,14 @@ K = 2 * np.pi / 0.2
 def _errors(spacing, jitter=0.0):
     scene = box_scene(spacing)
     model, particles = model_for(scene, jitter=jitter)
-    model.assemble(all_unknown(particles))
-    x, y = model.position.to_numpy().T
+    model.operators.assemble(all_unknown(particles))
+    x, y = model.fields.position.to_numpy().T
     sel = interior(particles, scene, 4)
     smooth = np.sin(K * x) * np.cos(K * y)
-    lap_smooth = np.abs(model.laplacian(smooth)[sel] + 2 * K * K * smooth[sel]).max() / (2 * K * K)
-    lap_quadratic = np.abs(model.laplacian(x**2 + 3 * y**2 + x * y)[sel] - 8.0).max()
-    grad_linear = np.abs(model.pressure_gradient(1000 + 50 * x + 80 * y)[sel] - [50.0, 80.0]).max()
-    g = model.pressure_gradient(2.0 + smooth)
+    lap_smooth = np.abs(model.operators.laplacian(smooth)[sel] + 2 * K * K * smooth[sel]).max() / (2 * K * K)
+    lap_quadratic = np.abs(model.operators.laplacian(x**2 + 3 * y**2 + x * y)[sel] - 8.0).max()
+    grad_linear = np.abs(model.operators.pressure_gradient(1000 + 50 * x + 80 * y)[sel] - [50.0, 80.0]).max()
+    g = model.operators.pressure_gradient(2.0 + smooth)
     exact = np.column_stack([K * np.cos(K * x) * np.cos(K * y), -K * np.sin(K * x) * np.sin(K * y)])
     grad_smooth = np.abs(g[sel] - exact[sel]).max() / K
     return lap_smooth, lap_quadratic, grad_linear, grad_smooth
@@ -60,18 +60,22 @@ def test_jittered_lattice_errors_stay_bounded():
     assert max(grad) < 2.0 * min(grad)
 
 
-@pytest.mark.parametrize("laplacian", ["normalised", "paper"])
-def test_paper_laplacian_is_selectable(laplacian):
-    scene = box_scene(0.02, **{"discretisation.laplacian": laplacian})
+def test_the_normalised_laplacian_is_exact_for_r_squared_and_eq_10_is_not():
+    """The solver's Laplacian gives lap(x^2 + y^2) = 4 on the lattice; eq. 10 as printed (its ``re`` factor
+    restored), with eq. 9's 1/n0 (kept only as numpy functions for this comparison,
+    docs/method/mps-step.md), gives 8.25 on the re = 2.3 dp lattice at any spacing."""
+    scene = box_scene(0.02)
     model, particles = model_for(scene)
-    model.assemble(all_unknown(particles))
-    x, y = model.position.to_numpy().T
+    model.operators.assemble(all_unknown(particles))
+    x, y = model.fields.position.to_numpy().T
     sel = interior(particles, scene, 4)
-    value = model.laplacian(x**2 + y**2)[sel].mean()
-    if laplacian == "normalised":
-        assert value == pytest.approx(4.0, rel=1e-9)
-    else:   # eq. 10 with 1/n0 is inconsistent on the lattice (docs/method/mps-step.md)
-        assert abs(value - 4.0) > 0.5
+    assert model.operators.laplacian(x**2 + y**2)[sel].mean() == pytest.approx(4.0, rel=1e-9)
+    dp, re_ratio = 0.02, 2.3
+    paper = LatticeConstants.compute(dp, re_ratio, "paper")
+    off = lattice_offsets(re_ratio) * dp
+    r = np.hypot(off[:, 0], off[:, 1])
+    value = paper.laplacian_scale * float((laplacian_weight_np(r, re_ratio * dp, True) * r**2).sum())
+    assert value == pytest.approx(8.25, abs=0.01)
 
 
 def _manufactured(spacing):
@@ -80,12 +84,12 @@ def _manufactured(spacing):
     x, y = particles.position.T
     depth = 0.4
     top = (particles.kind == FLUID) & (y > depth - spacing)
-    model.assemble(((particles.kind == WALL) | top).astype(np.int32))
+    model.operators.assemble(((particles.kind == WALL) | top).astype(np.int32))
     lx = 0.4 + spacing
     exact = np.sin(np.pi * (x + spacing / 2) / lx) * np.sin(np.pi * (y + spacing / 2) / depth)
     lap = -((np.pi / lx) ** 2 + (np.pi / depth) ** 2) * exact
-    unknown = model.is_unknown.to_numpy() == 1
-    p, its, res = model.solve_with_rhs(np.where(unknown, -lap, 0.0))
+    unknown = model.fields.is_unknown.to_numpy() == 1
+    p, its, res = model.operators.solve_with_rhs(np.where(unknown, -lap, 0.0))
     assert res <= scene.solver.tolerance
     return np.linalg.norm(p[unknown] - exact[unknown]) / np.linalg.norm(exact[unknown])
 
@@ -100,65 +104,31 @@ def test_manufactured_pressure_solution_converges():
         assert a / b > 1.8
 
 
-def test_dry_boundary_particles_tilt_the_corner_gradient_unless_left_out():
-    """``free_surface: particles`` (P = 0 at the top row; ``half_row`` leaves dry neighbours of its surface
-    particles out anyway, see the test below).  Hydrostatic pressure (clipped at 0 above the top row) in the still-water tank: with the dry wall
-    particles above the surface in the gradient (the default), the top-row particle next to each wall is
-    pushed away from it (0.093 g) and held by 85 % of g; with ``gradient_dry_boundary: false`` the
-    corrected gradient is exact there (0 and g), and only the 10 particles within reach of a dry wall
-    particle change."""
-    acc = {}
-    for dry in (True, False):
-        scene = box_scene(0.02, length=0.8, height=0.6, depth=0.4, **{"discretisation.gradient_dry_boundary": dry,
-                                                                     "discretisation.free_surface": "particles"})
-        model, particles = model_for(scene)
-        y = particles.position[:, 1]
-        model.pressure.from_numpy(np.maximum(0.0, 1000.0 * 9.81 * (0.4 - 0.01 - y)))
-        model.pressure_acceleration()
-        acc[dry] = model.acceleration.to_numpy() / 9.81
-    fl = particles.kind == FLUID
-    x, y = particles.position[:, 0], particles.position[:, 1]
-    corner = fl & (y > 0.385) & ((x < 0.015) | (x > 0.785))
-    assert corner.sum() == 2
-    assert np.allclose(acc[False][corner], [0.0, 1.0], atol=1e-9)
-    away = np.sign(0.4 - x[corner])                         # +x at the left wall, -x at the right one
-    assert np.all(acc[True][corner, 0] * away > 0.05)
-    assert np.all(acc[True][corner, 1] < 0.9)
-    # "changed" beyond round-off: the two variants are different compiled kernels, whose floating-point
-    # contractions may differ by CPU (on an AMD EPYC host every particle differed in the last bits)
-    changed = fl & np.any(np.abs(acc[True] - acc[False]) > 1e-9, axis=1)
-    assert 0 < changed.sum() <= 12 and y[changed].min() > 0.34
-
-
 def test_half_row_surface_rows_and_gradient_are_exact_for_the_hydrostatic_field():
-    """``free_surface: half_row`` on the still-water lattice (dp = 0.02) with P = rho g (depth - y), zero
-    half a row above the top particles: the top row solves the PPE (every surface particle is an unknown),
-    each top-row row away from the walls is exact (the virtual particles' Dirichlet weight |m| / h
-    balances the pairs with the rows below), and the gradient is rho g upward at every surface particle,
-    the two beside the walls' dry part included (their dry neighbours count as empty support).  Under
-    ``free_surface: particles`` those top-row rows are not in the PPE at all."""
-    paper, _ = model_for(box_scene(0.02, length=0.8, height=0.6, depth=0.4,
-                                   **{"discretisation.free_surface": "particles"}))
-    paper_rows = paper.is_unknown.to_numpy() == 1       # (the next model_for re-initialises Taichi)
-    scene = box_scene(0.02, length=0.8, height=0.6, depth=0.4, **{"discretisation.free_surface": "half_row"})
+    """The half-row rule on the still-water lattice (dp = 0.02) with P = rho g (depth - y), zero half a row
+    above the top particles: the top row solves the PPE (every surface particle is an unknown), each
+    top-row row away from the walls is exact (the virtual particles' Dirichlet weight |m| / h balances the
+    pairs with the rows below), and the gradient is rho g upward at every surface particle, the two beside
+    the walls' dry part included (their dry neighbours count as empty support)."""
+    scene = box_scene(0.02, length=0.8, height=0.6, depth=0.4)
     model, particles = model_for(scene)
     fl = particles.kind == FLUID
     x, y = particles.position.T
-    surface = model.is_surface.to_numpy() == 1
+    surface = model.fields.is_surface.to_numpy() == 1
     top = fl & (y > 0.385)
     assert top.sum() == 40 and np.all(surface[top])
-    assert np.all(model.is_unknown.to_numpy()[fl] == 1) and not np.any(paper_rows[top])
+    assert np.all(model.fields.is_unknown.to_numpy()[fl] == 1)
 
     p = 1000.0 * 9.81 * (0.4 - y)
-    model.pressure.from_numpy(np.maximum(p, 0.0))
-    model.pressure_acceleration()
-    acc = model.acceleration.to_numpy() / 9.81
+    model.fields.pressure.from_numpy(np.maximum(p, 0.0))
+    model.correction.gradient()
+    acc = model.fields.acceleration.to_numpy() / 9.81
     assert np.allclose(acc[top], [0.0, 1.0], atol=1e-9)
     corner = top & ((x < 0.015) | (x > 0.785))
     assert corner.sum() == 2
-    model.assemble_pressure_equation(1e-3)
-    residual = model.laplacian(p)
-    scale = np.abs(model.diag.to_numpy() * p).max()
+    model.operators.assemble(None, 1e-3)
+    residual = model.operators.laplacian(p)
+    scale = np.abs(model.matrix.diag.to_numpy() * p).max()
     mid_top = top & (x > 0.1) & (x < 0.7)
     deep = fl & (y < 0.3) & (y > 0.1) & (x > 0.1) & (x < 0.7)
     assert np.abs(residual[mid_top]).max() < 1e-12 * scale

@@ -33,7 +33,7 @@ def _closest_approach_at_the_piston(wall_collision_distance, end=2.0):
     closest = []
 
     def measure(s):
-        p = s.model.position.to_numpy()
+        p = s.model.fields.position.to_numpy()
         face = p[piston, 0].max()
         near = fluid[p[fluid, 0] < face + 4 * dp]
         walls = boundary[p[boundary, 0] < face + 5 * dp]
@@ -76,7 +76,7 @@ def test_fluid_behind_the_paddles_wall_layer_stops_the_run_at_once(paddle):
     assert sim.run(until=1.25) == "completed"
     model = sim.model
     dp = 0.02
-    pos = model.position.to_numpy()
+    pos = model.fields.position.to_numpy()
     layer = np.flatnonzero((sim.particles.boundary == PISTON) & (sim.particles.kind == WALL))
     anchor = layer[np.argmin(np.abs(pos[layer, 1] - 0.15))]
     angle = model.piston.angle(model.time) if paddle["type"] == "flap" else 0.0
@@ -84,8 +84,8 @@ def test_fluid_behind_the_paddles_wall_layer_stops_the_run_at_once(paddle):
     fluid = np.flatnonzero(sim.particles.kind == FLUID)
     intruder = fluid[np.argmin(np.linalg.norm(pos[fluid] - pos[anchor], axis=1))]
     pos[intruder] = pos[anchor] - 0.1 * dp * normal
-    assert pos[intruder, 0] > model.escape_left + dp          # the fixed bound alone would not see it
-    model.position.from_numpy(pos)
-    model.position_n.from_numpy(pos)
+    assert pos[intruder, 0] > model.guard.left + dp          # the fixed bound alone would not see it
+    model.fields.position.from_numpy(pos)
+    model.fields.position_n.from_numpy(pos)
     with pytest.raises(DivergenceError, match=f"left the tank; particles #{intruder} "):
         model.step(data["time"]["dt"])

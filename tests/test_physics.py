@@ -17,9 +17,8 @@ def _still(spacing, end, depth=0.4):
 
 
 def _surface_level(scene):
-    """Where the scheme puts P = 0: at the water's level (``free_surface: half_row``, half a row above the
-    top particles' centres) or at the top particles themselves (``particles``, the paper's), dp/2 lower."""
-    return scene.water.depth - (scene.spacing / 2 if scene.discretisation.free_surface == "particles" else 0.0)
+    """Where the scheme puts P = 0: at the water's level, half a row above the top particles' centres."""
+    return scene.water.depth
 
 
 def _bottom_pressure_error(sim, scene):
@@ -100,23 +99,23 @@ def test_still_water_maximum_speed_below_one_percent(ten_seconds_of_still_water)
 
 def _still_water_system(run_until=None):
     """The still-water tank at dp = 0.02 (run to ``run_until`` first, if given) with the next step's PPE
-    assembled: (scene, model, A, b, unknown) of ``model.export_matrix``."""
+    assembled: (scene, model, A, b, unknown) of ``model.operators.export_matrix``."""
     sim, scene = _still(0.02, 0.05)
     if run_until is not None:
         sim.run(until=run_until)
     model = sim.model
-    model.viscous_and_body_forces()
-    model.advance_explicit(scene.time.dt)
-    model.update_neighbours()
-    model.detect_surface()
-    model.assemble_pressure_equation(scene.time.dt)
-    return (scene, model) + model.export_matrix()
+    model.explicit.forces()
+    model.explicit.advance_by(scene.time.dt)
+    model.cells.update()
+    model.surface.update()
+    model.operators.assemble(None, scene.time.dt)
+    return (scene, model) + model.operators.export_matrix()
 
 
 def test_pcg_matches_scipy_on_the_still_water_system():
     scene, model, A, b, unknown = _still_water_system(run_until=0.05)
     assert abs(A - A.T).max() < 1e-9 * abs(A).max()       # symmetric
-    p, its, res = model.solve_with_rhs(model.rhs.to_numpy())
+    p, its, res = model.operators.solve_with_rhs(model.matrix.rhs.to_numpy())
     tol = scene.solver.tolerance
     x = p[unknown]
     assert np.linalg.norm(b - A @ x) <= 1.001 * tol * np.linalg.norm(b)
@@ -137,9 +136,9 @@ def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_compo
 
     scene, model, A, _, unknown = _still_water_system()
     re = scene.cutoff_radius
-    x, y = model.position.to_numpy().T
+    x, y = model.fields.position.to_numpy().T
     strips = (np.abs(x - 0.27) < 0.55 * re) | (np.abs(x - 0.53) < 0.55 * re) | (np.abs(y - 0.2) < 0.55 * re)
-    kept = (model.is_unknown.to_numpy() == 1) & ~strips
+    kept = (model.fields.is_unknown.to_numpy() == 1) & ~strips
     kept_rows = kept[unknown]
     pieces, label = csgraph.connected_components(A[kept_rows][:, kept_rows], directed=False)
     assert pieces == 6
@@ -150,54 +149,53 @@ def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_compo
         seeds.append(members[len(members) // 2] if where is None else members[where])
     weight = np.zeros(model.n)
     weight[seeds] = 1.0
-    model.is_unknown.from_numpy(kept.astype(np.int32))
-    model.dirichlet_weight.from_numpy(weight)
-    diagonal = model.diag.to_numpy()
-    pinned = model.pin_floating_groups()
+    model.fields.is_unknown.from_numpy(kept.astype(np.int32))
+    model.matrix.dirichlet_weight.from_numpy(weight)
+    diagonal = model.matrix.diag.to_numpy()
+    pinned = model.equation.pin()
     expected = np.isin(label, label[np.isin(rows, seeds)], invert=True)
     assert pinned == expected.sum() > 0
-    grown = np.flatnonzero(model.diag.to_numpy() != diagonal)
+    grown = np.flatnonzero(model.matrix.diag.to_numpy() != diagonal)
     np.testing.assert_array_equal(grown, rows[expected])
-    np.testing.assert_allclose(model.diag.to_numpy()[grown], diagonal[grown] * (1 + 1e-3), rtol=1e-15)
-    model.dirichlet_weight.from_numpy(np.zeros(model.n))
-    assert model.pin_floating_groups() == kept.sum()                # no Dirichlet row: all of them
+    np.testing.assert_allclose(model.matrix.diag.to_numpy()[grown], diagonal[grown] * (1 + 1e-3), rtol=1e-15)
+    model.matrix.dirichlet_weight.from_numpy(np.zeros(model.n))
+    assert model.equation.pin() == kept.sum()                # no Dirichlet row: all of them
 
 
 def test_matrix_product_is_the_assembled_matrix_on_rows_of_either_parity():
     """The CG's row product sums a row's entries alternately into two running sums (MPSModel.matvec_row):
     it must still be the assembled matrix's product, on rows of odd and of even length alike."""
     _, model, A, _, unknown = _still_water_system(run_until=0.05)
-    lengths = model.matrix_len.to_numpy()[unknown]
+    lengths = model.matrix.matrix_len.to_numpy()[unknown]
     assert (lengths % 2 == 0).any() and (lengths % 2 == 1).any()
     x = np.random.default_rng(7).standard_normal(model.n)
-    product = -model.laplacian(x)[unknown]
+    product = -model.operators.laplacian(x)[unknown]
     reference = A @ x[unknown]
     assert np.abs(product - reference).max() <= 1e-12 * np.abs(reference).max()
 
 
 def test_projected_warm_start_is_the_a_norm_closest_combination():
-    """solver.warm_start: projection starts CG from the combination of the last two pressures that is
+    """CG starts from the combination of the last two pressures that is
     closest to the solution in the A-norm: checked against the 2 x 2 Galerkin system built with scipy on
     the exported matrix, and against the plain start's error."""
     scene, model, A, b, unknown = _still_water_system()
-    assert scene.solver.warm_start == "projection"
     exact = spla.spsolve(A.tocsc(), b)
-    y = model.position.to_numpy()[:, 1]
+    y = model.fields.position.to_numpy()[:, 1]
     rng = np.random.default_rng(3)
     p = np.zeros(model.n)
     q = np.zeros(model.n)
     p[unknown] = exact * 0.9 + 50.0 * rng.standard_normal(unknown.size)       # last step's pressure
     q[unknown] = exact * 1.1 - 30.0 * y[unknown] + 50.0 * rng.standard_normal(unknown.size)
-    model.pressure.from_numpy(p)
-    model.pressure_previous.from_numpy(q)
-    model.cg_start(scene.solver.tolerance)
-    x0 = model.pressure.to_numpy()[unknown]
+    model.fields.pressure.from_numpy(p)
+    model.fields.pressure_previous.from_numpy(q)
+    model.pcg.start_alone(scene.solver.tolerance)
+    x0 = model.fields.pressure.to_numpy()[unknown]
     pu, qu = p[unknown], q[unknown]
     G = np.array([[pu @ A @ pu, pu @ A @ qu], [qu @ A @ pu, qu @ A @ qu]])
     a, c = np.linalg.solve(G, [pu @ b, qu @ b])
     assert np.abs(x0 - (a * pu + c * qu)).max() < 1e-9 * np.abs(x0).max()
-    assert np.array_equal(model.pressure_previous.to_numpy()[unknown], pu)     # P^n kept for the next step
-    r = model.cg_r.to_numpy()[unknown]
+    assert np.array_equal(model.fields.pressure_previous.to_numpy()[unknown], pu)     # P^n kept for the next step
+    r = model.pcg.r.to_numpy()[unknown]
     assert np.abs(r - (b - A @ x0)).max() < 1e-9 * np.abs(b).max()
 
     def a_norm(e):
@@ -261,37 +259,36 @@ def test_dam_break_front_advances_monotonically():
     assert p[:, 1].min() > -0.5 * scene.spacing
 
 
-@pytest.mark.parametrize("mode", ["none", "bodies", "all"])
-def test_fluid_rows_see_the_boundary_velocities_the_option_names(mode):
-    """``discretisation.fluid_rows_see_boundary_velocity``: a velocity given to the tank's wall particles,
-    or to a held box's, changes the wall rows' right-hand side in every mode, and the fluid rows' only
-    where the mode names that boundary."""
+def test_fluid_rows_see_the_bodies_velocities_and_not_the_tanks():
+    """A velocity given to the tank's wall particles, or to a held box's, changes the wall rows' right-hand
+    side; the fluid rows' only for the body (its Neumann condition counted in both rows of a fluid-body
+    pair, the tank's in the wall rows alone)."""
     from helpers import model_for
     from taichi_mps.geometry.lattice import FIRST_BODY, WALL
 
-    scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3, **{"discretisation.fluid_rows_see_boundary_velocity": mode})
+    scene = box_scene(0.02, length=0.6, height=0.4, depth=0.3)
     scene = scene.model_copy(update={"bodies": [Body(name="box", size=(0.2, 0.1), center=(0.3, 0.3), density=500.0)]})
     model, particles = model_for(scene)
-    model.update_neighbours()
-    model.detect_surface()
+    model.cells.update()
+    model.surface.update()
     kind, boundary = particles.kind, particles.boundary
 
     def changed_rows(moving):
         def rhs(speed):
             v = np.zeros((kind.size, 2))
             v[moving] = (0.0, speed)
-            model.velocity.from_numpy(v)
-            model.assemble_pressure_equation(scene.time.dt)
-            return model.rhs.to_numpy()
+            model.fields.velocity.from_numpy(v)
+            model.operators.assemble(None, scene.time.dt)
+            return model.matrix.rhs.to_numpy()
         still, moved = rhs(0.0), rhs(0.01)
-        unknown = model.is_unknown.to_numpy() == 1
+        unknown = model.fields.is_unknown.to_numpy() == 1
         return set(kind[unknown & (np.abs(moved - still) > 1e-9 * np.abs(still).max())])
 
     tank = changed_rows((kind == WALL) & (boundary < FIRST_BODY))
     body = changed_rows(boundary >= FIRST_BODY)
     assert WALL in tank and WALL in body
-    assert (FLUID in tank) == (mode == "all")
-    assert (FLUID in body) == (mode in ("bodies", "all"))
+    assert FLUID not in tank
+    assert FLUID in body
 
 
 def _stoker_wet_bed(h0: float, h1: float, g: float) -> tuple[float, float]:

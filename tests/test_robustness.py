@@ -128,11 +128,12 @@ def test_a_pressure_matrix_beyond_its_capacity_stops_with_a_diagnosis(monkeypatc
     would need more stops with a DivergenceError instead of writing past the end."""
     import taichi_mps.mps.model as solver
     from helpers import box_scene, model_for
+    from taichi_mps.errors import DivergenceError
 
     monkeypatch.setattr(solver, "MATRIX_ENTRIES_PER_PARTICLE", 4)   # the lattice needs ~20 a row
     scene = box_scene(0.02)
     model, _ = model_for(scene)
-    with pytest.raises(solver.DivergenceError, match="capacity"):
+    with pytest.raises(DivergenceError, match="capacity"):
         model.step(scene.time.dt)
 
 
@@ -151,7 +152,7 @@ def test_a_large_cutoff_radius_gets_lists_long_enough():
     assert model.max_neighbours >= 2 * model.constants.neighbours
     for _ in range(20):
         model.step(scene.time.dt)
-    assert model.neighbour_count.to_numpy().max() <= model.max_neighbours
+    assert model.cells.neighbour_count.to_numpy().max() <= model.max_neighbours
     assert solver.field_bytes_per_particle(68) > solver.field_bytes_per_particle()
 
 
@@ -176,7 +177,7 @@ def test_a_checkpoints_neighbour_lists_load_into_another_capacity(tmp_path):
         k = min(width, lists.shape[1])
         other["neighbour"][:, :k] = lists[:, :k]
         checkpoint.restore(sim, other)
-        restored = sim.model.neighbour.to_numpy()
+        restored = sim.model.cells.neighbour.to_numpy()
         used = np.arange(restored.shape[1])[None, :] < count[:, None]
         assert np.array_equal(restored[used], lists[:, :restored.shape[1]][used])
 
@@ -234,16 +235,16 @@ def test_state_and_restart_copies_are_the_fields_themselves():
     model, _ = model_for(scene)
     for _ in range(3):
         model.step(scene.time.dt)
-    state, restart = model.state(), model.restart_arrays()
-    for key, field in (("position", model.position), ("velocity", model.velocity), ("pressure", model.pressure),
-                       ("number_density", model.number_density), ("surface", model.is_surface)):
+    state, restart = model.state(), model.state_dict()
+    for key, field in (("position", model.fields.position), ("velocity", model.fields.velocity), ("pressure", model.fields.pressure),
+                       ("number_density", model.fields.number_density), ("surface", model.fields.is_surface)):
         expected = field.to_numpy()
         assert state[key].dtype == expected.dtype and state[key].shape == expected.shape
         assert np.array_equal(state[key], expected), key
-    assert np.array_equal(restart["pressure_previous"], model.pressure_previous.to_numpy())
-    count = model.neighbour_count.to_numpy()
+    assert np.array_equal(restart["pressure_previous"], model.fields.pressure_previous.to_numpy())
+    count = model.cells.neighbour_count.to_numpy()
     assert np.array_equal(restart["neighbour_count"], count) and count.max() > 0
-    lists = model.neighbour.to_numpy()
+    lists = model.cells.neighbour.to_numpy()
     assert restart["neighbour"].shape == (model.n, solver.MAX_NEIGHBOURS)
     used = np.arange(solver.MAX_NEIGHBOURS)[None, :] < count[:, None]
     assert np.array_equal(restart["neighbour"][used], lists[used])
@@ -264,12 +265,12 @@ def test_a_splash_over_the_wall_top_is_diagnosed_as_such():
     for where, named in (((0.45, 0.35), True), ((0.2, -0.1), False)):
         sim = Simulation(load_scene(data))
         model = sim.model
-        pos = model.position.to_numpy()
+        pos = model.fields.position.to_numpy()
         fluid = np.flatnonzero(sim.particles.kind == FLUID)
         top = fluid[np.argmax(pos[fluid, 0] + pos[fluid, 1])]
         pos[top] = where
-        model.position.from_numpy(pos)
-        model.position_n.from_numpy(pos)
+        model.fields.position.from_numpy(pos)
+        model.fields.position_n.from_numpy(pos)
         with pytest.raises(DivergenceError, match=f"left the tank; particles #{top} ") as err:
             model.step(0.002)
         assert ("over the top of a wall: tank.height = 0.3 m" in str(err.value)) == named, str(err.value)
@@ -316,13 +317,13 @@ def test_a_drop_resting_on_a_dry_deck_takes_zero_pressure():
                         "solver": {"preconditioner": "multigrid"}})
     sim = Simulation(scene, threads=1, frames=False)
     m = sim.model
-    pos = m.position.to_numpy()
+    pos = m.fields.position.to_numpy()
     drop = int(np.flatnonzero((m.particles.kind == 0) & (pos[:, 1] > 0.45))[0])
     c, s = math.cos(theta), math.sin(theta)
     local = (-0.1214, 0.0586)                      # in the box's frame: above the deck, 8.6 mm off it
     pos[drop] = centre + [c * local[0] - s * local[1], s * local[0] + c * local[1]]
-    m.position.from_numpy(pos)
+    m.fields.position.from_numpy(pos)
     assert sim.run(steps=1) == "completed"
     assert m.last_cg_residual <= scene.solver.tolerance
-    assert m.is_unknown.to_numpy()[drop] == 1 and m.number_density.to_numpy()[drop] > m.half_row_surface_floor
-    assert m.diag.to_numpy()[drop] == 1.0 and m.pressure.to_numpy()[drop] == 0.0
+    assert m.fields.is_unknown.to_numpy()[drop] == 1 and m.fields.number_density.to_numpy()[drop] > m.surface.half_row_surface_floor
+    assert m.matrix.diag.to_numpy()[drop] == 1.0 and m.fields.pressure.to_numpy()[drop] == 0.0

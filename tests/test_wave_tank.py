@@ -75,8 +75,8 @@ def test_paddle_follows_its_prescribed_motion(tank_run):
     sim, status, _ = tank_run
     m = sim.model
     piston = sim.particles.boundary == PISTON
-    x = m.position.to_numpy()[piston, 0] - sim.particles.position[piston, 0]
-    u = m.velocity.to_numpy()[piston, 0]
+    x = m.fields.position.to_numpy()[piston, 0] - sim.particles.position[piston, 0]
+    u = m.fields.velocity.to_numpy()[piston, 0]
     assert np.allclose(x, m.piston.displacement(m.time), atol=1e-12)
     assert np.allclose(u, m.piston.velocity(m.time), atol=1e-12)
     kh = m.piston.kh
@@ -109,15 +109,15 @@ def test_sponge_damps_velocity_at_its_rate():
     fl = ps.kind == FLUID
     v = np.zeros_like(ps.position)
     v[fl, 0] = 1.0
-    m.velocity.from_numpy(v)
-    m.update_sponges()
-    m.viscous_and_body_forces()
-    m.advance_explicit(scene.time.dt)
-    got = m.velocity.to_numpy()[fl, 0]
+    m.fields.velocity.from_numpy(v)
+    m.sponges.update_rates()
+    m.explicit.forces()
+    m.explicit.advance_by(scene.time.dt)
+    got = m.fields.velocity.to_numpy()[fl, 0]
     x = ps.position[fl, 0]
     phi = 20.0 * np.clip(x - 0.6, 0, None) / 0.4
     assert np.allclose(got, 1.0 / (1.0 + 0.001 * phi), rtol=1e-12)
-    assert np.allclose(m.velocity.to_numpy()[fl, 1], -9.81 * 0.001, rtol=1e-12)
+    assert np.allclose(m.fields.velocity.to_numpy()[fl, 1], -9.81 * 0.001, rtol=1e-12)
     # energy removed per unit time where phi = 20/s: 1 - 1/(1+0.02)^2 = 3.9 % per step of 1 ms
     assert got[np.argmax(x)] < 0.985
 

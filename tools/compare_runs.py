@@ -7,6 +7,7 @@ temporary ``git worktree``) and once with the working tree's, then prints, for `
 
     python tools/compare_runs.py HEAD~3                       # every scene, 100 steps each
     python tools/compare_runs.py HEAD~3 --steps 50 --scenes still_water dam_break
+    python tools/compare_runs.py HEAD~3 --set solver.preconditioner=jacobi
 
 Exit 1 when a difference exceeds ``--tolerance`` (relative, default 1e-6: the CG tolerance is 1e-8 of
 ``||b||``, and a pure refactor gives 0).
@@ -93,6 +94,8 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=100, help="steps a scene (default 100)")
     ap.add_argument("--scenes", nargs="*", help="scene names (default: every scenes/*.yaml)")
     ap.add_argument("--tolerance", type=float, default=1e-6)
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="an override for every scene, on both sides (e.g. solver.preconditioner=jacobi)")
     args = ap.parse_args()
     scenes = sorted((ROOT / "scenes").glob("*.yaml"))
     if args.scenes:
@@ -105,7 +108,10 @@ def main() -> int:
         try:
             print(f"{'scene':24s} " + " ".join(f"{f:>12s}" for f in FILES))
             for scene in scenes:
-                overrides = list(COARSE.get(scene.stem, []))
+                if not (base / "scenes" / scene.name).exists():
+                    print(f"{scene.stem:24s} (not at {args.ref})", flush=True)
+                    continue
+                overrides = list(COARSE.get(scene.stem, [])) + list(args.overrides)
                 end = args.steps * dt_of(scene, overrides)
                 overrides += [f"time.end={end:.6g}", "output.interval=" + f"{5 * dt_of(scene, overrides):.6g}"]
                 rc = [run(base, base / "scenes" / scene.name, overrides, tmp / "old" / scene.stem),

@@ -17,14 +17,11 @@ under-corrects smooth errors; a factor 1.8 restores the convergence rate), and `
 forward + backward pairs on the coarsest level.  A backward sweep is the adjoint of a forward one, so
 the V-cycle is symmetric and preconditions CG.  The second sweep's residual is not a second product
 with A: each particle's row of A P (nine cell sums, stored by :meth:`CellMultigrid.build`) gives the
-coarse correction's share of it (:meth:`CellMultigrid.vcycle`).  (``smoother="jacobi"`` keeps the
-previous cell smoother, ``SWEEPS`` damped-Jacobi sweeps and ``COARSEST_SWEEPS`` on the coarsest level,
-for comparison.)  Empty
-cells (no unknowns) have a zero diagonal and are skipped.
+coarse correction's share of it (:meth:`CellMultigrid.apply`).  Empty cells (no unknowns) have a zero
+diagonal and are skipped.
 
-Why Gauss-Seidel on the cells (bench/multigrid_smoother.py, paper-size still-water tank, the two
-smoothers interleaved in one process): 10.5 CG iterations a step instead of 14.5 and a step of 160 ms
-instead of 205.  A sweep updates in place, so it needs no second pass to copy the new values, and each
+Why Gauss-Seidel on the cells rather than damped Jacobi (measured with the Jacobi cell smoother, since
+deleted, in docs/performance.md): fewer CG iterations a step and a cheaper step.  A sweep updates in place, so it needs no second pass to copy the new values, and each
 update already sees its neighbours' new ones; the serial sweeps visit, column by column, only the rows
 that can hold unknowns (``column_rows``: on the 20,000-particle dam break at 0.12 s, 5,162 cells of level 1
 instead of the occupied box's 19,190, the serial hierarchy 1.0 -> 0.6 ms a V-cycle and a step 11-14 %
@@ -52,34 +49,14 @@ import math
 
 import taichi as ti
 
-#: tuned on the paper-size still-water tank (bench/step.py, dp = 0.004, tolerance 1e-8), with damped Jacobi
-#: on the cells: CG iterations per step 26.4 at (omega 0.7, 1 sweep, overcorrection 1.5), 19.1 at
-#: (0.8, 2, 1.5), 14.9 at (0.8, 2, 1.8), 16.8 at (0.8, 2, 2.0); a coarse correction scaled by 2 or more no
-#: longer reduces the error in the A-norm.  With Gauss-Seidel on the cells (interleaved, one process):
-#: 1 sweep 14.50, 2 sweeps 11.45, 3 sweeps 10.45 iterations (but a slower step: 227 against 215 ms);
-#: at 2 sweeps overcorrection 1.6 13.50 and 2.0 12.60; 4 or 8 coarsest pairs the same 11.45; then the
-#: particles' Jacobi weight 0.7 12.80, 0.9 10.95, 1.0 11.80; at 0.9 overcorrection 1.9 10.55, 2.0 12.00,
-#: 2 coarsest pairs 10.50 (1 or 4 with overcorrection 1.9: 10.55)
-OMEGA = 0.8
-
-
-FINE_OMEGA = {"gauss-seidel": 0.9, "jacobi": OMEGA}
-
-
+#: the damped-Jacobi weight of the sweeps on the particles; the cell levels' Gauss-Seidel sweeps a level
+#: (down and up), the coarsest level's forward + backward pairs, and the coarse correction's scale.  Tuned
+#: on the paper-size still-water tank (bench/step.py, dp = 0.004, tolerance 1e-8; the iterations of each
+#: setting are in docs/performance.md): a correction scaled by 2 or more no longer reduces the A-norm error
+FINE_OMEGA = 0.9
 SWEEPS = 2
-
-
-COARSEST_SWEEPS = 30
-
-
 COARSEST_GS_PAIRS = 2
-
-
 OVERCORRECTION = 1.8
-
-
-SMOOTHERS = ("gauss-seidel", "jacobi")
-
 
 MIN_CELLS = 16
 
@@ -93,91 +70,11 @@ CENTRE = 4
 
 
 @ti.data_oriented
-class CellMultigrid:
-    def __init__(self, model, smoother: str = "gauss-seidel"):
-        if smoother not in SMOOTHERS:
-            raise ValueError(f"multigrid smoother {smoother!r}: expected one of {SMOOTHERS}")
-        self.model = model
-        self.smoother = smoother
-        #: the damped-Jacobi weight on the particles
-        self.fine_omega = FINE_OMEGA[smoother]
-        dp = model.dp
-        width = model.ncx * model.cell_size
-        height = model.ncy * model.cell_size
-        self.x0, self.y0 = model.grid_x0, model.grid_y0
-        self.h1 = 2.0 * dp
-        nx = int(math.ceil(width / self.h1))
-        ny = int(math.ceil(height / self.h1))
-        self.shape = []
-        while True:
-            self.shape.append((nx, ny))
-            if nx * ny <= MIN_CELLS or (nx <= 2 and ny <= 2):
-                break
-            nx, ny = (nx + 1) // 2, (ny + 1) // 2
-        self.levels = len(self.shape)
-        if max(self.shape[0]) >= 32768:
-            raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at "
-                             "most 32,767 a side (its cells' coordinates are packed in 16 bits each): use a "
-                             "coarser spacing or solver.preconditioner: jacobi")
-        #: the zero margin at each end of the flat fields (see the module docstring)
-        self.margin = self.shape[0][1] + 2
-        self.offsets = [self.margin]
-        for nx, ny in self.shape:
-            self.offsets.append(self.offsets[-1] + nx * ny)
-        total = self.offsets[-1] + self.margin
-        self.total = total
-        self.A = ti.field(ti.f64, (total, 9))
-        self.r = ti.field(ti.f64, total)
-        self.e = ti.field(ti.f64, total)
-        self.t = ti.field(ti.f64, total)
-        self.inverse_diagonal = ti.field(ti.f64, total)
-        #: the finest level's cells holding unknowns lie in columns box[0]..box[1], rows box[2]..box[3]
-        self.box = ti.field(ti.i32, 4)
-        #: per column of every level, the first and last row that can hold unknowns (column x of level l
-        #: at ``column_offsets[l] + x``; an empty column has first > last)
-        self.column_offsets = [0]
-        for nx, _ in self.shape:
-            self.column_offsets.append(self.column_offsets[-1] + nx)
-        self.column_first = ti.field(ti.i32, self.column_offsets[-1])
-        self.column_last = ti.field(ti.i32, self.column_offsets[-1])
-        self.level_column_offset = ti.field(ti.i32, self.levels + 1)
-        for l, off in enumerate(self.column_offsets):
-            self.level_column_offset[l] = off
-        self.level_offset = ti.field(ti.i32, self.levels + 1)
-        self.level_nx = ti.field(ti.i32, self.levels)
-        self.level_ny = ti.field(ti.i32, self.levels)
-        for l, (nx, ny) in enumerate(self.shape):
-            self.level_nx[l] = nx
-            self.level_ny[l] = ny
-        for l, off in enumerate(self.offsets):
-            self.level_offset[l] = off
-        self.fine_cell = ti.field(ti.i32, model.n)
-        #: the V-cycle's fine scratch r - A z: the model's A p, free between a CG iteration's two halves
-        #: (the matrix half computes and uses it before the V-cycle, and the next one overwrites it)
-        self.fine_tmp = model.cg_Ap
-        #: each unknown's cell of level 1 as column * 65536 + row, for the Galerkin setup (one 32-bit
-        #: integer: Taichi 1.7.4's SPIR-V backend refuses 8- and 16-bit fields, taichi-dev/taichi#8758)
-        self.fine_cell_column_row = ti.field(ti.i32, model.n)
-        #: each unknown's row of A P, its couplings summed per cell of level 1, 3 x 3 around its own (a
-        #: pair farther apart lumped into its own cell, as in :meth:`build`): the V-cycle's second sweep
-        #: takes its coarse term from it instead of a second product with A (see :meth:`vcycle`)
-        self.coupling = ti.field(ti.f64, (model.n, 9))
-        #: 1 where an unknown's row has a pair more than a cell apart (its coupling lumps that pair)
-        self.has_far_pair = ti.field(ti.i32, model.n)
-        self.serial = model.serial
-        self.streaming_serial = model.streaming_serial
-        self.level_serial = [model.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
-        #: levels from this one down run serially (levels only shrink), as one task with a run-time level
-        #: loop; the levels above it (none on a CPU) are unrolled into parallel loops
-        self.first_serial_level = self.level_serial.index(True) if True in self.level_serial else self.levels
-
-    @property
-    def hierarchy_serial(self) -> bool:
-        """Every cell level serial (always on a CPU)."""
-        return self.first_serial_level == 0
-
-    def field_bytes(self) -> int:
-        return self.total * (9 + 4) * 8 + self.model.n * (4 + 4 + 4 + 9 * 8) + self.column_offsets[-1] * 8
+class CellLevels:
+    """The operations on the cell levels of the hierarchy, level by level: the 3 x 3 stencil, the
+    transfers to and from a parent level, Gauss-Seidel sweeps (serial, lexicographic; or in four colours
+    where a level runs in parallel), and the cell part of the V-cycle.  :class:`CellMultigrid` holds the
+    fields they work on and builds them from the fine matrix."""
 
     # ------------------------------------------------------------------ level-generic cell operations
     @ti.func
@@ -190,27 +87,6 @@ class CellMultigrid:
         for ox, oy in ti.static(ti.ndrange((-1, 2), (-1, 2))):
             y += self.A[g, (ox + 1) * 3 + oy + 1] * x[g + ox * ny + oy]
         return y
-
-    @ti.func
-    def jacobi_update(self, l, c):
-        """t = e + omega (r - A e) / diag on cell c of level l (empty cells skipped)."""
-        g = self.level_offset[l] + c
-        d = self.A[g, CENTRE]
-        if d > 0.0:
-            self.t[g] = self.e[g] + OMEGA * (self.r[g] - self.stencil_apply(l, self.e, c)) / d
-
-    @ti.func
-    def accept_update(self, l, c):
-        g = self.level_offset[l] + c
-        if self.A[g, CENTRE] > 0.0:
-            self.e[g] = self.t[g]
-
-    @ti.func
-    def first_sweep(self, l, c):
-        """The first damped-Jacobi sweep from e = 0: e = omega r / diag."""
-        g = self.level_offset[l] + c
-        d = self.A[g, CENTRE]
-        self.e[g] = OMEGA * self.r[g] / d if d > 0.0 else 0.0
 
     @ti.func
     def parent(self, l, c):
@@ -287,15 +163,6 @@ class CellMultigrid:
     def level_cells(self, l):
         return self.level_nx[l] * self.level_ny[l]
 
-    # the serial hierarchy: bodies of one serial task, run-time loops over levels, sweeps and cells
-    @ti.func
-    def smooth_serial(self, l, sweeps):
-        for sweep in range(sweeps):
-            for c in range(self.level_cells(l)):
-                self.jacobi_update(l, c)
-            for c in range(self.level_cells(l)):
-                self.accept_update(l, c)
-
     @ti.func
     def occupied(self, l):
         """Columns x0..x1 and rows y0..y1 of level l that can hold unknowns (the finest level's box, halved
@@ -327,15 +194,9 @@ class CellMultigrid:
                     else:
                         self.gauss_seidel_update(l, cx * ny + y0 + ky, -1)
 
+    # the serial hierarchy: the body of one serial task, run-time loops over levels, sweeps and cells
     @ti.func
     def cell_hierarchy_serial(self, first):
-        if ti.static(self.smoother == "jacobi"):
-            self.cell_hierarchy_serial_jacobi(first)
-        else:
-            self.cell_hierarchy_serial_gauss_seidel(first)
-
-    @ti.func
-    def cell_hierarchy_serial_gauss_seidel(self, first):
         """Levels first .. L of the V-cycle on the restricted residual r_first, as 2 (L - first) + 1 stages
         over one body: down (from zero, SWEEPS forward sweeps, the residual restricted to the parent
         level), the coarsest level (from zero, COARSEST_GS_PAIRS forward + backward pairs), up (the
@@ -367,45 +228,7 @@ class CellMultigrid:
                         self.prolong_correction(l, cx * ny + cy)
                 self.gauss_seidel_serial(l, SWEEPS, True)
 
-    @ti.func
-    def cell_hierarchy_serial_jacobi(self, first):
-        """Levels first .. L of the V-cycle on the restricted residual r_first, as 2 (L - first) + 1 stages
-        over one body (the code of a sweep is written once: each inlined copy costs seconds of compile):
-        the first L - first go down (the first sweep from zero, SWEEPS - 1 more, the residual restricted
-        to the parent level), the middle one is the coarsest level (COARSEST_SWEEPS from zero: the first
-        is the same first sweep), the rest go up (the parent's correction prolonged, SWEEPS sweeps)."""
-        L = self.levels - 1 - first
-        for stage in range(2 * L + 1):
-            l = first + (stage if stage <= L else 2 * L - stage)
-            sweeps = SWEEPS
-            if stage < L:
-                sweeps = SWEEPS - 1
-            elif stage == L:
-                sweeps = COARSEST_SWEEPS - 1
-            if stage <= L:
-                for c in range(self.level_cells(l)):
-                    self.first_sweep(l, c)
-            else:
-                for c in range(self.level_cells(l)):
-                    self.prolong_correction(l, c)
-            self.smooth_serial(l, sweeps)
-            if stage < L:
-                for c in range(self.level_cells(l)):
-                    self.restrict_residual(l, c)
-
     # the large levels where cell levels run in parallel (e.g. on a GPU): each one unrolled
-    @ti.func
-    def smooth_static(self, l: ti.template(), sweeps: ti.template()):
-        n = ti.static(self.shape[l][0] * self.shape[l][1])
-        serial = ti.static(self.level_serial[l])
-        for _ in ti.static(range(sweeps)):
-            ti.loop_config(serialize=serial)
-            for c in range(n):
-                self.jacobi_update(l, c)
-            ti.loop_config(serialize=serial)
-            for c in range(n):
-                self.accept_update(l, c)
-
     @ti.func
     def gauss_seidel_colours_static(self, l: ti.template(), backward: ti.template()):
         """One Gauss-Seidel sweep of an unrolled level: the four colours in turn, each a parallel loop."""
@@ -420,21 +243,13 @@ class CellMultigrid:
         """The levels above ``first_serial_level`` unrolled into parallel loops (none on a CPU), the rest as
         one serial task."""
         first = ti.static(self.first_serial_level)
-        gauss_seidel = ti.static(self.smoother == "gauss-seidel")
         for l in ti.static(range(first)):
             n = ti.static(self.shape[l][0] * self.shape[l][1])
-            if ti.static(gauss_seidel):
-                ti.loop_config(serialize=self.level_serial[l])
-                for c in range(n):
-                    self.zero_correction(l, c)
-                for _ in ti.static(range(SWEEPS)):
-                    self.gauss_seidel_colours_static(l, False)
-            else:
-                ti.loop_config(serialize=self.level_serial[l])
-                for c in range(n):
-                    self.first_sweep(l, c)
-                if ti.static(SWEEPS > 1):
-                    self.smooth_static(l, SWEEPS - 1)
+            ti.loop_config(serialize=self.level_serial[l])
+            for c in range(n):
+                self.zero_correction(l, c)
+            for _ in ti.static(range(SWEEPS)):
+                self.gauss_seidel_colours_static(l, False)
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.restrict_residual(l, c)
@@ -448,11 +263,101 @@ class CellMultigrid:
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.prolong_correction(l, c)
-            if ti.static(gauss_seidel):
-                for _ in ti.static(range(SWEEPS)):
-                    self.gauss_seidel_colours_static(l, True)
-            else:
-                self.smooth_static(l, SWEEPS)
+            for _ in ti.static(range(SWEEPS)):
+                self.gauss_seidel_colours_static(l, True)
+
+
+
+@ti.data_oriented
+class CellMultigrid(CellLevels):
+    """A global preconditioner of :class:`taichi_mps.mps.pcg.PCG`: :meth:`prepare` builds the hierarchy from
+    this step's ``matrix``, :meth:`apply` is one V-cycle.  ``cells``: the cell list whose grid the cells of
+    level 1 (2 dp) tile; ``scratch``: a particle field free while the V-cycle runs (CG's ``A p``)."""
+
+    pointwise = False
+
+    def __init__(self, fields, cells, matrix, scratch, dp: float):
+        self.n = fields.n
+        self.position = fields.position
+        self.is_unknown = fields.is_unknown
+        self.matrix = matrix
+        self.fine_omega = FINE_OMEGA
+        width = cells.ncx * cells.cell_size
+        height = cells.ncy * cells.cell_size
+        self.x0, self.y0 = cells.grid_x0, cells.grid_y0
+        self.h1 = 2.0 * dp
+        nx = int(math.ceil(width / self.h1))
+        ny = int(math.ceil(height / self.h1))
+        self.shape = []
+        while True:
+            self.shape.append((nx, ny))
+            if nx * ny <= MIN_CELLS or (nx <= 2 and ny <= 2):
+                break
+            nx, ny = (nx + 1) // 2, (ny + 1) // 2
+        self.levels = len(self.shape)
+        if max(self.shape[0]) >= 32768:
+            raise ValueError(f"multigrid: level 1 has {self.shape[0][0]} x {self.shape[0][1]} cells of 2 dp; at "
+                             "most 32,767 a side (its cells' coordinates are packed in 16 bits each): use a "
+                             "coarser spacing or solver.preconditioner: jacobi")
+        #: the zero margin at each end of the flat fields (see the module docstring)
+        self.margin = self.shape[0][1] + 2
+        self.offsets = [self.margin]
+        for nx, ny in self.shape:
+            self.offsets.append(self.offsets[-1] + nx * ny)
+        total = self.offsets[-1] + self.margin
+        self.total = total
+        self.A = ti.field(ti.f64, (total, 9))
+        self.r = ti.field(ti.f64, total)
+        self.e = ti.field(ti.f64, total)
+        self.t = ti.field(ti.f64, total)
+        self.inverse_diagonal = ti.field(ti.f64, total)
+        #: the finest level's cells holding unknowns lie in columns box[0]..box[1], rows box[2]..box[3]
+        self.box = ti.field(ti.i32, 4)
+        #: per column of every level, the first and last row that can hold unknowns (column x of level l
+        #: at ``column_offsets[l] + x``; an empty column has first > last)
+        self.column_offsets = [0]
+        for nx, _ in self.shape:
+            self.column_offsets.append(self.column_offsets[-1] + nx)
+        self.column_first = ti.field(ti.i32, self.column_offsets[-1])
+        self.column_last = ti.field(ti.i32, self.column_offsets[-1])
+        self.level_column_offset = ti.field(ti.i32, self.levels + 1)
+        for l, off in enumerate(self.column_offsets):
+            self.level_column_offset[l] = off
+        self.level_offset = ti.field(ti.i32, self.levels + 1)
+        self.level_nx = ti.field(ti.i32, self.levels)
+        self.level_ny = ti.field(ti.i32, self.levels)
+        for l, (nx, ny) in enumerate(self.shape):
+            self.level_nx[l] = nx
+            self.level_ny[l] = ny
+        for l, off in enumerate(self.offsets):
+            self.level_offset[l] = off
+        self.fine_cell = ti.field(ti.i32, self.n)
+        #: the V-cycle's fine scratch r - A z: CG's A p, free between a CG iteration's two halves (the
+        #: matrix half computes and uses it before the V-cycle, and the next one overwrites it)
+        self.fine_tmp = scratch
+        #: each unknown's cell of level 1 as column * 65536 + row, for the Galerkin setup (one 32-bit
+        #: integer: Taichi 1.7.4's SPIR-V backend refuses 8- and 16-bit fields, taichi-dev/taichi#8758)
+        self.fine_cell_column_row = ti.field(ti.i32, self.n)
+        #: each unknown's row of A P, its couplings summed per cell of level 1, 3 x 3 around its own (a
+        #: pair farther apart lumped into its own cell, as in :meth:`build`): the V-cycle's second sweep
+        #: takes its coarse term from it instead of a second product with A (see :meth:`vcycle`)
+        self.coupling = ti.field(ti.f64, (self.n, 9))
+        #: 1 where an unknown's row has a pair more than a cell apart (its coupling lumps that pair)
+        self.has_far_pair = ti.field(ti.i32, self.n)
+        self.serial = fields.serial
+        self.streaming_serial = fields.streaming_serial
+        self.level_serial = [fields.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
+        #: levels from this one down run serially (levels only shrink), as one task with a run-time level
+        #: loop; the levels above it (none on a CPU) are unrolled into parallel loops
+        self.first_serial_level = self.level_serial.index(True) if True in self.level_serial else self.levels
+
+    @property
+    def hierarchy_serial(self) -> bool:
+        """Every cell level serial (always on a CPU)."""
+        return self.first_serial_level == 0
+
+    def field_bytes(self) -> int:
+        return self.total * (9 + 4) * 8 + self.n * (4 + 4 + 4 + 9 * 8) + self.column_offsets[-1] * 8
 
     # ------------------------------------------------------------------ setup: Galerkin operators
     @ti.kernel
@@ -463,9 +368,9 @@ class CellMultigrid:
             for k in ti.static(range(9)):
                 self.A[g, k] = 0.0
         ti.loop_config(serialize=self.serial)
-        for i in range(self.model.n):
-            if self.model.is_unknown[i] == 1:
-                p = self.model.position[i]
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                p = self.position[i]
                 cx = ti.max(0, ti.min(nx1 - 1, int(ti.floor((p[0] - self.x0) / self.h1))))
                 cy = ti.max(0, ti.min(ny1 - 1, int(ti.floor((p[1] - self.y0) / self.h1))))
                 self.fine_cell[i] = self.offsets[0] + cx * ny1 + cy
@@ -473,15 +378,15 @@ class CellMultigrid:
             else:
                 self.fine_cell[i] = -1
         ti.loop_config(serialize=self.serial)
-        for i in range(self.model.n):
+        for i in range(self.n):
             c = self.fine_cell[i]
             if c >= 0:
                 me = self.fine_cell_column_row[i]
                 row = ti.Vector([0.0] * 9)
-                row[CENTRE] = self.model.diag[i]
+                row[CENTRE] = self.matrix.diag[i]
                 far = 0
-                for q in range(self.model.row_start[i], self.model.row_start[i + 1]):
-                    other = self.fine_cell_column_row[self.model.matrix_col[q]]
+                for q in range(self.matrix.row_start[i], self.matrix.row_start[i + 1]):
+                    other = self.fine_cell_column_row[self.matrix.col[q]]
                     ox = (other >> 16) - (me >> 16)
                     oy = (other & 0xFFFF) - (me & 0xFFFF)
                     k = CENTRE       # lumped into the diagonal unless a neighbour cell: see the module docstring
@@ -489,7 +394,7 @@ class CellMultigrid:
                         k = (ox + 1) * 3 + oy + 1
                     else:
                         far = 1
-                    row[k] -= self.model.matrix_val[q]
+                    row[k] -= self.matrix.val[q]
                 self.has_far_pair[i] = far
                 for k in ti.static(range(9)):
                     self.coupling[i, k] = row[k]
@@ -572,10 +477,10 @@ class CellMultigrid:
         """With z = omega r / diag: fine_tmp = r - A z on the unknowns, and level 1's residual, those
         summed into their cells, in the same pass."""
         ti.loop_config(serialize=self.serial)
-        for i in range(self.model.n):
+        for i in range(self.n):
             c = self.fine_cell[i]
             if c >= 0:
-                s = r[i] - self.model.matvec_row(z, i)
+                s = r[i] - self.matrix.row_times(z, i)
                 self.fine_tmp[i] = s
                 ti.atomic_add(self.r[c], s)
 
@@ -588,9 +493,9 @@ class CellMultigrid:
             for k in ti.static(range(9)):
                 y += self.coupling[i, k] * self.e[c + self.cell_offset(k)]
         else:
-            y = self.model.diag[i] * self.e[c]
-            for m in range(self.model.row_start[i], self.model.row_start[i + 1]):
-                y -= self.model.matrix_val[m] * self.e[self.fine_cell[self.model.matrix_col[m]]]
+            y = self.matrix.diag[i] * self.e[c]
+            for m in range(self.matrix.row_start[i], self.matrix.row_start[i + 1]):
+                y -= self.matrix.val[m] * self.e[self.fine_cell[self.matrix.col[m]]]
         return y
 
     @ti.func
@@ -604,21 +509,31 @@ class CellMultigrid:
         symmetric two-sweep Jacobi ``S = 2 omega D^-1 - omega^2 D^-1 A D^-1``,
         ``R = P^T (I - omega A D^-1)`` and V the cell hierarchy: symmetric, as CG needs."""
         ti.loop_config(serialize=self.streaming_serial)
-        for i in range(self.model.n):
-            if self.model.is_unknown[i] == 1:
-                z[i] = self.fine_omega * r[i] / self.model.diag[i]
+        for i in range(self.n):
+            if self.is_unknown[i] == 1:
+                z[i] = self.fine_omega * r[i] / self.matrix.diag[i]
         self.zero_cell_residuals()
         self.smooth_and_restrict(r, z)
         self.cell_hierarchy()
         # back to the fine level: prolongation and post-smoothing, in one pass (no neighbour's z needed)
         rz = 0.0
         ti.loop_config(serialize=self.serial)
-        for i in range(self.model.n):
+        for i in range(self.n):
             c = self.fine_cell[i]
             if c >= 0:
                 coarse = self.prolonged_product(i, c)
                 zi = z[i] + OVERCORRECTION * self.e[c] \
-                    + self.fine_omega * (self.fine_tmp[i] - OVERCORRECTION * coarse) / self.model.diag[i]
+                    + self.fine_omega * (self.fine_tmp[i] - OVERCORRECTION * coarse) / self.matrix.diag[i]
                 z[i] = zi
                 rz += r[i] * zi
         return rz
+
+    # ------------------------------------------------------------------ the preconditioner interface
+    def prepare(self):
+        """The hierarchy's Galerkin operators from this step's matrix (:meth:`build`)."""
+        self.build()
+
+    @ti.func
+    def apply(self, r: ti.template(), z: ti.template()):
+        """z = M^-1 r by one V-cycle (:meth:`vcycle`); returns r.z."""
+        return self.vcycle(r, z)

@@ -1,7 +1,7 @@
 """MPS kernel weights and the normalisation constants of the operators (paper eqs. 4-10, 17-19).
 
-The per-particle sums themselves live in :mod:`taichi_mps.solver` as Taichi kernels; this module owns
-the weight functions they share and the constants taken from the initial full lattice.
+The per-particle sums themselves live in the passes of :mod:`taichi_mps.mps` as Taichi kernels; this module
+owns the weight functions they share and the constants taken from the initial full lattice.
 
 PPE Laplacian (eq. 9 with the kernel of eq. 4).  With ``s = 0.85 r + 0.15 re``:
 ``W = re/s - 1``, ``dW/dr = -0.85 re / s^2``, ``d2W/dr2 = 2 * 0.85^2 re / s^3 = 1.445 re / s^3``, so eq. 9's
@@ -12,8 +12,9 @@ default (``laplacian: normalised``) scales like ``lambda`` in eq. 7::
 
     lap(phi)_i = L0 * sum_j c(r_ij) (phi_j - phi_i),    L0 = 2D / (sum_j c(r_j) r_j^2) on the lattice,
 
-which is exact for quadratic fields on the lattice by construction.  ``laplacian: paper`` keeps eq. 10
-(with the ``re`` factor restored for dimensional consistency) and its ``1/n0``, for comparison.
+which is exact for quadratic fields on the lattice by construction.  Eq. 10 as printed (with the ``re``
+factor restored for dimensional consistency) and its ``1/n0`` survive only in the numpy functions here
+(``paper_form``, ``LatticeConstants.compute(..., "paper")``), for the test that shows them inconsistent.
 """
 
 import math
@@ -35,19 +36,6 @@ def kernel_weight(r: ti.f64, re: ti.f64) -> ti.f64:
 
 
 @ti.func
-def laplacian_weight(r: ti.f64, re: ti.f64, paper_form: ti.template()) -> ti.f64:
-    """Weight c(r) of the higher-order Laplacian (eq. 9 exact, or eq. 10 as printed)."""
-    c = 0.0
-    if r < re:
-        s = 0.85 * r + 0.15 * re
-        if ti.static(paper_form):
-            c = 2.295 * re / (s * s * s)
-        else:
-            c = re * (1.445 / (s * s * s) + 0.85 / (r * s * s))
-    return c
-
-
-@ti.func
 def pair_reciprocals(r: ti.f64, re: ti.f64):
     """(1/r, 1/s) with ``s = 0.85 r + 0.15 re`` (the kernel's denominator), from one division: a pair
     loop's divisions and square root are most of its cost (the PPE fill went from 15.9 to 11.4 ms a
@@ -64,14 +52,10 @@ def kernel_weight_from(inv_s: ti.f64, re: ti.f64) -> ti.f64:
 
 
 @ti.func
-def laplacian_weight_from(inv_r: ti.f64, inv_s: ti.f64, re: ti.f64, paper_form: ti.template()) -> ti.f64:
-    """:func:`laplacian_weight` for a pair within re, from :func:`pair_reciprocals`."""
-    c = 0.0
-    if ti.static(paper_form):
-        c = 2.295 * re * inv_s * inv_s * inv_s
-    else:
-        c = re * inv_s * inv_s * (1.445 * inv_s + 0.85 * inv_r)
-    return c
+def laplacian_weight_from(inv_r: ti.f64, inv_s: ti.f64, re: ti.f64) -> ti.f64:
+    """Eq. 9's exact weight ``c(r) = re (1.445 / s^3 + 0.85 / (r s^2))`` for a pair within re, from
+    :func:`pair_reciprocals`."""
+    return re * inv_s * inv_s * (1.445 * inv_s + 0.85 * inv_r)
 
 
 def kernel_weight_np(r, re):

@@ -39,7 +39,7 @@ def capture(sim, state: dict = None) -> dict:
         "position": state["position"],
         "velocity": state["velocity"],
         "pressure": state["pressure"],
-        **m.restart_arrays(),
+        **m.state_dict(),
         "time": np.float64(m.time),
         "step": np.int64(m.step_count),
         "cg_iterations": np.asarray(sim._cg_iterations, dtype=np.int64),
@@ -84,21 +84,7 @@ def restore(sim, state: dict):
     m = sim.model
     if int(state["n_particles"]) != m.n:
         raise ValueError(f"checkpoint has {int(state['n_particles'])} particles, the scene builds {m.n}")
-    m.position.from_numpy(state["position"])
-    m.position_n.from_numpy(state["position"])
-    m.velocity.from_numpy(state["velocity"])
-    m.pressure.from_numpy(state["pressure"])
-    # the projected warm start's second vector (older checkpoints: the pressure itself, so the first
-    # step's start is the best multiple of it)
-    m.pressure_previous.from_numpy(state.get("pressure_previous", state["pressure"]))
-    lists = state["neighbour"]
-    slots = m.neighbour.shape[1]
-    if lists.shape[1] != slots:     # written with another list capacity (the counts never exceed either)
-        resized = np.zeros((m.n, slots), dtype=lists.dtype)
-        resized[:, :min(slots, lists.shape[1])] = lists[:, :slots]
-        lists = resized
-    m.neighbour.from_numpy(lists)
-    m.neighbour_count.from_numpy(state["neighbour_count"])
+    m.load_state_dict(state)
     saved = state.get("bodies", np.zeros((0, BODY_ROW)))
     if len(saved) != len(m.bodies):
         raise ValueError(f"checkpoint has {len(saved)} bodies, the scene has {len(m.bodies)}")

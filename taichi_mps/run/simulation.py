@@ -40,7 +40,6 @@ from taichi_mps.scene.schema import Scene
 from taichi_mps.scene_checks.problems import load_scene, validate
 from taichi_mps.scene_checks.warnings import scene_warnings
 from taichi_mps.setup.particles import build_particles
-from taichi_mps.theory.waves import paddle_motion
 from taichi_mps.viz.plots import plot_run
 from taichi_mps.viz.render import phases_image, render_state, renderer_for, save_png, save_snapshot, write_video
 
@@ -296,22 +295,10 @@ class Simulation:
                                 + ", ".join(self.RUNTIME_KEYS))])
         scene = validate(apply_overrides(self.scene.model_dump(mode="json"), {key: value}))
         self.scene = scene
-        self.model.scene = scene
+        self.model.apply_scene(scene)
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
         self._make_schedules(anchor=True)
-        if generic.startswith("wavemaker.") and scene.wavemaker is not None:
-
-            self.model.piston = paddle_motion(scene)
-        if generic.startswith("sponges["):
-            self.model.sponges = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
-            self.model.has_sponges = any(st > 0 for _, _, st in self.model.sponges)
-            self.model.update_sponges()
-        if generic.startswith("bodies["):
-            for body, spec in zip(self.model.bodies, scene.bodies):
-                body.spec = spec
-                body.mass = spec.body_mass
-                body.inertia = spec.body_inertia
         self.log(f"parameter {key} = {value!r} from t = {self.time:.6g} s")
         self.write_summary()
 

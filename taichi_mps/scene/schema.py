@@ -31,50 +31,24 @@ class Discretisation(_Section):
     lattice: Literal["square", "hexagonal"] = Field(
         "square", description="initial particle lattice of the fluid, tank walls and beach: square (the "
         "paper's), or hexagonal, the packing a stirred fluid recrystallises into (docs/journal/floating-bodies.md)")
-    laplacian: Literal["normalised", "paper"] = Field(
-        "normalised", description="PPE Laplacian: exact eq.-9 weight normalised on the lattice, or eq. 10 as printed")
-    pressure_gradient: Literal["min_reference", "conservative"] = Field(
-        "min_reference", description="gradient stencil: (P_j - P_hat_i) or the momentum-conservative (P_i + P_j) of eq. 5")
-    gradient_weight: Literal["inverse_distance", "inverse_square"] = Field(
-        "inverse_distance", description="pair weight of the gradient: W/r (stable shear), or eq. 5's W/r^2")
-    gradient_correction: bool = Field(
-        True, description="correct the gradient with each particle's moment matrix (exact for linear fields)")
-    gradient_dry_boundary: bool = Field(
-        True, description="dry wall, dummy and body particles (zero pressure: above the free surface) in the "
-        "(P_j - P_hat_i) gradient's sums and moment matrix; false leaves them out (docs/journal/stability.md)")
     collision_distance: float = Field(
         0.98, ge=0, lt=1, description="collision model on pairs closer than this many spacings; 0 turns it off")
     collision_restitution: float = Field(0.2, ge=0, le=1, description="restitution of the collision model")
-    collision_load: bool = Field(
-        False, description="add the pair collisions' reaction on body particles to the body's load (momentum "
-        "balanced); off: the load is the face pressures and the viscous reaction alone")
     wall_collision_distance: float = Field(
         0.9, ge=0, lt=1, description="after the pair collisions, no fluid particle closer than this many spacings "
         "to a tank-wall, dummy, wave-maker or beach particle still approaches it (the wall has the last word; "
         "body particles are left out); 0 turns it off")
-    fluid_rows_see_boundary_velocity: Literal["none", "bodies", "all"] = Field(
-        "bodies", description="whose velocities the fluid rows' div(u*) sums besides the fluid's: no boundary's "
-        "(the wall rows alone carry them), the bodies' particles (their Neumann condition counted in both rows of "
-        "a fluid-body pair), or every wall's too")
-    gradient_density: Literal["local", "n0"] = Field(
-        "local", description="number density dividing the gradient: the particle's own n_i, or eq. 5's n0")
-    free_surface: Literal["particles", "half_row"] = Field(
-        "half_row", description="where P = 0 holds: half a row beyond the surface particles, which solve the "
-        "PPE with that condition extrapolated into their empty support (the default), or at the surface "
-        "particles themselves, as Dirichlet rows (particles: the paper's; docs/method/mps-step.md)")
     surface_beta: float = Field(0.97, gt=0, lt=1, description="n > beta n0: interior (eq. 17)")
     surface_beta_low: float = Field(0.8, gt=0, lt=1, description="n < this * n0: surface")
     surface_alpha: float = Field(0.9, gt=0, description="|F| > alpha |F|0: surface (eq. 19)")
 
 
 class Solver(_Section):
-    preconditioner: Literal["jacobi", "multigrid"] = Field(
-        "jacobi", description="Jacobi (the reference) or the cell-aggregation multigrid V-cycle (multigrid.py)")
+    preconditioner: Literal["multigrid", "jacobi"] = Field(
+        "multigrid", description="the cell-aggregation multigrid V-cycle (10-20 CG iterations a step whatever "
+        "the size), or Jacobi, the reference (about 1.5 sqrt(N) iterations a step)")
     tolerance: float = Field(1.0e-8, gt=0, lt=1, description="CG residual relative to ||b||")
     max_iterations: int = Field(5000, gt=0, description="CG iterations a step before it gives up (a warning)")
-    warm_start: Literal["projection", "previous"] = Field(
-        "projection", description="CG's first guess: the combination of the last two pressures closest to "
-        "the solution in the A-norm, or the last pressure")
 
 
 class Time(_Section):

@@ -75,15 +75,6 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
         problems.append(("discretisation.surface_beta_low", d.surface_beta_low,
                          f"must be below discretisation.surface_beta = {d.surface_beta} (eq. 17's n < beta_low n0 "
                          "marks a particle surface outright, n > beta n0 interior, and the |F| test decides between)"))
-    if d.free_surface == "half_row":
-        if d.pressure_gradient != "min_reference":
-            problems.append(("discretisation.pressure_gradient", d.pressure_gradient,
-                             "free_surface: half_row fills the surface particles' empty support in the (P_j - P_hat_i) "
-                             "gradient; use pressure_gradient: min_reference, or free_surface: particles"))
-        if not d.gradient_correction:
-            problems.append(("discretisation.gradient_correction", d.gradient_correction,
-                             "free_surface: half_row completes the surface particles' moment matrix; it needs "
-                             "gradient_correction: true, or free_surface: particles"))
     if 4 * dp > min(L, H):
         problems.append(("discretisation.spacing", dp, f"must be at most a quarter of the tank's smaller side ({min(L, H)})"))
         return problems          # the checks below scale with dp and mean nothing (or overflow) beyond this
