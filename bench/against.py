@@ -2,6 +2,7 @@
 
     python bench/against.py REF bench/step.py --preconditioner multigrid --steps 20
     python bench/against.py HEAD~1 bench/step.py --rounds 3 --steps 10
+    python bench/against.py c71cca8 --new HEAD bench/step.py     # two commits (the tree may change meanwhile)
 
 The commit's tree is checked out in a temporary ``git worktree``; the script then runs there and here
 alternately (``--rounds`` times each, old first), so that a host whose speed drifts over minutes (2x
@@ -47,10 +48,14 @@ def run(root: Path, script: str, args: list[str]) -> str:
 
 def main() -> int:
     argv = sys.argv[1:]
-    rounds = 2
+    rounds, new_ref = 2, None
     if "--rounds" in argv:
         k = argv.index("--rounds")
         rounds = int(argv[k + 1])
+        del argv[k:k + 2]
+    if "--new" in argv:
+        k = argv.index("--new")
+        new_ref = argv[k + 1]
         del argv[k:k + 2]
     if len(argv) < 2:
         print(__doc__)
@@ -58,19 +63,25 @@ def main() -> int:
     ref, script, args = argv[0], argv[1], argv[2:]
     best: dict[str, dict[str, list[float]]] = {"old": {}, "new": {}}
     with tempfile.TemporaryDirectory() as tmp:
-        base = Path(tmp) / "base"
+        base, new = Path(tmp) / "base", ROOT
         subprocess.run(["git", "worktree", "add", "--detach", "-q", str(base), ref], cwd=ROOT, check=True)
+        if new_ref is not None:
+            new = Path(tmp) / "new"
+            subprocess.run(["git", "worktree", "add", "--detach", "-q", str(new), new_ref], cwd=ROOT, check=True)
         try:
             for k in range(rounds):
-                for side, root in (("old", base), ("new", ROOT)):
+                for side, root in (("old", base), ("new", new)):
                     for label, nums in rows(run(root, script, args)).items():
                         have = best[side].setdefault(label, nums)
                         best[side][label] = [min(a, b) for a, b in zip(have, nums)]
                     print(f"round {k + 1}: {side} done", file=sys.stderr, flush=True)
         finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(base)], cwd=ROOT)
+            for tree in {base, new} - {ROOT}:
+                subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT)
     commit = subprocess.run(["git", "rev-parse", "--short", ref], cwd=ROOT, capture_output=True, text=True).stdout.strip()
-    print(f"{script} {' '.join(args)}: fastest of {rounds} rounds, {commit} (old) against the working tree (new)")
+    other = "the working tree" if new_ref is None else subprocess.run(
+        ["git", "rev-parse", "--short", new_ref], cwd=ROOT, capture_output=True, text=True).stdout.strip()
+    print(f"{script} {' '.join(args)}: fastest of {rounds} rounds, {commit} (old) against {other} (new)")
     print(f"{'line':60s} {'old':>24s} {'new':>24s} {'new/old':>8s}")
     for label, old in best["old"].items():
         new = best["new"].get(label)

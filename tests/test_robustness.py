@@ -187,7 +187,8 @@ def test_a_warning_that_recurs_every_step_is_listed_a_few_times_then_counted(tmp
     and the log list the first REPEATED_WARNINGS_SHOWN steps and then one line with the count and the
     first and last step, instead of a line a step (25,000 on the paper's box in waves)."""
     from taichi_mps.scene_checks.problems import load_scene
-    from taichi_mps.run.simulation import REPEATED_WARNINGS_SHOWN, Simulation
+    from taichi_mps.run.log import REPEATED_WARNINGS_SHOWN
+    from taichi_mps.run.simulation import Simulation
 
     scene = load_scene(json.loads(json.dumps(SCENE)), {"time.end": 0.01, "solver.max_iterations": 1})
     sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)

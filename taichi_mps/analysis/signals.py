@@ -1,4 +1,10 @@
-"""Signal tools for records: harmonic coefficients, turning points and extrema, decay of a free motion."""
+"""Signal tools for records: the harmonic fit, turning points and extrema, decay of a free motion.
+
+One harmonic fit (:func:`harmonic_coefficients`, least squares with a mean) and one phase convention
+(:func:`amplitude_phase`): a record is ``A cos(omega t - phi) + c``, ``phi`` its phase lag in radians; a
+lag behind a reference ``sin(omega t)`` (a paddle's or a tank's motion) is ``phi - pi / 2``
+(:func:`lag_behind_sine`).
+"""
 from __future__ import annotations
 
 import math
@@ -132,6 +138,19 @@ def decay_analysis(t, theta_deg, min_amplitude_deg: float = 0.5, equilibrium_deg
     out.update(period=float(np.mean(periods)), periods=periods.tolist(), decrements=decrements.tolist(),
                damping_ratios=zeta.tolist(), amplitude_ratio_per_cycle=float(np.mean(np.abs(ve[2:]) / np.abs(ve[:-2]))))
     return out
+
+
+def amplitude_phase(t, y, omega, extra_omegas=()) -> tuple[float, float]:
+    """(A, phi) of ``y ~ A cos(omega t - phi) + c`` by :func:`harmonic_coefficients` (``p sin + q cos``:
+    ``A = hypot(p, q)``, ``phi = atan2(p, q)``, in (-pi, pi])."""
+    p, q, _ = harmonic_coefficients(t, y, omega, extra_omegas)
+    return math.hypot(p, q), math.atan2(p, q)
+
+
+def lag_behind_sine(phi: float) -> float:
+    """The lag, in (-pi, pi], of ``A cos(omega t - phi)`` behind ``sin(omega t)`` (``= cos(omega t - pi/2)``)."""
+    lag = math.remainder(phi - 0.5 * math.pi, 2.0 * math.pi)
+    return math.pi if lag == -math.pi else lag
 
 
 def harmonic_coefficients(t, y, omega, extra_omegas=()) -> tuple[float, float, float]:

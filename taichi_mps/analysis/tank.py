@@ -8,18 +8,16 @@ from typing import Optional
 
 import numpy as np
 
-from taichi_mps.analysis.signals import harmonic_coefficients, translation_decay_analysis
+from taichi_mps.analysis.signals import amplitude_phase, lag_behind_sine, translation_decay_analysis
 from taichi_mps.expectations.tank import linear_response
 from taichi_mps.theory.sloshing import TankMotionHistory, natural_frequencies
 
 
 def fit_harmonic(t: np.ndarray, y: np.ndarray, period: float, extra_periods: Optional[list] = None) -> tuple:
-    """Least-squares ``y = a sin(w t) + b cos(w t) + c`` (plus a sine and cosine at each of
-    ``extra_periods``, roll_analysis.harmonic_coefficients); returns (amplitude, phase in rad of
-    ``sin(w t + phase)``) of the first frequency."""
-
-    a, b, _ = harmonic_coefficients(t, y, 2.0 * math.pi / period, [2.0 * math.pi / T for T in extra_periods or []])
-    return math.hypot(a, b), math.atan2(b, a)
+    """(amplitude, lag in rad behind the motion's ``sin(w t)``) of the first harmonic at ``period``, with a sine
+    and a cosine at each of ``extra_periods`` fitted beside (:func:`~taichi_mps.analysis.signals.amplitude_phase`)."""
+    amplitude, phi = amplitude_phase(t, y, 2.0 * math.pi / period, [2.0 * math.pi / T for T in extra_periods or []])
+    return amplitude, lag_behind_sine(phi)
 
 
 def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[float] = None) -> dict:
@@ -48,7 +46,7 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
             return None
         periods = [T for T in free if abs(T - m.period) > 0.05 * m.period]
         amplitude, phase = fit_harmonic(t[keep], y[keep], m.period, periods)
-        return {"amplitude": amplitude, "phase_rad": phase}
+        return {"amplitude": amplitude, "lag_rad": phase}
 
     with open(run_dir / "gauges.csv", newline="") as f:
         rows = list(csv.DictReader(f))

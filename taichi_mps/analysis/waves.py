@@ -21,6 +21,7 @@ import os
 
 import numpy as np
 
+from taichi_mps.analysis.signals import amplitude_phase
 from taichi_mps.geometry.outline import body_x_extent, body_x_span
 from taichi_mps.theory.waves import (
     GODA_SUZUKI_RANGE,
@@ -97,13 +98,6 @@ def wave_statistics(t, eta, t0=None, t1=None) -> dict:
     return {"waves": int(ups.size - 1), "period": float(np.mean(np.diff(ups))), "height": float(np.mean(heights))}
 
 
-def harmonic_fit(t, eta, omega) -> tuple[float, float]:
-    """Amplitude and phase ``phi`` of ``A cos(omega t - phi)`` fitted by least squares (with a mean)."""
-    M = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
-    (a, b, _), *_ = np.linalg.lstsq(M, eta, rcond=None)
-    return float(math.hypot(a, b)), float(math.atan2(b, a))
-
-
 def phase_lag(t, eta, reference, omega, t0=None, t1=None) -> float:
     """Phase of ``eta`` behind ``reference`` (arrays on the same times), in periods, in (-1/2, 1/2]."""
     t = np.asarray(t, float)
@@ -112,8 +106,8 @@ def phase_lag(t, eta, reference, omega, t0=None, t1=None) -> float:
         sel &= t >= t0
     if t1 is not None:
         sel &= t <= t1
-    _, p = harmonic_fit(t[sel], np.asarray(eta)[sel], omega)
-    _, q = harmonic_fit(t[sel], np.asarray(reference)[sel], omega)
+    _, p = amplitude_phase(t[sel], np.asarray(eta)[sel], omega)
+    _, q = amplitude_phase(t[sel], np.asarray(reference)[sel], omega)
     d = (p - q) / (2 * math.pi)
     return float(d - math.floor(d + 0.5)) if d - math.floor(d + 0.5) != -0.5 else 0.5
 
@@ -129,7 +123,7 @@ def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> 
         sel &= t <= t1
 
     def complex_amplitude(e):
-        amp, phi = harmonic_fit(t[sel], np.asarray(e)[sel], omega)
+        amp, phi = amplitude_phase(t[sel], np.asarray(e)[sel], omega)
         return amp * np.exp(-1j * phi)               # A cos(wt - phi) = Re[A e^{-i phi} e^{iwt}]
 
     if not sel.any() or t[sel][-1] - t[sel][0] < 2 * math.pi / omega:

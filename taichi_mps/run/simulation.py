@@ -15,8 +15,6 @@ import math
 import os
 import re
 import signal
-import subprocess
-import sys
 import threading
 import time as _time
 from pathlib import Path
@@ -25,15 +23,14 @@ from typing import Callable, Optional
 import numpy as np
 import taichi as ti
 
-from taichi_mps import __version__
 from taichi_mps.analysis.run import analyze_run
 from taichi_mps.errors import ConfigError, DivergenceError
-from taichi_mps.expectations.hydrostatics import hydrostatics
-from taichi_mps.io.columns import BODY_COLUMNS, DIAGNOSTIC_COLUMNS, MOORING_COLUMNS, TANK_COLUMNS
-from taichi_mps.io.files import CsvWriter, truncate_csv, write_json_atomic
+from taichi_mps.io.files import write_json_atomic
 from taichi_mps.mps.model import MPSModel
 from taichi_mps.run import checkpoint, frontend_cache
-from taichi_mps.run.probes import diagnostics, evaluate_gauges
+from taichi_mps.run.log import RunLog
+from taichi_mps.run.recorders import Recorders
+from taichi_mps.run.summary import run_summary
 from taichi_mps.run.tank_load import TankLoad
 from taichi_mps.scene.overrides import apply_overrides
 from taichi_mps.scene.schema import Scene
@@ -44,10 +41,6 @@ from taichi_mps.viz.plots import plot_run
 from taichi_mps.viz.render import phases_image, render_state, renderer_for, save_png, save_snapshot, write_video
 
 _ARCHS = {"cpu": "cpu", "cuda": "cuda", "vulkan": "vulkan"}
-
-
-#: warnings that can recur every step are logged this many times each, then counted (Simulation._warn_each_step)
-REPEATED_WARNINGS_SHOWN = 5
 
 
 def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
@@ -71,15 +64,6 @@ def running_arch() -> str:
     one asked for is missing (no GPU, no driver) Taichi falls back to the CPU."""
     arch = ti.lang.impl.current_cfg().arch
     return "cpu" if arch in (ti.x64, ti.arm64) else str(arch).split(".")[-1]
-
-
-def _git_commit() -> Optional[str]:
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
-                             capture_output=True, text=True, timeout=5)
-        return out.stdout.strip() or None
-    except Exception:
-        return None
 
 
 class Schedule:
@@ -139,7 +123,7 @@ class Simulation:
             self.warnings.insert(0, f"arch = {arch!r}: not available on this machine; Taichi fell back to "
                                     f"{self.arch!r}, so this run's timings are the {self.arch.upper()}'s")
         self.diagnosis: Optional[str] = None
-        self.history: dict[str, list] = {"t": []}
+        self.runlog = RunLog(self.warnings, echo)
         self.callbacks: list[tuple[Callable, int]] = []
         self._cg_iterations: list[int] = []
         self._cg_residual_max = 0.0
@@ -149,25 +133,12 @@ class Simulation:
         self._steps_at_start = 0
         self._dt_taken: list[float] = []
         self._courant_warned = False
-        #: per kind of warning that can recur every step: its count and first and last step
-        self._repeated_warnings: dict[str, dict[str, int]] = {}
-        self._log = None
-        self._gauge_writer = None
-        self._diag_writer = None
-        self._body_writer = None
-        self._mooring_writer = None
-        self._tank_writer = None
-        #: a moving tank (tank.motion): the fluid's load on it (sloshing.TankLoad) and ``tank.csv``'s columns
+        #: a moving tank (tank.motion): the fluid's load on it
         self.tank_load = None
-        self.tank_history: dict[str, list] = {}
         if self.model.tank_motion is not None:
-
             self.tank_load = TankLoad(scene, self.particles, self.model.tank_motion, self.model.particle_area)
-        #: per body name: {column: list} sampled at the output interval
-        self.body_history: dict[str, dict[str, list]] = {b.name: {} for b in self.model.bodies}
-        #: per moored body, per line: the ``moorings.csv`` columns at every output time
-        self.mooring_history: dict[str, dict[int, dict[str, list]]] = {
-            b.name: {} for b in self.model.bodies if b.spec.moorings}
+        #: the histories at the output interval, and the CSV files once the run directory is open
+        self.records = Recorders(scene, self.model, self.tank_load)
         self._make_schedules()
         self.frames = frames and out_dir is not None
         self.renderer = None
@@ -222,7 +193,16 @@ class Simulation:
 
     def histories(self) -> dict[str, np.ndarray]:
         """Gauge histories sampled at the output interval, as numpy arrays keyed by gauge name."""
-        return {k: np.asarray(v, dtype=float) for k, v in self.history.items()}
+        return self.records.gauge_arrays()
+
+    @property
+    def history(self) -> dict[str, list]:
+        return self.records.history
+
+    @property
+    def tank_history(self) -> dict[str, list]:
+        """``tank.csv``'s columns at the output interval (a moving tank)."""
+        return self.records.tank_history
 
     def add_callback(self, fn: Callable[["Simulation"], None], interval: Optional[float] = None):
         """Call ``fn(sim)`` every ``interval`` seconds of simulated time (every step if None)."""
@@ -304,24 +284,12 @@ class Simulation:
 
     # ------------------------------------------------------------------ outputs
     def log(self, message: str):
-        if self.echo:
-            print(message, file=sys.stderr, flush=True)
-        if self._log is not None:
-            self._log.write(message + "\n")
-            self._log.flush()
+        self.runlog.line(message)
 
     def _open_outputs(self):
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        self._log = open(self.out_dir / "run.log", "w")
-        names = [g.name for g in self.scene.gauges]
-        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names)
-        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS)
-        if self.model.bodies:
-            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS)
-        if self._moored:
-            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS)
-        if self.tank_load is not None:
-            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS)
+        self.runlog.open(self.out_dir / "run.log")
+        self.records.open(self.out_dir)
         c = self.particles.count
         self.log(f"scene {self.scene.name}: {c['fluid']} fluid, {c['wall']} wall, {c['dummy']} dummy particles; "
                  f"dt = {self.dt}, end = {self.stop_time}")
@@ -341,34 +309,10 @@ class Simulation:
         checkpoint.restore(self, state)
         self.resumed_from = self.time
         self._steps_at_start = self.steps
-        half = 0.5 * self.dt
-        rows = truncate_csv(self.out_dir / "gauges.csv", self.time + half)
-        truncate_csv(self.out_dir / "diagnostics.csv", self.time + half)
-        if self.model.bodies:
-            for row in truncate_csv(self.out_dir / "bodies.csv", self.time + half):
-                hist = self.body_history.setdefault(row["body"], {})
-                for k, v in row.items():
-                    if k != "body":
-                        hist.setdefault(k, []).append(float(v))
-            self._body_writer = CsvWriter(self.out_dir / "bodies.csv", BODY_COLUMNS, append=True)
-        if self._moored:
-            for row in truncate_csv(self.out_dir / "moorings.csv", self.time + half):
-                self._keep_mooring_row(row)
-            self._mooring_writer = CsvWriter(self.out_dir / "moorings.csv", MOORING_COLUMNS, append=True)
-        if self.tank_load is not None:
-            for row in truncate_csv(self.out_dir / "tank.csv", self.time + half):
-                for k, v in row.items():
-                    self.tank_history.setdefault(k, []).append(float(v))
-            self._tank_writer = CsvWriter(self.out_dir / "tank.csv", TANK_COLUMNS, append=True)
-            if self.tank_load.saved().size == 0:       # a checkpoint without the previous row's moments
-                self.tank_load.reset(self._current_state(), self.time)
-        for row in rows:
-            for k, v in row.items():
-                self.history.setdefault(k, []).append(float(v))
-        self._log = open(self.out_dir / "run.log", "a")
-        names = [g.name for g in self.scene.gauges]
-        self._gauge_writer = CsvWriter(self.out_dir / "gauges.csv", ["t"] + names, append=True)
-        self._diag_writer = CsvWriter(self.out_dir / "diagnostics.csv", DIAGNOSTIC_COLUMNS, append=True)
+        self.records.reopen(self.out_dir, self.time + 0.5 * self.dt)
+        if self.tank_load is not None and self.tank_load.saved().size == 0:
+            self.tank_load.reset(self._current_state(), self.time)   # a checkpoint without the previous row's moments
+        self.runlog.open(self.out_dir / "run.log", append=True)
         self.log(f"resumed from the checkpoint at t = {self.time:.6g} s (step {self.steps})")
         self.write_summary()
 
@@ -438,143 +382,31 @@ class Simulation:
             self.log(f"checkpoint at t = {float((state or {}).get('time', self.time)):.6g} s: {path}")
 
     def _record_outputs(self):
-        state = self._current_state()
-        gauges = evaluate_gauges(self.scene, state)
-        self.history["t"].append(self.time)
-        for k, v in gauges.items():
-            self.history.setdefault(k, []).append(v)
-        if self._gauge_writer is not None:
-            self._gauge_writer.write({"t": self.time, **gauges})
-            self._diag_writer.write({"t": self.time, **diagnostics(self.scene, self.model, state)})
-        if self.tank_load is not None:
-            row = self.tank_load.row(state, self.time)
-            for k, v in row.items():
-                self.tank_history.setdefault(k, []).append(v)
-            if self._tank_writer is not None:
-                self._tank_writer.write(row)
-        for body in self.model.bodies:
-            row = body.row(self.time)
-            hist = self.body_history[body.name]
-            for k, v in row.items():
-                if k != "body":
-                    hist.setdefault(k, []).append(v)
-            if self._body_writer is not None:
-                self._body_writer.write(row)
-            if body.spec.moorings:
-                for line in body.mooring_rows(self.time):
-                    self._keep_mooring_row(line)
-                    if self._mooring_writer is not None:
-                        self._mooring_writer.write(line)
-
-    def _keep_mooring_row(self, row: dict):
-        """Append one ``moorings.csv`` row (as written, or as read back on resume) to the histories."""
-        hist = self.mooring_history[row["body"]].setdefault(int(row["line"]), {})
-        for k in MOORING_COLUMNS:
-            if k not in ("body", "line"):
-                hist.setdefault(k, []).append(float(row[k]))
-
-    @property
-    def _moored(self) -> bool:
-        return any(b.spec.moorings for b in self.model.bodies)
+        self.records.record(self.time, self._current_state())
 
     def mooring_histories(self) -> dict[str, dict[int, dict[str, np.ndarray]]]:
         """Per moored body, per line (numbered as in its ``moorings``): the columns of ``moorings.csv``
         (t, tension, length, Fx, Fy, M) as arrays, kept whether or not the run writes a directory."""
-        return {name: {j: {k: np.asarray(v, dtype=float) for k, v in h.items()} for j, h in lines.items()}
-                for name, lines in self.mooring_history.items()}
+        return self.records.mooring_arrays()
 
     def body_histories(self) -> dict[str, dict[str, np.ndarray]]:
         """Per body: the columns of ``bodies.csv`` (t, x, y, theta_deg, u, v, omega, Fx, Fy, M_B) as arrays."""
-        return {name: {k: np.asarray(v, dtype=float) for k, v in h.items()} for name, h in self.body_history.items()}
+        return self.records.body_arrays()
 
     def summary(self) -> dict:
-        its = self._cg_iterations
-        return {
-            "scene": self.scene.name,
-            "status": self.status,
-            "diagnosis": self.diagnosis,
-            "parameters": self.scene.model_dump(mode="json"),
-            "particles": self.particles.count,
-            "dt": self.dt,
-            "adaptive_dt": {"courant": self.scene.time.courant, "min": float(min(self._dt_taken)),
-                            "max": float(max(self._dt_taken)), "mean": float(np.mean(self._dt_taken))}
-            if self.adaptive and self._dt_taken else None,
-            "steps": self.steps,
-            "t_end": self.time,
-            "wall_time_s": self._wall_time,
-            "steps_run": self.steps - self._steps_at_start,
-            "cg_iterations_mean": float(np.mean(its)) if its else 0.0,
-            "cg_iterations_max": int(np.max(its)) if its else 0,
-            "cg_residual_max": self._cg_residual_max,
-            "warnings": self.warnings + self._repeated_warning_lines(),
-            "resumed_from": self.resumed_from,
-            "frames": {"count": self.frame_count, "ms_per_frame": self.frame_time_s / self.frame_count * 1e3
-                       if self.frame_count else None},
-            "derived": {
-                "n0": self.model.n0,
-                "lambda": self.model.constants.lam,
-                "laplacian_scale": self.model.constants.laplacian_scale,
-                "surface_asymmetry0": self.model.constants.surface_asymmetry0,
-                "cutoff_radius": self.scene.cutoff_radius,
-                **self._derived_bodies(),
-            },
-            "provenance": {
-                "package_version": __version__,
-                "git_commit": _git_commit(),
-                "float_precision": "float64",
-                "arch": self.arch,
-                "arch_requested": self.arch_requested,
-                "threads": self.threads,
-                "serial_loops": self.model.serial,
-                "deterministic": self.deterministic,
-                "taichi_version": ".".join(map(str, ti.__version__)),
-            },
-        }
-
-    def _derived_bodies(self) -> dict:
-        if not self.model.bodies:
-            return {}
-        out = {}
-        for body in self.model.bodies:
-            out[body.name] = {"mass": body.mass, "inertia": body.inertia, "added_mass_estimate": list(body.added_mass),
-                              "particles": body.end - body.start,
-                              "hydrostatics": hydrostatics(body.spec, self.scene)}
-        return {"bodies": out}
+        return run_summary(self)
 
     def write_summary(self):
         if self.out_dir is not None:
             write_json_atomic(self.out_dir / "summary.json", self.summary())
 
     def close(self):
-        for w in (self._gauge_writer, self._diag_writer, self._body_writer, self._mooring_writer, self._tank_writer):
-            if w is not None:
-                w.close()
-        if self._log is not None:
-            self._log.close()
-            self._log = None
+        self.records.close()
+        self.runlog.close()
 
     # ------------------------------------------------------------------ the loop
     def _warn(self, message: str):
-        self.warnings.append(message)
-        self.log("warning: " + message)
-
-    def _warn_each_step(self, kind: str, message: str):
-        """A warning that can recur every step (``kind`` names it): the first REPEATED_WARNINGS_SHOWN
-        are logged and kept as they come, the rest only counted, and :meth:`summary` adds one line
-        with the count and the steps of the first and last (so a run of 25,000 such steps writes a
-        summary of a few lines, not 25,000)."""
-        seen = self._repeated_warnings.setdefault(kind, {"count": 0, "first": self.steps, "last": self.steps})
-        seen["count"] += 1
-        seen["last"] = self.steps
-        if seen["count"] <= REPEATED_WARNINGS_SHOWN:
-            self._warn(message)
-        if seen["count"] == REPEATED_WARNINGS_SHOWN:
-            self.log(f"warning: {kind}: {REPEATED_WARNINGS_SHOWN} steps so far; further ones are counted in the summary")
-
-    def _repeated_warning_lines(self) -> list[str]:
-        return [f"{kind}: {seen['count']} steps in all, steps {seen['first']} to {seen['last']} (the first "
-                f"{REPEATED_WARNINGS_SHOWN} listed above)"
-                for kind, seen in self._repeated_warnings.items() if seen["count"] > REPEATED_WARNINGS_SHOWN]
+        self.runlog.warn(message)
 
     def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
         """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
@@ -591,7 +423,7 @@ class Simulation:
         steps_at_progress, time_at_progress = self.steps, self.time
         total_steps = self.steps + steps if steps is not None else None
         courant_warning = max(0.2, 1.25 * self.scene.time.courant) if self.adaptive else 0.2
-        previous_handlers = self._install_signal_handlers()
+        previous_handlers = _catch_stop_signals(self)
         try:
             while (self.steps < total_steps if total_steps is not None
                    else self.time < target - 1e-9 * self.dt):
@@ -603,10 +435,11 @@ class Simulation:
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
                 if self.model.last_cg_residual > self.scene.solver.tolerance * 1.0001:
-                    self._warn_each_step(
+                    self.runlog.warn_each_step(
                         "CG short of the tolerance",
                         f"step {self.steps}: CG stopped at relative residual {self.model.last_cg_residual:.3g} "
-                        f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})")
+                        f"after {self.model.last_cg_iterations} iterations (tolerance {self.scene.solver.tolerance})",
+                        self.steps)
                 if self.model.last_courant > courant_warning and not self._courant_warned:
                     self._courant_warned = True
                     c = self.model.last_courant
@@ -615,10 +448,10 @@ class Simulation:
                     advice = ("" if self.adaptive else f": time.dt = {below:.2g} s, or time.adaptive: true, keeps it under")
                     self._warn(f"t = {self.time:.4g} s: Courant number {c:.4g} above {courant_warning:.3g}{advice}")
                 if self.model.last_floating_groups:
-                    self._warn_each_step(
+                    self.runlog.warn_each_step(
                         "pinned PPE groups",
                         f"step {self.steps}: {self.model.last_floating_groups} PPE unknowns in groups with no "
-                        "free-surface neighbour were pinned")
+                        "free-surface neighbour were pinned", self.steps)
                 output_due = self._outputs.due(self.steps, self.time)
                 if output_due:
                     self._record_outputs()
@@ -632,8 +465,8 @@ class Simulation:
                         fn(self)
                 now = _time.perf_counter()
                 if now - last_progress >= progress_every:
-                    self._progress(now - last_progress, self.steps - steps_at_progress, self.time - time_at_progress,
-                                   total_steps, target)
+                    self.log(_progress_line(self, now - last_progress, self.steps - steps_at_progress,
+                                            self.time - time_at_progress, total_steps, target))
                     last_progress, steps_at_progress, time_at_progress = now, self.steps, self.time
             self.status = "completed"
         except DivergenceError as exc:
@@ -647,43 +480,41 @@ class Simulation:
             self.log(f"interrupted at t = {self.time:.5g} s")
             self.write_checkpoint()
         finally:
-            self._restore_signal_handlers(previous_handlers)
+            _restore_signal_handlers(previous_handlers)
             self._stop_requested = None
             self._wall_time += _time.perf_counter() - start
-            for line in self._repeated_warning_lines():
+            for line in self.runlog.repeated_lines():
                 self.log("warning: " + line)
             self.write_summary()
         return self.status
 
-    def _progress(self, wall: float, steps: int, simulated: float, total_steps: Optional[int], target: float):
-        """The progress line: simulated time, steps/s, CG iterations, Courant number (and dt), ETA."""
-        rate = steps / wall
-        if total_steps is not None:
-            eta = (total_steps - self.steps) / rate if rate > 0 else math.inf
-            where = f"step {self.steps:7d}/{total_steps}"
-        else:
-            eta = (target - self.time) / (simulated / wall) if simulated > 0 else math.inf
-            where = f"step {self.steps:7d}  dt {self._dt_taken[-1]:.3g} s"
-        self.log(f"t = {self.time:8.4f} s  {where}  {rate:7.1f} steps/s  CG {self.model.last_cg_iterations:4d} it  "
-                 f"Courant {self.model.last_courant:.3f}  ETA {eta:7.0f} s")
 
-    def _install_signal_handlers(self):
-        """SIGINT and SIGTERM finish the current step, then stop with a checkpoint (main thread only)."""
+def _catch_stop_signals(sim):
+    """SIGINT and SIGTERM finish the current step, then stop ``sim`` with a checkpoint (main thread only);
+    returns the handlers they replace."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    sim._stop_requested = None
 
-        if threading.current_thread() is not threading.main_thread():
-            return None
-        self._stop_requested = None
+    def request_stop(signum, frame):
+        sim._stop_requested = signum
 
-        def request_stop(signum, frame):
-            self._stop_requested = signum
+    return {sig: signal.signal(sig, request_stop) for sig in (signal.SIGINT, signal.SIGTERM)}
 
-        previous = {}
-        for sig in (signal.SIGINT, signal.SIGTERM):
-            previous[sig] = signal.signal(sig, request_stop)
-        return previous
 
-    @staticmethod
-    def _restore_signal_handlers(previous):
+def _restore_signal_handlers(previous):
+    for sig, handler in (previous or {}).items():
+        signal.signal(sig, handler)
 
-        for sig, handler in (previous or {}).items():
-            signal.signal(sig, handler)
+
+def _progress_line(sim, wall: float, steps: int, simulated: float, total_steps: Optional[int], target: float) -> str:
+    """The progress line: simulated time, steps/s, CG iterations, Courant number (and dt), ETA."""
+    rate = steps / wall
+    if total_steps is not None:
+        eta = (total_steps - sim.steps) / rate if rate > 0 else math.inf
+        where = f"step {sim.steps:7d}/{total_steps}"
+    else:
+        eta = (target - sim.time) / (simulated / wall) if simulated > 0 else math.inf
+        where = f"step {sim.steps:7d}  dt {sim._dt_taken[-1]:.3g} s"
+    return (f"t = {sim.time:8.4f} s  {where}  {rate:7.1f} steps/s  CG {sim.model.last_cg_iterations:4d} it  "
+            f"Courant {sim.model.last_courant:.3f}  ETA {eta:7.0f} s")
