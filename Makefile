@@ -1,19 +1,26 @@
 # Quick start: `make demo` and `make test`; each creates .venv if missing and installs into it.
 PYTHON ?= python3
+, := ,
 VENV   := .venv
 BIN    := $(VENV)/bin
 
 .PHONY: demo docs-images demo-dam-break lint test test-fast test-lower-bounds bench bench-peer clean
 
+# taichi has wheels for Python 3.10-3.12 only: say so before a venv is made that cannot install it
+SUPPORTED = import sys; v = sys.version_info[:2]; sys.exit(0 if (3, 10) <= v <= (3, 12) else \
+	"taichi_mps needs Python 3.10-3.12 (taichi has no wheels for %d.%d): $(strip $(1))" % v)
 $(BIN)/python:
+	@$(PYTHON) -c '$(call SUPPORTED, run make demo PYTHON=python3.12 (or another 3.10-3.12 interpreter))'
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
 $(VENV)/.installed: pyproject.toml | $(BIN)/python
+	@$(BIN)/python -c '$(call SUPPORTED, .venv was made with it: make clean$(,) then make demo PYTHON=python3.12)'
 	$(BIN)/python -m pip install --quiet -e .
 	touch $@
 
 $(VENV)/.installed-test: pyproject.toml | $(BIN)/python
+	@$(BIN)/python -c '$(call SUPPORTED, .venv was made with it: make clean$(,) then make test PYTHON=python3.12)'
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $@
 
@@ -24,7 +31,7 @@ PREVIEW := --set discretisation.spacing=0.02 --set time.dt=0.002 --set time.end=
 	--set gauges[1].x=1.6 --set gauges[2].x=1.85 --set output.frames.width=960
 
 demo: $(VENV)/.installed
-	$(BIN)/taichi-mps run scenes/box_in_waves.yaml $(PREVIEW) --out renders/box_in_waves
+	$(BIN)/taichi-mps run scenes/box_in_waves.yaml $(PREVIEW) --out renders/box_in_waves --overwrite
 
 # the README's images: a frame, the phase image and the roll plot of the demo, at 640 px
 docs-images: demo
@@ -35,7 +42,7 @@ docs-images: demo
 	cp renders/box_in_waves/roll_box.png docs/box_in_waves_roll.png
 
 demo-dam-break: $(VENV)/.installed
-	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break
+	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break --overwrite
 
 # the import layers (pyproject.toml's import-linter contract) and ruff (PLC0415: no function-local imports)
 lint: $(VENV)/.installed-test

@@ -16,7 +16,13 @@ import-linter contract enforces it):
 
 The names below are imported on first use, so ``import taichi_mps.theory.waves`` does not start Taichi.
 """
+import os
+
 __version__ = "0.1.0"
+
+# Taichi prints a banner on stdout when it is imported: not this program's output (ENABLE_TAICHI_HEADER_PRINT=1
+# brings it back)
+os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "0")
 
 __all__ = ["ConfigError", "Scene", "Simulation", "load_scene", "__version__"]
 

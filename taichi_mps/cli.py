@@ -6,17 +6,20 @@ Exit codes: 0 completed, 2 invalid input (nothing run, nothing written), 3 diver
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import math
 import sys
 from pathlib import Path
 
+from taichi_mps import __version__
 from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response, significant_response
 from taichi_mps.analysis.run import analyze_run
 from taichi_mps.errors import ConfigError
 from taichi_mps.expectations.bodies import body_theory
 from taichi_mps.expectations.hydrostatics import default_added_mass, equilibrium_heel, hydrostatics
 from taichi_mps.expectations.tank import linear_response
+from taichi_mps.io.run_dir import SCENE_FILE
 from taichi_mps.mps.model import PARALLEL_THRESHOLD, field_bytes_per_particle
 from taichi_mps.mps.operators import LatticeConstants
 from taichi_mps.mps.rigid_body import mooring_matrices, spec_mooring_matrices, start_body
@@ -35,19 +38,54 @@ from taichi_mps.viz.render import phases_image, render_run, write_vtk
 EXIT_OK, EXIT_INVALID, EXIT_DIVERGED, EXIT_INTERRUPTED = 0, 2, 3, 130
 
 
-def _add_scene_args(p):
-    p.add_argument("scene", help="scene YAML file")
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value}: must be at least 1")
+    return value
+
+
+EXAMPLES = {
+    "run": "examples:\n  taichi-mps run scenes/first_tank.yaml\n"
+           "  taichi-mps run scenes/dam_break.yaml --set time.end=0.2 --out renders/db --overwrite\n"
+           "  taichi-mps run --resume renders/first_tank --set time.end=20",
+    "check": "example:\n  taichi-mps check scenes/box_in_waves.yaml --set discretisation.spacing=0.01",
+    "analyze": "example:\n  taichi-mps analyze renders/first_tank --start 4",
+    "sweep": "example:\n  taichi-mps sweep scenes/box_in_waves.yaml --set-range wavemaker.period=0.7:1.3:7",
+    "render": "examples:\n  taichi-mps render renders/first_tank --colour-by pressure --width 640\n"
+              "  taichi-mps render renders/box_in_waves --phases",
+}
+
+
+def _add_scene_args(p, optional: bool = False):
+    if optional:
+        p.add_argument("scene", nargs="?", help="scene YAML file (with --resume: the run's own scene.yaml "
+                       "when left out)")
+    else:
+        p.add_argument("scene", help="scene YAML file")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scalar, e.g. --set discretisation.spacing=0.01 (repeatable)")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="taichi-mps", description="2D modified-MPS numerical wave tank")
+    parser.add_argument("--version", action="version", version=f"taichi-mps {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="run a scene")
-    _add_scene_args(run)
-    run.add_argument("--out", help="run directory (default renders/<scene name>/)")
-    run.add_argument("--threads", type=int, help="CPU threads for Taichi")
+
+    def command(name, **kw):
+        return sub.add_parser(name, epilog=EXAMPLES[name], formatter_class=argparse.RawDescriptionHelpFormatter,
+                              **kw)
+
+    run = command("run", help="run a scene")
+    _add_scene_args(run, optional=True)
+    run.add_argument("--out", help="run directory (default renders/<scene name>/); must be empty or new")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace the run already in --out (only a run's files are removed; anything else "
+                          "there refuses it)")
+    run.add_argument("--threads", type=_positive_int, help="CPU threads for Taichi (default: all cores)")
     run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
     run.add_argument("--no-frames", action="store_true", help="no frames or video (snapshots are still saved)")
     run.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
@@ -55,23 +93,23 @@ def build_parser() -> argparse.ArgumentParser:
                      help="serial loops and ordered reductions: bit-identical histories run after run")
     run.add_argument("--resume", metavar="RUN_DIR",
                      help="continue the run in RUN_DIR from its checkpoint, appending to its outputs")
-    check = sub.add_parser("check", help="validate a scene and print derived quantities; runs nothing")
+    check = command("check", help="validate a scene and print derived quantities; runs nothing")
     _add_scene_args(check)
-    analyze = sub.add_parser("analyze", help="wave analyses of a run: analysis.json and gauges_theory.png")
+    analyze = command("analyze", help="wave analyses of a run: analysis.json and gauges_theory.png")
     analyze.add_argument("run_dir")
     analyze.add_argument("--start", type=float, help="start of the analysis window, s (default: after the ramp "
                          "and the wave's arrival at each gauge)")
     analyze.add_argument("--end", type=float, help="end of the window, s (default: the end of the record)")
-    sweep = sub.add_parser("sweep", help="run variants of a scene through Dask and gather their analyses")
+    sweep = command("sweep", help="run variants of a scene through Dask and gather their analyses")
     _add_scene_args(sweep)
     sweep.add_argument("--set-range", required=True, metavar="KEY=START:STOP:COUNT",
                        help="the swept key, e.g. wavemaker.period=0.7:1.3:7 (or KEY=V1,V2,...)")
     sweep.add_argument("--out", help="sweep directory (default renders/<scene name>_sweep/)")
     sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)")
-    sweep.add_argument("--threads", type=int, default=1, help="Taichi threads per variant (default 1)")
-    sweep.add_argument("--workers", type=int, help="local workers (default: cores // threads)")
+    sweep.add_argument("--threads", type=_positive_int, default=1, help="Taichi threads per variant (default 1)")
+    sweep.add_argument("--workers", type=_positive_int, help="local workers (default: cores // threads)")
     sweep.add_argument("--resume", action="store_true", help="continue interrupted variants from their checkpoints")
-    render = sub.add_parser("render", help="re-render frames, video and plots of a run from its snapshots")
+    render = command("render", help="re-render frames, video and plots of a run from its snapshots")
     render.add_argument("run_dir")
     render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure", "vorticity"], default="speed")
     render.add_argument("--width", type=int, help="frame width in pixels (default: the scene's)")
@@ -386,20 +424,39 @@ def estimated_step_seconds(particles: int, preconditioner: str) -> float:
 
 
 def cmd_run(args) -> int:
-
-    scene = _load(args)
     if args.resume:
         out = Path(args.resume)
+        if args.out is not None and Path(args.out).resolve() != out.resolve():
+            raise ConfigError([("--out", args.out, f"not used with --resume: the run continues in {out}")],
+                              subject="command line")
+        if args.overwrite:
+            raise ConfigError([("--overwrite", True, "not used with --resume, which continues the run")],
+                              subject="command line")
+        saved = out / SCENE_FILE
+        if args.scene is None and not saved.is_file():
+            raise ConfigError([("--resume", str(out), f"no {SCENE_FILE} there to resume from: give the scene "
+                                "file as well")], subject="command line")
+        scene = load_scene(args.scene or saved, parse_set_arguments(args.overrides))
     else:
+        if args.scene is None:
+            raise ConfigError([("scene", None, "a scene file is needed (or --resume RUN_DIR)")],
+                              subject="command line")
+        scene = _load(args)
         out = Path(args.out) if args.out else Path("renders") / scene.name
     sim = Simulation(scene, out_dir=out, arch=args.arch, threads=args.threads, echo=not args.quiet,
-                     deterministic=args.deterministic, resume=bool(args.resume), frames=not args.no_frames)
+                     deterministic=args.deterministic, resume=bool(args.resume), frames=not args.no_frames,
+                     overwrite=args.overwrite)
     try:
         status = sim.run()
+        if status == "completed":
+            sim.write_checkpoint()          # so that --resume RUN_DIR --set time.end=... can extend it
         sim.finish()
     finally:
         sim.close()
     print(f"{status}: t = {sim.time:.4g} s, {sim.steps} steps, outputs in {out}", file=sys.stderr)
+    if status == "completed" and sim.analysis is not None:
+        print(f"result (taichi-mps analyze {out} gives the same, analysis.json the detail):")
+        _print_analysis(sim.analysis, sim.scene, out)
     if status == "diverged":
         print(f"diagnosis: {sim.diagnosis}", file=sys.stderr)
         return EXIT_DIVERGED
@@ -414,7 +471,7 @@ def cmd_render(args) -> int:
     run_dir = Path(args.run_dir)
     summary = run_dir / "summary.json"
     if not summary.is_file():
-        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")], subject="run directory")
     if args.range and not (math.isfinite(args.range[0]) and math.isfinite(args.range[1])
                            and args.range[0] < args.range[1]):
         raise ConfigError([("--range", list(args.range), "needs finite LO < HI")])
@@ -726,26 +783,44 @@ def _print_bodies(result, scene) -> None:
                       "height" if "amplitude_deg_at_measured_wave" in pf else ""))
 
 
+def _check_window(run_dir: Path, start, end):
+    """``--start`` / ``--end`` inside the record of ``gauges.csv`` (else exit 2, analysis.json untouched)."""
+    with open(run_dir / "gauges.csv", newline="") as f:
+        times = [float(row[0]) for row in csv.reader(f) if row and row[0] != "t"]
+    t_end = times[-1] if times else 0.0
+    if start is not None and start >= t_end:
+        raise ConfigError([("--start", start, f"at or past the end of the record (t = {t_end:g} s)")],
+                          subject="command line")
+    if end is not None and start is not None and end <= start:
+        raise ConfigError([("--end", end, f"must be after --start = {start:g} s")], subject="command line")
+
+
 def cmd_analyze(args) -> int:
 
 
     run_dir = Path(args.run_dir)
     summary = run_dir / "summary.json"
     if not summary.is_file():
-        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")])
+        raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")], subject="run directory")
     scene = validate(json.loads(summary.read_text())["parameters"])
-    result = analyze_run(run_dir, scene, args.start, args.end)
+    _check_window(run_dir, args.start, args.end)
+    _print_analysis(analyze_run(run_dir, scene, args.start, args.end), scene, run_dir)
+    return EXIT_OK
+
+
+def _print_analysis(result: dict, scene, run_dir: Path):
+    """What ``analyze`` prints of an analysis: the waves, run-up, bodies and reflection against theory."""
     if "tank" in result:
         _print_tank(result["tank"])
-        return 0
+        return
     if result.get("theory", {}).get("wave") == "solitary":
         _print_solitary(result)
         _print_bodies(result, scene)
-        return 0
+        return
     if result.get("theory", {}).get("wave") == "irregular":
         _print_irregular(result)
         _print_bodies(result, scene)
-        return 0
+        return
     for name, g in result["gauges"].items():
         if "note" in g:
             print(f"{name}: {g['note']}")
@@ -778,7 +853,6 @@ def cmd_analyze(args) -> int:
         kinds = sorted({g.type for g in scene.gauges}) or ["none"]
         print(f"nothing to analyse in {run_dir}: analyze reads elevation and runup gauges and bodies, and this "
               f"run has none (its gauges: {', '.join(kinds)}; their records are in gauges.csv)")
-    return EXIT_OK
 
 
 def cmd_sweep(args) -> int:

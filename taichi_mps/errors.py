@@ -9,10 +9,10 @@ from typing import Any
 class ConfigError(ValueError):
     """Invalid scene.  ``problems`` is a list of ``(dotted_key, value, message)``."""
 
-    def __init__(self, problems: list[tuple[str, Any, str]]):
+    def __init__(self, problems: list[tuple[str, Any, str]], subject: str = "scene"):
         self.problems = problems
         lines = [f"  {key} = {value!r}: {msg}" for key, value, msg in problems]
-        super().__init__("invalid scene:\n" + "\n".join(lines))
+        super().__init__(f"invalid {subject}:\n" + "\n".join(lines))
 
 
 class DivergenceError(RuntimeError):

@@ -23,7 +23,8 @@ class CsvWriter:
             self._file.flush()
 
     def write(self, row: dict):
-        self._writer.writerow([_fmt(row.get(c, "")) for c in self.columns])
+        self._writer.writerow([_fmt_time(row[c]) if c == "t" and c in row else _fmt(row.get(c, ""))
+                               for c in self.columns])
         self._file.flush()
 
     def close(self):
@@ -49,10 +50,27 @@ def truncate_csv(path: Path, t_max: float) -> list[dict]:
     return [dict(zip(header, r)) for r in body]
 
 
+def _fmt_time(t) -> str:
+    """A time to 12 significant digits: the output times are sums of steps, and 0.020000000000000004 is
+    0.02 (the schedule lands on multiples of the interval to far better than that)."""
+    return repr(float(f"{float(t):.12g}"))
+
+
 def _fmt(v):
     if isinstance(v, (float, np.floating)):
         return repr(float(v)) if np.isfinite(v) else "nan"
     return v
+
+
+def write_text_atomic(path: Path, text: str):
+    """Write then rename, so readers never see a half-written file."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
 
 
 def write_json_atomic(path: Path, data: dict):

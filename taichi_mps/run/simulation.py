@@ -11,10 +11,12 @@ physics.  Use it from scripts::
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import re
 import signal
+import sys
 import threading
 import time as _time
 from pathlib import Path
@@ -25,14 +27,15 @@ import taichi as ti
 
 from taichi_mps.analysis.run import analyze_run
 from taichi_mps.errors import ConfigError, DivergenceError
-from taichi_mps.io.files import write_json_atomic
+from taichi_mps.io import run_dir
+from taichi_mps.io.files import write_json_atomic, write_text_atomic
 from taichi_mps.mps.model import MPSModel
 from taichi_mps.run import checkpoint, frontend_cache
 from taichi_mps.run.log import RunLog
 from taichi_mps.run.recorders import Recorders
 from taichi_mps.run.summary import run_summary
 from taichi_mps.run.tank_load import TankLoad
-from taichi_mps.scene.overrides import apply_overrides
+from taichi_mps.scene.overrides import apply_overrides, scene_yaml
 from taichi_mps.scene.schema import Scene
 from taichi_mps.scene_checks.problems import load_scene, validate
 from taichi_mps.scene_checks.warnings import scene_warnings
@@ -50,13 +53,31 @@ def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
     across the kernel, which LLVM does again after it): it cuts the cold compile by about a third and
     changes neither the step's cost nor its results (docs/performance.md).
     ``TAICHI_MPS_CFG_OPTIMIZATION=1`` turns it back on."""
+    global _generation, _settings
     frontend_cache.install()
     kwargs = dict(arch=getattr(ti, _ARCHS[arch]), default_fp=ti.f64, offline_cache=True, log_level=ti.WARN,
                   cfg_optimization=os.environ.get("TAICHI_MPS_CFG_OPTIMIZATION", "0") == "1")
     if threads:
         kwargs["cpu_max_num_threads"] = int(threads)
-    ti.init(**kwargs)
+    with contextlib.redirect_stdout(sys.stderr):          # Taichi's "Starting on arch" line: not output
+        ti.init(**kwargs)
+    _generation += 1
+    _settings = (arch, threads)
     return running_arch()
+
+
+#: how many times Taichi was (re)initialised in this process, and with which (arch, threads) last: a
+#: re-initialisation releases every field, so a Simulation remembers the generation it was built in
+_generation = 0
+_settings = None
+
+
+def ensure_taichi(arch: str = "cpu", threads: Optional[int] = None) -> str:
+    """Taichi as :func:`init_taichi` sets it up, initialised only if it is not yet with these settings: a
+    second Simulation in a process (a notebook) then leaves the first one's fields in place."""
+    if _settings == (arch, threads) and _generation > 0:
+        return running_arch()
+    return init_taichi(arch, threads)
 
 
 def running_arch() -> str:
@@ -102,14 +123,23 @@ class Simulation:
 
     def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
                  threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
-                 resume: bool = False, frames: bool = True):
+                 resume: bool = False, frames: bool = True, overwrite: bool = False):
         self.scene = scene
+        if out_dir is not None:
+            if resume:
+                if not checkpoint.checkpoint_path(Path(out_dir)).is_file():
+                    raise ConfigError([("--resume", str(out_dir), "no checkpoint there (checkpoints/latest.npz): "
+                                        "not a run directory, or a run that wrote none")], subject="run directory")
+            else:
+                run_dir.prepare_new(Path(out_dir), overwrite)
         #: the backend asked for and the one Taichi runs on (the CPU where a GPU backend is missing)
         self.arch_requested = arch
         self.threads = threads
         self.echo = echo
         self.deterministic = deterministic
-        self.arch = init_taichi(arch, threads)
+        self.arch = ensure_taichi(arch, threads)
+        self._generation = _generation
+        self._settings = (arch, threads)
         self.particles = build_particles(scene)
         # deterministic: every loop (reductions included) runs serially, in particle order
         self.model = MPSModel(scene, self.particles, serial=True if deterministic else None)
@@ -149,6 +179,8 @@ class Simulation:
         self._state_copy = None
         self._state_step = -1
         self.resumed_from = None
+        #: the end-of-run analysis (:meth:`finish`), or None
+        self.analysis = None
         if self.out_dir is not None:
             (self.out_dir / "snapshots").mkdir(parents=True, exist_ok=True)
             if self.frames:
@@ -172,6 +204,12 @@ class Simulation:
         return cls(load_scene(path, overrides), **kwargs)
 
     # ------------------------------------------------------------------ state and schedules
+    def _check_alive(self):
+        if self._generation != _generation:
+            raise RuntimeError("this Simulation's Taichi fields were released when Taichi was initialised again "
+                               f"(another Simulation with other arch or threads than {self._settings}, or "
+                               "init_taichi): build it again; Simulations with the same arch and threads share Taichi")
+
     @property
     def time(self) -> float:
         return self.model.time
@@ -182,6 +220,7 @@ class Simulation:
 
     def state(self) -> dict:
         """Numpy copies of the particle state (positions, velocities, pressure, number density, ...)."""
+        self._check_alive()
         return self.model.state()
 
     def _current_state(self) -> dict:
@@ -267,13 +306,13 @@ class Simulation:
         (:class:`ConfigError` says so).  The new scene is validated as a whole; ``summary.json`` records it."""
 
 
+        scene = validate(apply_overrides(self.scene.model_dump(mode="json"), {key: value}))   # unknown keys, bad values
         generic = re.sub(r"\[\d+\]", "[i]", key)
         allowed = generic in self.RUNTIME_KEYS or generic.startswith("output.")
         if not allowed:
             raise ConfigError([(key, value, "fixed for the life of a Simulation (compiled into the kernels or the "
                                 "particles); build a new Simulation to change it. Changeable: "
                                 + ", ".join(self.RUNTIME_KEYS))])
-        scene = validate(apply_overrides(self.scene.model_dump(mode="json"), {key: value}))
         self.scene = scene
         self.model.apply_scene(scene)
         self.dt = scene.time.dt
@@ -288,6 +327,7 @@ class Simulation:
 
     def _open_outputs(self):
         self.out_dir.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(self.out_dir / run_dir.SCENE_FILE, scene_yaml(self.scene))
         self.runlog.open(self.out_dir / "run.log")
         self.records.open(self.out_dir)
         c = self.particles.count
@@ -301,7 +341,7 @@ class Simulation:
         try:
             state = checkpoint.read(self.out_dir)
         except (FileNotFoundError, ValueError) as exc:
-            raise ConfigError([("--resume", str(self.out_dir), str(exc))]) from None
+            raise ConfigError([("--resume", str(self.out_dir), str(exc))], subject="run directory") from None
         mismatch = checkpoint.scene_mismatch(self, state)
         if mismatch:
             raise ConfigError([("--resume", str(self.out_dir), "the scene differs from the checkpoint's: "
@@ -353,7 +393,7 @@ class Simulation:
                 self.log(f"video: {video}")
         for path in plot_run(self.out_dir, self.scene):
             self.log(f"plot: {path}")
-        if self.model.bodies or self.tank_load is not None:
+        if self.model.bodies or self.tank_load is not None or self.scene.wavemaker is not None:
             self._finish_analysis()
         if self.frame_count:
             what = "frames" if self.frames else "snapshots (no frames rendered)"
@@ -362,11 +402,12 @@ class Simulation:
                      f"({cost}); steps: {self._wall_time / max(self.steps - self._steps_at_start, 1) * 1e3:.2f} ms each")
 
     def _finish_analysis(self):
-        """``analyze`` at the end of a run with bodies or a moving tank (roll analyses and plots; the
-        sloshing against theory), and with bodies in regular waves the phase image."""
+        """``analyze`` at the end of a run with bodies, waves or a moving tank (the waves, roll analyses and
+        plots; the sloshing against theory; :attr:`analysis` keeps the result), and with bodies in regular
+        waves the phase image."""
 
         try:
-            analyze_run(self.out_dir, self.scene)
+            self.analysis = analyze_run(self.out_dir, self.scene)
             self.log(f"analysis: {self.out_dir / 'analysis.json'}")
             w = self.scene.wavemaker
             if (self.model.bodies and w is not None and w.wave == "regular"
@@ -411,6 +452,7 @@ class Simulation:
     def run(self, until: Optional[float] = None, steps: Optional[int] = None) -> str:
         """Advance to ``until`` (default ``time.end``) or by ``steps``; returns the status
         (``completed``, ``diverged`` or ``interrupted``).  May be called again to continue."""
+        self._check_alive()
         target = self.stop_time if until is None else until
         if steps is None and not self.adaptive:
             steps = max(0, int(round((target - self.time) / self.dt)))
@@ -421,6 +463,7 @@ class Simulation:
         last_progress = start
         progress_every = self.scene.output.progress_interval_s
         steps_at_progress, time_at_progress = self.steps, self.time
+        first_step = self.steps + 1
         total_steps = self.steps + steps if steps is not None else None
         courant_warning = max(0.2, 1.25 * self.scene.time.courant) if self.adaptive else 0.2
         previous_handlers = _catch_stop_signals(self)
@@ -431,6 +474,8 @@ class Simulation:
                     raise KeyboardInterrupt
                 dt = self.next_dt(target)
                 self.model.step(dt)
+                if self.steps == first_step:       # the first step of a run compiles: the rate starts after it
+                    last_progress, steps_at_progress, time_at_progress = _time.perf_counter(), self.steps, self.time
                 self._dt_taken.append(dt)
                 self._cg_iterations.append(self.model.last_cg_iterations)
                 self._cg_residual_max = max(self._cg_residual_max, self.model.last_cg_residual)
@@ -517,4 +562,16 @@ def _progress_line(sim, wall: float, steps: int, simulated: float, total_steps: 
         eta = (target - sim.time) / (simulated / wall) if simulated > 0 else math.inf
         where = f"step {sim.steps:7d}  dt {sim._dt_taken[-1]:.3g} s"
     return (f"t = {sim.time:8.4f} s  {where}  {rate:7.1f} steps/s  CG {sim.model.last_cg_iterations:4d} it  "
-            f"Courant {sim.model.last_courant:.3f}  ETA {eta:7.0f} s")
+            f"Courant {sim.model.last_courant:.3f}  ETA {_minutes(eta)}")
+
+
+def _minutes(seconds: float) -> str:
+    """``1 h 02 min``, ``12 min 05 s`` or ``45 s``."""
+    if not math.isfinite(seconds):
+        return "unknown"
+    s = int(round(seconds))
+    if s >= 3600:
+        return f"{s // 3600} h {s % 3600 // 60:02d} min"
+    if s >= 60:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s} s"

@@ -18,6 +18,12 @@ def _parse_value(text: str) -> Any:
         return text
 
 
+def scene_yaml(scene) -> str:
+    """The resolved scene (every key, defaults included) as YAML, what a run keeps as ``scene.yaml``."""
+    return ("# the resolved scene of this run (taichi-mps run --resume RUN_DIR reads it back)\n"
+            + yaml.safe_dump(scene.model_dump(mode="json"), sort_keys=False))
+
+
 def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:
     """Set dotted keys (``a.b.c``, ``bodies[0].mass`` or ``bodies.0.mass``) in a nested dict; returns a
     new dict.  A part of digits alone is a list index, as ``[index]`` is."""

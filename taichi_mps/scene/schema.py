@@ -309,6 +309,11 @@ class Body(_Section):
         return self.body_mass * ((b * b + h * h) / 12.0 + off2)
 
 
+#: the keys each type of gauge takes besides name and type
+GAUGE_KEYS = {"elevation": ("x",), "column_height": ("x",), "front": ("direction", "level"),
+              "pressure": ("point", "radius"), "runup": ("level",)}
+
+
 class Gauge(_Section):
     name: str = Field(description="the column of gauges.csv")
     type: Literal["elevation", "front", "column_height", "pressure", "runup"] = Field(

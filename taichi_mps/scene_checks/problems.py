@@ -16,7 +16,7 @@ from taichi_mps.errors import ConfigError
 from taichi_mps.geometry.outline import body_outline
 from taichi_mps.geometry.polygon import counter_clockwise, edge_normals, is_convex, signed_area
 from taichi_mps.scene.parse import parse, read_scene_data
-from taichi_mps.scene.schema import IRREGULAR_KEYS, Body, Scene, Wavemaker
+from taichi_mps.scene.schema import GAUGE_KEYS, IRREGULAR_KEYS, Body, Scene, Wavemaker
 from taichi_mps.scene_checks.gaps import beach_gaps, body_gaps, paddle_gaps
 from taichi_mps.scene_checks.warnings import SOLITARY_LIMIT
 from taichi_mps.theory.catenary import MOORING_STEP_LIMIT, line_stiffness, mooring_step_number
@@ -185,6 +185,11 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                 problems.append((f"gauges[{i}].{'x' if g.x is not None else 'point'}",
                                  g.x if g.x is not None else list(g.point),
                                  "a runup gauge has no place: it follows the water's edge on the beach"))
+        for key in ("x", "point", "radius"):
+            value = getattr(g, key)
+            if value is not None and key not in GAUGE_KEYS[g.type] and g.type != "runup":
+                problems.append((f"gauges[{i}].{key}", list(value) if key == "point" else value,
+                                 f"not a key of {_a(g.type)} gauge (it takes {', '.join(GAUGE_KEYS[g.type])})"))
         if g.direction is not None and g.type != "front":
             problems.append((f"gauges[{i}].direction", g.direction, f"only a front gauge has a direction, not {_a(g.type)} gauge"))
         if g.level is not None and g.type not in ("front", "runup"):

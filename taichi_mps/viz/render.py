@@ -449,6 +449,13 @@ def render_run(run_dir: Path, scene, colour_by: str = "speed", width: Optional[i
     snaps = sorted(glob.glob(str(run_dir / "snapshots" / "snapshot_*.npz")))
     if not snaps:
         raise FileNotFoundError(f"no snapshots in {run_dir / 'snapshots'}")
+    counts = {}
+    for path in snaps:
+        with np.load(path) as d:
+            counts.setdefault(int(d["kind"].size), []).append(Path(path).name)
+    if len(counts) > 1:
+        parts = "; ".join(f"{n} particles in {len(names)} ({names[0]} ...)" for n, names in sorted(counts.items()))
+        raise ValueError(f"the snapshots are of different runs ({parts}): render one run's directory")
     renderer = renderer_for(scene, len(load_snapshot(snaps[0])["kind"]), width)
     (run_dir / "frames").mkdir(exist_ok=True)
     for old in glob.glob(str(run_dir / "frames" / "frame_*.png")):
