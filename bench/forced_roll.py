@@ -1,7 +1,7 @@
 """Forced motion of the paper's box at several amplitudes: added inertia and damping against potential
 flow (taichi_mps.theory.potential_flow; for roll, docs/validation/references.md's BEM values agree within 1 % in a44).
 
-The scene of tests/test_bodies.py::test_forced_roll_added_inertia_and_damping_against_potential_flow
+The scene of tests/validation/test_bodies.py::test_forced_roll_added_inertia_and_damping_against_potential_flow
 (T = 0.8 s, 0.9 m of water, 2.1 m tank with 0.5 m sponges, multigrid), 6 s, analysed from 1.6 s
 (the README's figures; a 20-period record: --end 16).  ``--dof heave`` amplitudes are in metres;
 ``--tank 4.1 --sponge 1.0`` the longer tank; ``--windows`` adds fits over sub-windows of the record.

@@ -1,7 +1,7 @@
 """The piston wave-maker away from the paper's condition: deep water and a long period at coarse spacing.
 
 Issue 3 asks that the wave maker hold its accuracy from T = 0.6 to 1.5 s, in intermediate and deep
-water.  The test suite checks one condition (T = 1.0 s, h = 0.3 m, kh = 1.37: tests/test_wave_tank.py);
+water.  The test suite checks one condition (T = 1.0 s, h = 0.3 m, kh = 1.37: tests/validation/test_wave_tank.py);
 this script runs the two ends of the range, each in its own tank sized to its wavelength (gauges about
 one wavelength from the paddle, a pair a quarter wavelength apart for the reflection, a beach under a
 sponge about a wavelength long), and prints period, height, phase against linear theory and reflection:

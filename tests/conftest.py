@@ -1,17 +1,26 @@
-"""Test distribution for the two xdist workers of ``make test`` (``-n 2 --dist loadgroup``).
+"""The test tree and its distribution over the two xdist workers of ``make test`` (``-n 2 --dist loadgroup``).
+
+``unit/`` tests one module's functions on data with known answers (no run of more than a few steps);
+``integration/`` runs short scenes through the command line, the run loop, checkpoints, rendering and
+sweeps; ``validation/`` compares runs of seconds of simulated time with independent references (theory,
+experiment, potential flow) and is marked ``slow`` here: ``make test-fast`` leaves it out, ``make test``
+(what CI runs) keeps it.  ``helpers.py`` and ``data/`` are shared by all three.
 
 Each test goes to whichever worker is free, in collection order, except those that share a module-
 scoped fixture (a run several tests read): each test using one carries an ``xdist_group`` mark named
 after its file, so those tests run on one worker and the fixture is built once; the file's other tests
-go wherever a worker is free (until 2026-12-24 the whole file was grouped, which kept e.g. the wave
-tank's solitary-wave and flap runs on the worker that built its fixture).  Per test, the two workers
-end within a test of each other; per file (``--dist loadfile``, before 2026-12-21), one worker went on
-alone with the last long file.
+go wherever a worker is free.  Per test, the two workers end within a test of each other; per file
+(``--dist loadfile``) one worker went on alone with the last long file.
 
 The longest files go first; every other file follows in its usual order.  A file missing from the list
 only changes where it runs, never whether it runs.
 """
 import os
+import sys
+from pathlib import Path
+
+# ``from helpers import ...`` from any of the three folders
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 # numpy's and scipy's OpenBLAS start a thread a core and keep it spinning after each call; beside the
 # other worker's kernels that spin takes a core from it (a potential-flow plot: 3.7 s alone, 25 s in the
@@ -21,16 +30,17 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import pytest  # noqa: E402
 
-#: the files holding the slowest tests of a serial ``pytest --durations=25`` run (2026-12-18; 664 s in
-#: all), the file with the most of them first
+#: the files holding the slowest tests (``pytest --durations=0``), the file with the most of them first
 LONGEST_FIRST = [
+    "test_sloshing.py",
     "test_bodies.py",
     "test_wave_tank.py",
-    "test_multigrid.py",
-    "test_lattice.py",
+    "test_robustness.py",
     "test_physics.py",
     "test_sweep.py",
-    "test_paddle_walls.py",
+    "test_lattice.py",
+    "test_multigrid.py",
+    "test_moorings.py",
     "test_regression.py",
 ]
 
@@ -50,5 +60,7 @@ def pytest_collection_modifyitems(session, config, items):
     rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))     # stable: keeps order within a file
     for item in items:
+        if "validation" in item.path.parts:
+            item.add_marker(pytest.mark.slow)
         if _uses_a_shared_fixture(item):
             item.add_marker(pytest.mark.xdist_group(item.path.name))

@@ -73,7 +73,7 @@ class ExplicitStage:
         overshoot.  Only ``u`` is damped, not the step's acceleration: damping ``u + dt a`` as a whole
         would take the fraction ``dt phi / (1 + dt phi)`` of gravity's increment away inside the layer
         while the pressure correction still returns all of it, so water at rest in a sponge would drift
-        out of hydrostatic balance (``tests/test_wave_tank.py`` holds still water in a sponge still)."""
+        out of hydrostatic balance (``tests/validation/test_wave_tank.py`` holds still water in a sponge still)."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
             self.position_n[i] = self.position[i]

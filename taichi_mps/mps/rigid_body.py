@@ -1,6 +1,6 @@
 """Rigid bodies: box and circle geometry in particles, the rigid-body equations of eq. 20 and their coupling.
 
-Choices (docs/method/bodies.md), stated here and tested in ``tests/test_bodies.py``:
+Choices (docs/method/bodies.md), stated here and tested in ``tests/validation/test_bodies.py``:
 
 * **Geometry.**  A box is a lattice of spacing ``dp`` aligned with its own outline: particle centres at
   ``(i + 1/2) dp`` from the corner, the outer ring ``WALL`` (PPE unknowns like the tank's wall layer),
@@ -14,7 +14,7 @@ Choices (docs/method/bodies.md), stated here and tested in ``tests/test_bodies.p
 * **Fluid force: the pressure on the outline.**  ``F = -sum_faces P_face n dp`` and its moment about G.
   The pairwise reaction of the default gradient (``P_j - P_hat_i``) cannot serve: it carries pressure
   *differences* only, so the buoyancy it gives is of order ``rho g dp`` per wetted particle instead of
-  ``rho g d`` (measured in ``tests/test_bodies.py``).  ``P_face`` is the ring particle's pressure carried
+  ``rho g d`` (measured in ``tests/validation/test_bodies.py``).  ``P_face`` is the ring particle's pressure carried
   to the face point (``dp/2`` outwards) with the normal gradient ``-rho (g n_y + a_n)`` the fluid has at
   a wall whose point accelerates by ``a_n`` along ``n``, plus the half-spacing offset of the discrete free
   surface: MPS sets ``P = 0`` on the centres of the top particles, ``dp/2`` below the water's true

@@ -67,7 +67,7 @@ def test_check_previews_the_potential_flow_response_of_a_body():
     """The paper's box in its waves: natural roll period about 1.03 s and roll about 3.7 deg
     (docs/validation/references.md#potential-flow), printed before anything runs."""
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml"],
-                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr
     line = next(x for x in r.stdout.splitlines() if "natural roll period" in x)
     assert abs(float(line.split("period")[1].split()[0]) - 1.03) < 0.01
@@ -83,7 +83,7 @@ def test_check_previews_the_wave_loads_on_a_held_body():
     loads beside it."""
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/box_in_waves.yaml",
                         "--set", "bodies[0].free=[]"],
-                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr
     line = next(x for x in r.stdout.splitlines() if "held in these waves" in x)
     assert abs(float(line.split("M_B")[1].split()[0]) / (49.45 * 0.0145) - 1) < 0.01, line
@@ -94,7 +94,7 @@ def test_check_previews_a_circles_heave_and_skips_the_roll_it_has_no_stiffness_f
     """The half-immersed cylinder in waves: G at its centre gives no roll stiffness, so no roll line; its
     heave by the boundary elements, in open water and in this tank."""
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml"],
-                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr
     assert "natural roll period" not in r.stdout
     line = next(x for x in r.stdout.splitlines() if "natural heave period" in x)
@@ -108,7 +108,7 @@ def test_check_flags_a_linear_roll_beyond_small_angles_near_resonance():
     """The cylinder with G 30 mm below its centre, heave and roll free: its natural roll period is
     0.96 s against the 1.0 s wave, and linear potential flow puts the roll at 36.5 deg, which check flags;
     the paper's box in its waves (3.7 deg) is not flagged."""
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml", "--set",
                         "bodies[0].free=[heave,roll]", "--set", "bodies[0].center_of_gravity=[1.0,0.37]"],
                        capture_output=True, text=True, cwd=root)
@@ -126,7 +126,7 @@ def test_check_says_when_a_body_is_submerged_or_clear_of_the_water():
     bodies = ("[{name: deep, shape: circle, radius: 0.1, center: [0.8, 0.2], density: 500},"
               " {name: dry, shape: circle, radius: 0.1, center: [1.5, 0.55], density: 500}]")
     r = subprocess.run([sys.executable, "-m", "taichi_mps", "check", "scenes/cylinder_in_waves.yaml", "--set",
-                        f"bodies={bodies}"], capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1])
+                        f"bodies={bodies}"], capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr
     assert "upright as placed, submerged (0.1 m under the still level): draft 0.2 m, buoyancy 308.2 N/m" in r.stdout
     assert "clear of the water (keel 0.05 m above the still level): no buoyancy" in r.stdout

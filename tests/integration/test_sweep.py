@@ -10,7 +10,7 @@ import pytest
 from taichi_mps.errors import ConfigError
 from taichi_mps.sweep import parse_range
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 TINY = ["--set", "discretisation.spacing=0.02", "--set", "time.dt=0.002", "--set", "time.end=0.1",
         "--set", "output.interval=0.02"]
 

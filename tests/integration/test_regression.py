@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "data"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "data"))
 from regenerate import CASES, read_case, run_case  # noqa: E402
 
 ROLL_TOLERANCE_DEG = 0.05

@@ -12,7 +12,7 @@ import pytest
 from taichi_mps.errors import ConfigError
 from taichi_mps.scene_checks.problems import load_scene
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENE = {"name": "tiny", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.002, "end": 0.02},
          "tank": {"length": 0.4, "height": 0.3}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},
          "gauges": [{"name": "front", "type": "front"}],

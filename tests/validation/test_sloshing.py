@@ -11,7 +11,7 @@ from taichi_mps.run.simulation import Simulation
 from taichi_mps.theory.sloshing import TankMotionHistory, natural_frequencies, quasi_static_roll_moment, roll_response, sway_response
 from taichi_mps.analysis.tank import fit_harmonic
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LENGTH, DEPTH = 0.6, 0.2
 
 

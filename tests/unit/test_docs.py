@@ -9,7 +9,7 @@ from pydantic import BaseModel
 
 from taichi_mps.scene.schema import Scene
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _models(annotation):
@@ -44,7 +44,7 @@ def test_no_file_cites_documents_outside_the_repository():
                            text=True).stdout.split()
     cited = [f for f in files if not f.startswith("docs/journal/")
              and re.search(r"\b(DESIGN|REFERENCE)\.md\b|\.\./shared", (ROOT / f).read_text())]
-    assert cited == [] or cited == ["tests/test_docs.py"]
+    assert cited == [] or cited == ["tests/unit/test_docs.py"]
 
 
 def test_relative_links_in_the_docs_resolve():
