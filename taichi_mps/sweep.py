@@ -4,8 +4,10 @@ Each variant is one ``taichi-mps run`` in a subprocess (its own Taichi runtime a
 ``OUT/<key>=<value>/``), submitted to a Dask ``distributed`` cluster: a ``LocalCluster`` sized to the
 cores by default (``cores // threads`` workers of one thread each, every run using ``threads`` Taichi
 threads), or the scheduler at ``--scheduler ADDRESS`` with no other change; the workers there need this
-package and the scene file's path.  A variant whose ``summary.json`` says ``completed`` is not re-run;
-with ``--resume`` an interrupted or diverged one continues from its checkpoint.  At the end every run is
+package and the scene file's path.  Without ``--resume`` every variant runs afresh (replacing what its
+directory held); with ``--resume`` a variant whose run directory holds a run of the same resolved scene
+is reused when it completed and continued from its checkpoint when it did not, and any other is run
+afresh.  At the end every run is
 analysed (``analyze``) and the results gathered into ``sweep.json``, ``sweep.csv`` and, for bodies in
 waves, ``rao_<body>.png`` against the potential-flow RAO.
 """
@@ -60,24 +62,49 @@ def variant_name(key: str, value: float) -> str:
     return f"{key.replace('[', '_').replace(']', '')}={value:.6g}"
 
 
-def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, resume: bool) -> dict:
-    """One variant (runs on a Dask worker): skip if completed, resume if asked and possible, else run."""
-    out = Path(out_dir)
-    summary = out / "summary.json"
-    if summary.is_file():
+def variant_scenes(scene_path: str, key: str, values: list[float], overrides: dict) -> dict:
+    """Each variant's resolved scene, validated as it will run (the swept value replacing the scene's own,
+    which is not validated alone); a ConfigError names the variant."""
+    scenes = {}
+    for v in values:
         try:
-            status = json.loads(summary.read_text()).get("status")
-        except ValueError:
-            status = None
-        if status == "completed":
-            return {"run_dir": out_dir, "status": "completed", "skipped": True}
+            scenes[v] = load_scene(scene_path, {**overrides, key: v})
+        except ConfigError as exc:
+            raise ConfigError([(f"{k} (the variant {key} = {v:.6g})", value, msg)
+                               for k, value, msg in exc.problems]) from None
+    return scenes
+
+
+def _previous_run(out: Path, parameters: dict) -> Optional[str]:
+    """The status of the run in ``out`` if it is of the scene ``parameters`` (resolved, as summary.json
+    keeps them; ``time.end`` and ``output`` may differ), else None."""
+    try:
+        summary = json.loads((out / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+    old = dict(summary.get("parameters") or {})
+    new = dict(parameters)
+    for d in (old, new):
+        d.pop("output", None)
+        d["time"] = {k: v for k, v in (d.get("time") or {}).items() if k != "end"}
+    return summary.get("status") if old == new else None
+
+
+def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, resume: bool,
+                 parameters: Optional[dict] = None) -> dict:
+    """One variant (runs on a Dask worker): with ``resume``, reuse a completed run of the same resolved
+    scene (``parameters``) and continue an unfinished one; otherwise run afresh."""
+    out = Path(out_dir)
+    previous = _previous_run(out, parameters) if resume and parameters is not None else None
+    if previous == "completed":
+        return {"run_dir": out_dir, "status": "completed", "skipped": True}
     cmd = [sys.executable, "-m", "taichi_mps", "run", scene_path, "--no-frames", "--quiet", "--threads", str(threads)]
     for k, v in overrides.items():
         cmd += ["--set", f"{k}={v}"]
-    if resume and (out / "checkpoints" / "latest.npz").is_file():
+    if previous is not None and (out / "checkpoints" / "latest.npz").is_file():
         cmd += ["--resume", out_dir]
     else:
-        cmd += ["--out", out_dir]
+        cmd += ["--out", out_dir, "--overwrite"]
     # BLAS gets the variant's cores too: OpenBLAS's idle threads spin, and beside the other variants'
     # kernels that spin takes their cores (the test suite's two workers: a plot 3.7 s alone, 25 s beside)
     env = {**os.environ}
@@ -95,14 +122,13 @@ def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] 
     overrides = dict(overrides or {})
     key, values = parse_range(set_range)
     scene_path = str(Path(scene_path).resolve())
-    base = load_scene(scene_path, overrides)
-    for v in values:                         # validate every variant before anything runs
-        load_scene(scene_path, {**overrides, key: v})
+    scenes = variant_scenes(scene_path, key, values, overrides)    # before anything runs
+    base = scenes[values[0]]
     out = Path(out) if out else Path("renders") / f"{base.name}_sweep"
     out.mkdir(parents=True, exist_ok=True)
     variants = [(v, str((out / variant_name(key, v)).resolve())) for v in values]
 
-    from dask.distributed import Client, LocalCluster  # noqa: PLC0415
+    from dask.distributed import Client, LocalCluster, as_completed  # noqa: PLC0415
 
     cluster = None
     if scheduler:
@@ -113,15 +139,21 @@ def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] 
                                dashboard_address=None)
         client = Client(cluster)
     try:
-        futures = [client.submit(_run_variant, scene_path, {**overrides, key: v}, d, threads, resume,
-                                 key=f"variant-{variant_name(key, v)}", pure=False) for v, d in variants]
-        outcomes = []
-        for (v, d), fut in zip(variants, futures):
-            r = fut.result()
-            outcomes.append(r)
+        futures = {client.submit(_run_variant, scene_path, {**overrides, key: v}, d, threads, resume,
+                                 scenes[v].model_dump(mode="json"), key=f"variant-{variant_name(key, v)}",
+                                 pure=False): (v, d) for v, d in variants}
+        if echo:
+            print(f"sweep of {key}: {len(values)} variants on {len(client.scheduler_info()['workers'])} workers",
+                  file=sys.stderr, flush=True)
+        done = {}
+        for k, fut in enumerate(as_completed(futures), 1):       # progress as each variant ends
+            v, d = futures[fut]
+            r = done[v] = fut.result()
             if echo:
-                print(f"{key} = {v:.6g}: {r['status']}{' (already done)' if r.get('skipped') else ''} -> {d}",
+                print(f"[{k}/{len(values)}] {key} = {v:.6g}: {r['status']}"
+                      f"{' (reused: --resume, the same scene)' if r.get('skipped') else ''} -> {d}",
                       file=sys.stderr, flush=True)
+        outcomes = [done[v] for v, _ in variants]
     finally:
         client.close()
         if cluster is not None:

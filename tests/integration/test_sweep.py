@@ -23,10 +23,10 @@ def test_parse_range():
             parse_range(bad)
 
 
-def test_sweep_runs_variants_on_a_local_dask_cluster_and_skips_completed_ones(tmp_path):
+def test_sweep_runs_variants_on_a_local_dask_cluster_and_reuses_them_only_with_resume(tmp_path):
     """Two variants through a local Dask cluster of one worker process (two workers compile the
     kernels twice at once, which cost the suite's other pytest worker ~25 s of CPU), each in its own
-    run directory; run again, both are skipped."""
+    run directory; run again with --resume, both are reused (the same resolved scene)."""
     pytest.importorskip("dask.distributed")
     cmd = [sys.executable, "-m", "taichi_mps", "sweep", str(ROOT / "scenes" / "roll_decay.yaml"), *TINY,
            "--set-range", "bodies[0].inertia=0.3,0.4", "--out", str(tmp_path), "--workers", "1"]
@@ -39,8 +39,53 @@ def test_sweep_runs_variants_on_a_local_dask_cluster_and_skips_completed_ones(tm
     theta = [np.loadtxt(d / "bodies.csv", delimiter=",", skiprows=1, usecols=4)[-1] for d in runs]
     assert theta[0] != theta[1]                               # the variants differ in the swept key
     assert "bodies_0.inertia=0.3" in str(runs[0])
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0 and r.stderr.count("already done") == 2
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0 and r.stderr.count("reused") == 2 and "[2/2]" in r.stderr
+
+
+def test_a_variant_is_reused_only_with_resume_and_only_for_the_same_scene(tmp_path, monkeypatch):
+    """The decision of sweep._run_variant, the run itself stubbed: without --resume a completed variant
+    runs afresh (--overwrite); with --resume it is reused if its summary holds the same resolved scene
+    (time.end and output aside), continued from its checkpoint if unfinished, and run afresh if its scene
+    differs (its results were made with another base --set)."""
+    import taichi_mps.sweep as sweep
+    from taichi_mps.scene_checks.problems import load_scene
+
+    commands = []
+    monkeypatch.setattr(sweep.subprocess, "run", lambda cmd, **kw: commands.append(cmd) or
+                        subprocess.CompletedProcess(cmd, 0, "", ""))
+    scene = load_scene(ROOT / "scenes" / "roll_decay.yaml").model_dump(mode="json")
+    other = load_scene(ROOT / "scenes" / "roll_decay.yaml", {"bodies[0].initial_roll_deg": 5}).model_dump(mode="json")
+    out = tmp_path / "v"
+    (out / "checkpoints").mkdir(parents=True)
+    (out / "checkpoints" / "latest.npz").write_bytes(b"")
+
+    def decide(status, parameters, resume):
+        (out / "summary.json").write_text(json.dumps({"status": status, "parameters": parameters}))
+        commands.clear()
+        r = sweep._run_variant("s.yaml", {}, str(out), 1, resume, scene)
+        return "reused" if r.get("skipped") else ("resume" if "--resume" in commands[0] else
+                                                   "afresh" if "--overwrite" in commands[0] else "?")
+
+    assert decide("completed", scene, resume=False) == "afresh"
+    assert decide("completed", scene, resume=True) == "reused"
+    assert decide("completed", {**scene, "time": {**scene["time"], "end": 99.0}}, resume=True) == "reused"
+    assert decide("interrupted", scene, resume=True) == "resume"
+    assert decide("completed", other, resume=True) == "afresh"
+    assert decide("interrupted", other, resume=True) == "afresh"
+
+
+def test_the_swept_values_are_validated_not_the_scenes_own():
+    """A sweep over wave heights from a base whose own height is past the breaking limit: every variant is
+    valid, so the sweep is; a variant that is not is named."""
+    from taichi_mps.errors import ConfigError
+    from taichi_mps.sweep import variant_scenes
+
+    scene = str(ROOT / "scenes" / "first_tank.yaml")
+    scenes = variant_scenes(scene, "wavemaker.height", [0.08, 0.1], {"wavemaker.height": 0.5})
+    assert [s.wavemaker.height for s in scenes.values()] == [0.08, 0.1]
+    with pytest.raises(ConfigError, match="the variant wavemaker.height = 0.5"):
+        variant_scenes(scene, "wavemaker.height", [0.1, 0.5], {})
 
 
 def test_bad_sweep_range_is_exit_2_and_nothing_runs(tmp_path):
