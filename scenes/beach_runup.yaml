@@ -7,6 +7,8 @@
 # amplitude 31.1 mm, reflection 0.86, R/a 4.34 on the two-gauge incident amplitude (2.59 on the
 # target's 12 mm: the piston re-reflects, so neither is a clean incident wave); the default
 # staircase (`surface: steps`) took most of the wave's energy: 26.0 mm, reflection 0.12-0.32.
+# `check` warns twice, on purpose: H is 3 spacings (a finer dp of 0.005 costs 2.6x the particles),
+# and there is no sponge, since the run-up is read before the beach's reflection returns to the paddle.
 name: beach_runup
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.008}

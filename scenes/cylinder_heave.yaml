@@ -3,6 +3,8 @@
 # 2.1 m tank, 0.4 m of water, 0.6 m sponges at both ends (the body 0.75 m clear of each), as in
 # roll_decay.yaml.  `taichi-mps analyze` gives the damped heave period, the decay per cycle and the
 # draft it settles at (hydrostatics: 0.1 m).  Finer: --set discretisation.spacing=0.0025 (dt 0.00025).
+# `check` warns that the cylinder starts 20 mm above its floating draft: that offset is the heave decay's
+# initial displacement, on purpose.
 name: cylinder_heave
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.005}

@@ -3,6 +3,8 @@
 # sponge at the far end.  T = 1.0 s (L = 1.46 m, K R = 0.40), H = 0.02 m.  `taichi-mps check` prints the
 # heave that linear potential flow (the boundary elements, in this tank and in open water) expects;
 # `taichi-mps analyze` the measured amplitude, RAO and phase beside it.
+# `check` warns three times, knowingly: H is 4 spacings; the body stands between the gauges, so there
+# is no reflection coefficient; the 1.0 m sponge is 0.68 wavelengths (about 13 % reflected, docs/journal).
 name: cylinder_in_waves
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.005}

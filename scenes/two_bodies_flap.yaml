@@ -5,6 +5,8 @@
 # heaves alone at 4 m.  Run at this dp = 0.01 on 2026-12-23 (12,000 steps, 18 min on 2 cores):
 # roll 3.58 deg against 3.59 deg by open-water potential flow at the measured wave height, box heave
 # 20.4 mm (21.4), cylinder heave 19.6 mm (20.9).  `check` warns that the sponge is 0.58 wavelengths.
+# `check` warns twice, knowingly: H is 4 spacings (dp = 0.01), and the 1.5 m sponge is 0.58 wavelengths
+# (it may reflect over 10 %; a longer one costs tank length).
 name: two_bodies_flap
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.01}

@@ -5,6 +5,8 @@
 # 0.17 a cycle).  A 2 m tank, 0.4 m of water, 0.5 m sponges at both ends.  `taichi-mps check` prints the
 # potential-flow natural periods and radiation-only decays (boundary elements of the wetted contour);
 # `taichi-mps analyze` the measured ones beside them (docs/journal/floating-bodies.md, Any convex section).
+# `check` warns that the wedge starts 6 mm above its floating draft: it heaves as it rolls, which the
+# decay analysis allows (heave is free).
 name: v_roll_decay
 physics: {gravity: 9.81, density: 1000.0, viscosity: 1.0e-6}
 discretisation: {spacing: 0.005}

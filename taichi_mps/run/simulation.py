@@ -391,6 +391,11 @@ class Simulation:
             video = write_video(self.out_dir, 1.0 / self.scene.output.frames.interval)
             if video:
                 self.log(f"video: {video}")
+                if not self.scene.output.frames.keep:
+                    frames = list((self.out_dir / "frames").glob("frame_*.png"))
+                    for frame in frames:
+                        frame.unlink()
+                    self.log(f"frames: {len(frames)} PNGs deleted (output.frames.keep: false; render redraws them)")
         for path in plot_run(self.out_dir, self.scene):
             self.log(f"plot: {path}")
         if self.model.bodies or self.tank_load is not None or self.scene.wavemaker is not None:

@@ -332,6 +332,8 @@ class Gauge(_Section):
 class Frames(_Section):
     interval: float = Field(0.04, gt=0, description="simulated time between frames and snapshots, s")
     width: int = Field(1280, gt=0, description="frame width, pixels")
+    keep: bool = Field(True, description="keep frames/*.png once the video is made (false deletes them; "
+                                         "taichi-mps render redraws them from the snapshots)")
 
 
 class Output(_Section):

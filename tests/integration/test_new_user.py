@@ -177,3 +177,12 @@ def test_set_parameter_calls_a_misspelt_key_unknown_and_a_fixed_one_fixed():
         sim.set_parameter("time.edn", 0.1)
     with pytest.raises(ConfigError, match="fixed for the life"):
         sim.set_parameter("physics.density", 1025.0)
+
+
+def test_frames_can_be_dropped_once_the_video_is_made(scene_file, tmp_path):
+    out = tmp_path / "run"
+    r = _cli("run", scene_file, "--out", out, "--quiet", "--set", "output.frames.keep=false")
+    assert r.returncode == 0, r.stderr
+    assert not list((out / "frames").glob("*.png"))
+    assert (out / "animation.mp4").is_file() or (out / "animation.gif").is_file()
+    assert len(list((out / "snapshots").glob("*.npz"))) == 3
