@@ -24,22 +24,19 @@ $(VENV)/.installed-test: pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $@
 
-# the box in waves at a preview resolution (dp = 0.02, a 3 m tank, H = 0.04 m so that H spans two
-# spacings): about two minutes on 2 cores; video, phases.png, roll and gauge plots in renders/box_in_waves/
-PREVIEW := --set discretisation.spacing=0.02 --set time.dt=0.002 --set time.end=6.0 --set wavemaker.ramp_periods=1 \
-	--set tank.length=3.0 --set beach.start=2.2 --set sponges[0].length=0.6 --set wavemaker.height=0.04 \
-	--set gauges[1].x=1.6 --set gauges[2].x=1.85 --set output.frames.width=960
-
+# the demo: the paper's box rolling in waves big enough to see (scenes/demo.yaml: dp = 0.01, 16,357
+# particles, 8 s); frames, animation.mp4, phases.png, roll and gauge plots, and the result printed, in
+# renders/demo/
 demo: $(VENV)/.installed
-	$(BIN)/taichi-mps run scenes/box_in_waves.yaml $(PREVIEW) --out renders/box_in_waves --overwrite
+	$(BIN)/taichi-mps run scenes/demo.yaml --out renders/demo --overwrite
 
 # the README's images: a frame, the phase image and the roll plot of the demo, at 640 px
 docs-images: demo
-	$(BIN)/taichi-mps render renders/box_in_waves --width 640
-	$(BIN)/taichi-mps render renders/box_in_waves --phases --width 480
-	cp renders/box_in_waves/frames/frame_00120.png docs/box_in_waves_frame.png
-	cp renders/box_in_waves/phases.png docs/box_in_waves_phases.png
-	cp renders/box_in_waves/roll_box.png docs/box_in_waves_roll.png
+	$(BIN)/taichi-mps render renders/demo --width 640
+	$(BIN)/taichi-mps render renders/demo --phases --width 480
+	cp renders/demo/frames/frame_00120.png docs/box_in_waves_frame.png
+	cp renders/demo/phases.png docs/box_in_waves_phases.png
+	cp renders/demo/roll_box.png docs/box_in_waves_roll.png
 
 demo-dam-break: $(VENV)/.installed
 	$(BIN)/taichi-mps run scenes/dam_break.yaml --out renders/dam_break --overwrite

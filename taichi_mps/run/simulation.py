@@ -173,6 +173,8 @@ class Simulation:
         self.frames = frames and out_dir is not None
         self.renderer = None
         self.frame_time_s = 0.0
+        #: the colour range of the frames drawn so far, per quantity (render_state widens and keeps it)
+        self._colour_ranges: dict = {}
         self.frame_count = 0
         self._last_good = None
         self._stop_requested = None
@@ -364,7 +366,8 @@ class Simulation:
             renderer = renderer_for(self.scene, self.model.n, width)
             if self.renderer is None:
                 self.renderer = renderer
-        return render_state(renderer, self.scene, self._current_state(), self.time, colour_by)
+        return render_state(renderer, self.scene, self._current_state(), self.time, colour_by,
+                            ranges=self._colour_ranges)
 
     def _write_frame(self):
         """Snapshot (always, with a run directory) and frame (unless frames are off) at the frame interval."""

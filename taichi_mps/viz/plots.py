@@ -49,7 +49,8 @@ def plot_run(run_dir: Path, scene) -> list[Path]:
         fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
         axes[0, 0].plot(d["t"], d["cg_iterations"], lw=1)
         axes[0, 0].set_ylabel("CG iterations")
-        axes[0, 1].semilogy(d["t"], np.maximum(d["cg_residual"], 1e-300), lw=1)
+        solved = d["cg_residual"] > 0            # t = 0 has no solve (a residual of 0): left out of the log axis
+        axes[0, 1].semilogy(d["t"][solved], d["cg_residual"][solved], lw=1)
         axes[0, 1].axhline(scene.solver.tolerance, color="k", ls="--", lw=0.8, label="tolerance")
         axes[0, 1].set_ylabel("CG residual / ||b||")
         axes[0, 1].legend(fontsize=8)

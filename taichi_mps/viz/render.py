@@ -281,18 +281,26 @@ def ramp_for(colour_by: str) -> np.ndarray:
     return _DIVERGING if colour_by in SIGNED_QUANTITIES else _RAMP
 
 
+#: the legend's entries: a material's name and its render material (:func:`taichi_mps.geometry.lattice.material`)
+LEGEND = (("wall", 1), ("paddle", 2), ("beach", 3), ("body", 4))
+
+
 def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float, renderer=None,
-             outlines=(), moorings=(), caption: str = "") -> np.ndarray:
-    """Time stamp, colour bar and, with ``renderer`` given, each body's outline and its label (Pillow;
-    ``outlines`` as :func:`body_outlines` gives them, or with the roll in degrees for the label) and each
-    mooring line from its anchor to its fairlead (``moorings`` as :func:`mooring_segments` gives them:
-    a spring straight, slack or not, a catenary as it hangs); ``caption`` follows the time stamp."""
+             outlines=(), moorings=(), caption: str = "", inner: tuple = (0, None), materials=()) -> np.ndarray:
+    """Time stamp, colour bar with ticks, a legend of the solids present and, with ``renderer`` given,
+    each body's outline and its label (Pillow; ``outlines`` as :func:`body_outlines` gives them, or with the
+    roll in degrees for the label) and each mooring line from its anchor to its fairlead (``moorings`` as
+    :func:`mooring_segments` gives them: a spring straight, slack or not, a catenary as it hangs);
+    ``caption`` follows the time stamp.  ``inner``: the pixel columns of the tank's inner faces, which the
+    text keeps clear of; ``materials``: the render materials present, for the legend."""
 
     img = Image.fromarray(rgb)
     draw = ImageDraw.Draw(img)
     size = max(10, rgb.shape[1] // 60)
     font = ImageFont.load_default(size=size)
-    draw.text((size // 2, size // 2), f"t = {time:7.3f} s" + (f"   {caption}" if caption else ""), fill=(0, 0, 0),
+    left = inner[0] + size // 2
+    right = (inner[1] if inner[1] is not None else rgb.shape[1]) - size // 2
+    draw.text((left, size // 2), f"t = {time:7.3f} s" + (f"   {caption}" if caption else ""), fill=(0, 0, 0),
               font=font)
     if renderer is not None:
         for points in moorings:
@@ -302,20 +310,36 @@ def annotate(rgb: np.ndarray, time: float, colour_by: str, lo: float, hi: float,
             draw.line(pts + [pts[0]], fill=(20, 20, 20), width=max(1, size // 8))
             if not isinstance(label, str):               # a roll in degrees, as callers passed before
                 label = f"roll {label:+6.2f} deg"
-            draw.text((size // 2, size // 2 + (k + 1) * int(1.3 * size)), f"{name}: {label}",
+            draw.text((left, size // 2 + (k + 1) * int(1.3 * size)), f"{name}: {label}",
                       fill=(0, 0, 0), font=font)
     unit = UNITS.get(colour_by, "")
-    label = f"{colour_by} {lo:.3g} .. {hi:.3g} {unit}"
+    title = f"{colour_by} ({unit})" if unit else colour_by
     bar_w, bar_h = max(60, rgb.shape[1] // 5), max(6, size // 2)
-    block = max(bar_w, int(draw.textlength(label, font=font)))
-    x0, y0 = max(0, rgb.shape[1] - block - size // 2), size // 2 + 2
+    ticks = [f"{v:.3g}" for v in (lo, 0.5 * (lo + hi), hi)]
+    block = max(bar_w + int(draw.textlength(ticks[-1], font=font)) // 2, int(draw.textlength(title, font=font)))
+    x0, y0 = max(0, right - block), size // 2
+    draw.text((x0, y0), title, fill=(0, 0, 0), font=font)
+    y0 += int(1.2 * size)
     ramp = ramp_for(colour_by)
     for k in range(bar_w):
         t = k / (bar_w - 1) * (len(ramp) - 1)
         i = min(int(t), len(ramp) - 2)
         c = ramp[i] * (1 - (t - i)) + ramp[i + 1] * (t - i)
         draw.line([(x0 + k, y0), (x0 + k, y0 + bar_h)], fill=tuple(int(255 * v) for v in c))
-    draw.text((x0, y0 + bar_h + 2), label, fill=(0, 0, 0), font=font)
+    for f, text in zip((0.0, 0.5, 1.0), ticks):
+        x = x0 + int(f * (bar_w - 1))
+        draw.line([(x, y0 + bar_h), (x, y0 + bar_h + max(2, size // 4))], fill=(0, 0, 0))
+        w = draw.textlength(text, font=font)
+        draw.text((min(max(x0, x - w / 2), right - w), y0 + bar_h + max(2, size // 4) + 1), text, fill=(0, 0, 0),
+                  font=font)
+    # the legend: one row under the time stamp and the bodies' labels
+    legend = [(name, m) for name, m in LEGEND if m in set(int(v) for v in materials)]
+    x, y = left, size // 2 + (len(outlines) + 1) * int(1.3 * size)
+    for name, m in legend:
+        colour = tuple(int(255 * v) for v in MATERIAL_COLOURS[m - 1])
+        draw.rectangle([x, y + size // 4, x + size // 2, y + 3 * size // 4], fill=colour, outline=(0, 0, 0))
+        draw.text((x + 0.8 * size, y), name, fill=(0, 0, 0), font=font)
+        x += 0.8 * size + draw.textlength(name, font=font) + size
     return np.asarray(img)
 
 
@@ -340,8 +364,10 @@ def renderer_for(scene, capacity: int, width: Optional[int] = None, view: Option
 
 
 def render_state(renderer, scene, state: dict, time: float, colour_by: str = "speed",
-                 fixed_range: Optional[tuple] = None) -> np.ndarray:
-    """One annotated frame of a state or snapshot (material colours, body outlines)."""
+                 fixed_range: Optional[tuple] = None, ranges: Optional[dict] = None) -> np.ndarray:
+    """One annotated frame of a state or snapshot (material colours, body outlines).  ``ranges``: the
+    colour ranges of the frames drawn before, per quantity; the frame's range is widened to theirs (and
+    kept there), so the colours of one run's video do not pulse from frame to frame."""
     state = dict(state)
     state.setdefault("spacing", scene.spacing)
     v = quantity(state, colour_by)
@@ -349,11 +375,17 @@ def render_state(renderer, scene, state: dict, time: float, colour_by: str = "sp
     if material is None:
         material = np.where(np.asarray(state["kind"]) == FLUID, 0, 1)
     lo, hi = colour_range(v, material, fixed_range, symmetric=colour_by in SIGNED_QUANTITIES)
+    if ranges is not None and fixed_range is None:
+        seen = ranges.get(colour_by)
+        if seen is not None:
+            lo, hi = min(lo, seen[0]), max(hi, seen[1])
+        ranges[colour_by] = (lo, hi)
     renderer.use_ramp(ramp_for(colour_by))
     rgb = renderer.draw(state["position"], v, np.asarray(material), lo, hi)
     bodies = state.get("bodies")
+    inner = (renderer.to_pixel(0.0, 0.0)[0], renderer.to_pixel(scene.tank.length, 0.0)[0])
     return annotate(rgb, time, colour_by, lo, hi, renderer, body_outlines(scene, bodies), mooring_segments(scene, bodies),
-                    tank_caption(scene, time))
+                    tank_caption(scene, time), inner=inner, materials=np.unique(np.asarray(material)))
 
 
 def tank_caption(scene, time: float) -> str:
@@ -460,10 +492,11 @@ def render_run(run_dir: Path, scene, colour_by: str = "speed", width: Optional[i
     (run_dir / "frames").mkdir(exist_ok=True)
     for old in glob.glob(str(run_dir / "frames" / "frame_*.png")):
         os.remove(old)
+    ranges: dict = {}                        # widened frame by frame, as the run drew them: the same frames
     for k, path in enumerate(snaps):
         s = load_snapshot(path)
         save_png(run_dir / "frames" / f"frame_{k:05d}.png", render_state(renderer, scene, s, float(s["time"]),
-                                                                          colour_by, fixed_range))
+                                                                          colour_by, fixed_range, ranges))
     video = write_video(run_dir, 1.0 / scene.output.frames.interval)
     return {"frames": len(snaps), "video": str(video) if video else None}
 

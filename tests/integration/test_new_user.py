@@ -186,3 +186,23 @@ def test_frames_can_be_dropped_once_the_video_is_made(scene_file, tmp_path):
     assert not list((out / "frames").glob("*.png"))
     assert (out / "animation.mp4").is_file() or (out / "animation.gif").is_file()
     assert len(list((out / "snapshots").glob("*.npz"))) == 3
+
+
+def test_the_frames_of_a_run_share_one_colour_range():
+    """The second frame of a run, slower than the first, is drawn on the first's range (widened, never
+    narrowed), so the video does not pulse; a frame with a fixed range keeps it."""
+    from taichi_mps.run.simulation import ensure_taichi
+    from taichi_mps.viz.render import render_state, renderer_for
+
+    ensure_taichi()
+    scene = load_scene(SCENE)
+    n = 50
+    rng = np.random.default_rng(1)
+    state = {"position": rng.uniform(0.0, 0.2, (n, 2)), "pressure": np.zeros(n), "kind": np.zeros(n, dtype=np.int8),
+             "material": np.zeros(n, dtype=np.int8), "bodies": np.zeros((0, 3))}
+    renderer = renderer_for(scene, n, 160)
+    ranges = {}
+    render_state(renderer, scene, {**state, "velocity": rng.uniform(0.0, 1.0, (n, 2))}, 0.0, ranges=ranges)
+    first = ranges["speed"]
+    render_state(renderer, scene, {**state, "velocity": rng.uniform(0.0, 0.1, (n, 2))}, 0.1, ranges=ranges)
+    assert ranges["speed"] == first and first[1] > 0.5
