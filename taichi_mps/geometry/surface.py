@@ -26,6 +26,30 @@ def surface_height(fluid_pos: np.ndarray, x: float, dp: float, half_row: Optiona
     return np.nan if top is None else top + (0.5 * dp if half_row is None else half_row)
 
 
+def surface_profile(fluid_pos: np.ndarray, xs: np.ndarray, dp: float, half_row: Optional[float] = None) -> np.ndarray:
+    """:func:`surface_height` at each of ``xs`` (columns at least two spacings apart), from one sort of the
+    particles instead of one scan each; NaN where a column holds no particle."""
+    xs = np.asarray(xs, float)
+    out = np.full(xs.size, np.nan)
+    if xs.size == 0 or fluid_pos.size == 0:
+        return out
+    k = np.searchsorted(xs, fluid_pos[:, 0])                     # the column at or right of each particle
+    left = np.clip(k - 1, 0, xs.size - 1)
+    right = np.clip(k, 0, xs.size - 1)
+    near = np.where(np.abs(fluid_pos[:, 0] - xs[left]) <= np.abs(fluid_pos[:, 0] - xs[right]), left, right)
+    inside = np.abs(fluid_pos[:, 0] - xs[near]) < dp
+    col, y = near[inside], fluid_pos[inside, 1]
+    order = np.lexsort((y, col))
+    col, y = col[order], y[order]
+    bounds = np.searchsorted(col, np.arange(xs.size + 1))
+    offset = 0.5 * dp if half_row is None else half_row
+    for j in range(xs.size):
+        top = _walk(y[bounds[j]:bounds[j + 1]], dp)
+        if top is not None:
+            out[j] = top + offset
+    return out
+
+
 def front_position(fluid_pos: np.ndarray, dp: float, direction: str = "right", level: float = 0.0) -> float:
     floor = fluid_pos[:, 1] < level + 2.0 * dp
     if level > 0.0:

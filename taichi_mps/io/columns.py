@@ -13,4 +13,4 @@ TANK_COLUMNS = ["t", "x", "theta_deg", "Fx", "Fy", "M"]
 
 
 DIAGNOSTIC_COLUMNS = ["t", "fluid_count", "fluid_volume", "kinetic_energy", "potential_energy",
-                      "surface_count", "cg_iterations", "cg_residual", "courant", "dt"]
+                      "surface_count", "cg_iterations", "cg_residual", "courant", "dt", "mean_level"]

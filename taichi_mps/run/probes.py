@@ -31,7 +31,8 @@ from __future__ import annotations
 import numpy as np
 
 from taichi_mps.geometry.lattice import FLUID
-from taichi_mps.geometry.surface import front_position, mean_pressure, runup_elevation, surface_height
+from taichi_mps.geometry.outline import body_x_extent
+from taichi_mps.geometry.surface import front_position, mean_pressure, runup_elevation, surface_height, surface_profile
 from taichi_mps.setup.particles import lattice_geometry
 
 
@@ -59,6 +60,31 @@ def evaluate_gauges(scene, state: dict) -> dict:
     return out
 
 
+def level_columns(scene, model, state: dict) -> np.ndarray:
+    """The x of the open water's columns, two spacings apart: clear of the paddle's reach, the beach and,
+    by three spacings, each body where it is now."""
+    dp = scene.spacing
+    lo = 3.0 * dp + (model.piston.advance if model.piston is not None else 0.0)
+    hi = (scene.beach.start if scene.beach is not None else scene.tank.length) - 3.0 * dp
+    xs = np.arange(lo, hi, 2.0 * dp)
+    for spec, (x, y, theta) in zip(scene.bodies, state.get("bodies", ())):
+        x0, x1 = body_x_extent(spec, x, y, np.degrees(theta))
+        xs = xs[(xs < x0[0] - 3.0 * dp) | (xs > x1[0] + 3.0 * dp)]
+    return xs
+
+
+def mean_level(scene, model, state: dict) -> float:
+    """The open water's mean surface height (m above the floor), read as the elevation gauges read it:
+    waves average out over the tank, so its drift is the water's expansion or loss (a stirred square
+    lattice recrystallising), which ``fluid_volume`` (from the number density) does not see."""
+    fluid = state["kind"] == FLUID
+    xs = level_columns(scene, model, state)
+    cell = lattice_geometry(scene)
+    half_row = 0.5 * scene.spacing * (1.0 if cell is None else cell[1])
+    heights = surface_profile(state["position"][fluid], xs, scene.spacing, half_row)
+    return float(np.nanmean(heights)) if np.isfinite(heights).any() else float("nan")
+
+
 def diagnostics(scene, model, state: dict) -> dict:
     """Row of ``diagnostics.csv``.  ``fluid_volume`` is ``A sum_i min(1, n0/n_i)``: the lattice
     area of the fluid, reduced where particles are compressed (surface particles count fully); ``A``
@@ -80,4 +106,5 @@ def diagnostics(scene, model, state: dict) -> dict:
         "cg_residual": model.last_cg_residual,
         "courant": getattr(model, "last_courant", 0.0),
         "dt": model.dt_limit,
+        "mean_level": mean_level(scene, model, state),
     }

@@ -33,6 +33,8 @@ class Recorders:
             b.name: {} for b in model.bodies if b.spec.moorings}
         #: ``tank.csv``'s columns, with a moving tank
         self.tank_history: dict[str, list] = {}
+        #: (t, mean level) at each diagnostics row (this process's), for the summary's level drift
+        self.levels: list[tuple[float, float]] = []
         self._writers: dict[str, Optional[CsvWriter]] = {}
 
     @property
@@ -86,7 +88,9 @@ class Recorders:
             self.history.setdefault(k, []).append(v)
         self._write("gauges", {"t": time, **gauges})
         if "diagnostics" in self._writers:
-            self._write("diagnostics", {"t": time, **diagnostics(self.scene, self.model, state)})
+            row = diagnostics(self.scene, self.model, state)
+            self.levels.append((time, row["mean_level"]))
+            self._write("diagnostics", {"t": time, **row})
         if self.tank_load is not None:
             row = self.tank_load.row(state, time)
             for k, v in row.items():

@@ -35,6 +35,15 @@ def _bodies(sim) -> dict:
                        for body in sim.model.bodies}}
 
 
+def _level_drift(levels: list) -> Optional[dict]:
+    """The open water's mean level (``diagnostics.csv``'s ``mean_level``) first and last, and its drift."""
+    finite = [(t, h) for t, h in levels if h == h]
+    if not finite:
+        return None
+    (t0, h0), (t1, h1) = finite[0], finite[-1]
+    return {"mean_level_first": h0, "t_first": t0, "mean_level_last": h1, "t_last": t1, "level_drift_m": h1 - h0}
+
+
 def run_summary(sim) -> dict:
     """The summary of ``sim`` (a :class:`~taichi_mps.run.simulation.Simulation`) as it stands."""
     its, taken, model = sim._cg_iterations, sim._dt_taken, sim.model
@@ -56,6 +65,7 @@ def run_summary(sim) -> dict:
         "cg_residual_max": sim._cg_residual_max,
         "warnings": sim.warnings + sim.runlog.repeated_lines(),
         "resumed_from": sim.resumed_from,
+        "volume": _level_drift(sim.records.levels),
         "frames": {"count": sim.frame_count,
                    "ms_per_frame": sim.frame_time_s / sim.frame_count * 1e3 if sim.frame_count else None},
         "derived": {
