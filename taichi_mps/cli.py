@@ -81,12 +81,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = command("run", help="run a scene")
     _add_scene_args(run, optional=True)
-    run.add_argument("--out", help="run directory (default renders/<scene name>/); must be empty or new")
+    run.add_argument("--out", help="run directory, empty or new (default renders/<scene name>/), e.g. --out renders/t08")
     run.add_argument("--overwrite", action="store_true",
                      help="replace the run already in --out (only a run's files are removed; anything else "
                           "there refuses it)")
-    run.add_argument("--threads", type=_positive_int, help="CPU threads for Taichi (default: all cores)")
-    run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
+    run.add_argument("--threads", type=_positive_int, help="CPU threads for Taichi (default: all cores), e.g. --threads 2")
+    run.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu",
+                     help="Taichi backend (default cpu; a missing GPU falls back to it, with a warning), e.g. --arch cuda")
     run.add_argument("--no-frames", action="store_true", help="no frames or video (snapshots are still saved)")
     run.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     run.add_argument("--deterministic", action="store_true",
@@ -99,21 +100,24 @@ def build_parser() -> argparse.ArgumentParser:
     analyze.add_argument("run_dir")
     analyze.add_argument("--start", type=float, help="start of the analysis window, s (default: after the ramp "
                          "and the wave's arrival at each gauge)")
-    analyze.add_argument("--end", type=float, help="end of the window, s (default: the end of the record)")
+    analyze.add_argument("--end", type=float, help="end of the window, s (default: the end of the record), e.g. --end 8")
     sweep = command("sweep", help="run variants of a scene through Dask and gather their analyses")
     _add_scene_args(sweep)
     sweep.add_argument("--set-range", required=True, metavar="KEY=START:STOP:COUNT",
                        help="the swept key, e.g. wavemaker.period=0.7:1.3:7 (or KEY=V1,V2,...)")
     sweep.add_argument("--out", help="sweep directory (default renders/<scene name>_sweep/)")
-    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)")
+    sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster), "
+                       "e.g. --scheduler tcp://127.0.0.1:8786")
     sweep.add_argument("--threads", type=_positive_int, default=1, help="Taichi threads per variant (default 1)")
     sweep.add_argument("--workers", type=_positive_int, help="local workers (default: cores // threads)")
     sweep.add_argument("--resume", action="store_true", help="continue interrupted variants from their checkpoints")
     render = command("render", help="re-render frames, video and plots of a run from its snapshots")
     render.add_argument("run_dir")
-    render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure", "vorticity"], default="speed")
+    render.add_argument("--colour-by", "--color-by", dest="colour_by", choices=["speed", "pressure", "vorticity"],
+                        default="speed", help="the fluid's colour (default speed), e.g. --colour-by pressure")
     render.add_argument("--width", type=int, help="frame width in pixels (default: the scene's)")
-    render.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), help="fixed colour range")
+    render.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"),
+                        help="a fixed colour range (default: widened frame by frame), e.g. --range 0 0.3")
     render.add_argument("--vtk", action="store_true", help="also write ParaView files vtk/particles_*.vtu (meshio)")
     render.add_argument("--phases", action="store_true", help="only the phase image phases.png (the paper's Fig. 8)")
     render.add_argument("--period", type=float, help="phases: the period T (default: the wave period)")
