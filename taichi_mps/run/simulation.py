@@ -33,6 +33,7 @@ from taichi_mps.mps.model import MPSModel
 from taichi_mps.run import checkpoint, frontend_cache
 from taichi_mps.run.log import RunLog
 from taichi_mps.run.recorders import Recorders
+from taichi_mps.run.schedule import Schedule, next_step
 from taichi_mps.run.summary import run_summary
 from taichi_mps.run.tank_load import TankLoad
 from taichi_mps.scene.overrides import apply_overrides, scene_yaml
@@ -66,6 +67,10 @@ def init_taichi(arch: str = "cpu", threads: Optional[int] = None):
     return running_arch()
 
 
+RELEASED = ("this Simulation's Taichi fields were released when Taichi was initialised again (another Simulation "
+            "with other arch or threads than {}, or init_taichi): build it again; Simulations with the same arch "
+            "and threads share Taichi")
+
 #: how many times Taichi was (re)initialised in this process, and with which (arch, threads) last: a
 #: re-initialisation releases every field, so a Simulation remembers the generation it was built in
 _generation = 0
@@ -85,36 +90,6 @@ def running_arch() -> str:
     one asked for is missing (no GPU, no driver) Taichi falls back to the CPU."""
     arch = ti.lang.impl.current_cfg().arch
     return "cpu" if arch in (ti.x64, ti.arm64) else str(arch).split(".")[-1]
-
-
-class Schedule:
-    """Every ``interval`` seconds of simulated time (every step when ``interval`` is None).
-
-    With a fixed step it fires every ``round(interval / dt)`` steps, counted from step 0, or, given
-    ``step`` (the step count at ``now``, after a change of dt), from the step nearest the next time
-    ``k * interval``; with an adaptive step it fires at the times ``k * interval``, which the step is cut
-    to land on exactly (:meth:`Simulation.next_dt`)."""
-
-    def __init__(self, interval: Optional[float], dt: float, adaptive: bool, now: float = 0.0,
-                 step: Optional[int] = None):
-        self.interval = interval
-        self.adaptive = adaptive
-        self.every = 1 if interval is None else max(1, int(round(interval / dt)))
-        self.next_time = math.inf if interval is None else (math.floor(now / interval + 1e-9) + 1) * interval
-        self.origin = 0
-        if step is not None and interval is not None:
-            self.origin = (step + max(1, int(round((self.next_time - now) / dt)))) % self.every
-
-    def due(self, step: int, time: float) -> bool:
-        """Whether the schedule fires after ``step`` at ``time`` (call once per step)."""
-        if self.interval is None:
-            return True
-        if not self.adaptive:
-            return (step - self.origin) % self.every == 0
-        if time >= self.next_time - 1e-9 * self.interval:
-            self.next_time = (round(time / self.interval) + 1) * self.interval
-            return True
-        return False
 
 
 class Simulation:
@@ -208,9 +183,7 @@ class Simulation:
     # ------------------------------------------------------------------ state and schedules
     def _check_alive(self):
         if self._generation != _generation:
-            raise RuntimeError("this Simulation's Taichi fields were released when Taichi was initialised again "
-                               f"(another Simulation with other arch or threads than {self._settings}, or "
-                               "init_taichi): build it again; Simulations with the same arch and threads share Taichi")
+            raise RuntimeError(RELEASED.format(self._settings))
 
     @property
     def time(self) -> float:
@@ -237,10 +210,6 @@ class Simulation:
         return self.records.gauge_arrays()
 
     @property
-    def history(self) -> dict[str, list]:
-        return self.records.history
-
-    @property
     def tank_history(self) -> dict[str, list]:
         """``tank.csv``'s columns at the output interval (a moving tank)."""
         return self.records.tank_history
@@ -264,30 +233,11 @@ class Simulation:
         self.callbacks = [(fn, Schedule(s.interval, self.dt, self.adaptive, now, step)) for fn, s in self.callbacks]
 
     def next_dt(self, target: float = math.inf) -> float:
-        """The next step: ``time.dt``, or with ``time.adaptive`` ``min(time.dt, courant * dp / max speed)``
-        (the fastest fluid particle after the last step), cut to land on the next output, frame,
-        checkpoint or callback time or on ``target``; a remainder under two steps is split in halves, so
-        no sliver step follows.  Raises :class:`DivergenceError` below ``time.dt_min``."""
-        if not self.adaptive:
-            self.model.dt_limit = self.dt
-            return self.dt
-        t = self.scene.time
-        dt = self.dt
-        speed = self.model.max_speed
-        if speed > 0.0:
-            dt = min(dt, t.courant * self.scene.spacing / speed)
-        dt_min = t.smallest_step
-        if dt < dt_min:
-            raise DivergenceError(f"step {self.steps}, t = {self.time:.5g} s: the adaptive step {dt:.3g} s fell below "
-                                  f"time.dt_min = {dt_min:.3g} s (max speed {speed:.3g} m/s)")
-        self.model.dt_limit = dt
+        """The next step (:func:`~taichi_mps.run.schedule.next_step`), landing on the next output, frame,
+        checkpoint or callback time or on ``target``."""
         events = [target, self._outputs.next_time, self._frames.next_time, self._checkpoints.next_time]
-        events += [s.next_time for _, s in self.callbacks]
-        remaining = min(events) - self.time
-        if remaining <= dt * (1.0 + 1e-9):
-            return remaining
-        if remaining < 2.0 * dt:
-            return 0.5 * remaining
+        dt, self.model.dt_limit = next_step(self.scene.time, self.scene.spacing, self.model.max_speed, self.time,
+                                            events + [s.next_time for _, s in self.callbacks], self.steps)
         return dt
 
     # ------------------------------------------------------------------ changing parameters between runs
