@@ -51,7 +51,7 @@ lint: $(VENV)/.installed-test
 test: lint
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup --durations=15
 
-# the edit-test loop: tests/unit and tests/integration (the tests not marked slow; 2 min 25 s here on 2 cores)
+# the edit-test loop: the tests not marked slow (tests/unit, most of tests/integration; about 2 min here)
 test-fast: $(VENV)/.installed-test
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not slow"
 

@@ -3,8 +3,8 @@
 ``unit/`` tests one module's functions on data with known answers (no run of more than a few steps);
 ``integration/`` runs short scenes through the command line, the run loop, checkpoints, rendering and
 sweeps; ``validation/`` compares runs of seconds of simulated time with independent references (theory,
-experiment, potential flow) and is marked ``slow`` here: ``make test-fast`` leaves it out, ``make test``
-(what CI runs) keeps it.  ``helpers.py`` and ``data/`` are shared by all three.
+experiment, potential flow) and is marked ``slow`` here, as are a few long integration runs (marked in their
+files): ``make test-fast`` leaves them out, ``make test`` (what CI runs) keeps them.  ``helpers.py`` and ``data/`` are shared by all three.
 
 Each test goes to whichever worker is free, in collection order, except those that share a module-
 scoped fixture (a run several tests read): each test using one carries an ``xdist_group`` mark named

@@ -72,6 +72,7 @@ def test_vorticity_is_drawn_on_a_diverging_ramp_symmetric_about_zero():
     assert renderer._ramp_now is _RAMP
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_run_writes_frames_video_plots_and_render_reproduces_a_frame(tmp_path):
     scene = {"name": "frames", "discretisation": {"spacing": 0.02}, "time": {"dt": 0.001, "end": 0.1},
              "tank": {"length": 0.4, "height": 0.3}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},

@@ -51,6 +51,7 @@ def reference_run(tmp_path_factory):
     return scene, out
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_two_deterministic_runs_are_bit_identical(reference_run, tmp_path):
     scene, ref = reference_run
     out = tmp_path / "again"
@@ -61,6 +62,7 @@ def test_two_deterministic_runs_are_bit_identical(reference_run, tmp_path):
     assert json.loads((out / "summary.json").read_text())["provenance"]["deterministic"] is True
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_sigkill_then_resume_equals_an_uninterrupted_run(reference_run, tmp_path):
     scene, ref = reference_run
     out = tmp_path / "killed"

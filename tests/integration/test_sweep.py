@@ -23,6 +23,7 @@ def test_parse_range():
             parse_range(bad)
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_sweep_runs_variants_on_a_local_dask_cluster_and_reuses_them_only_with_resume(tmp_path):
     """Two variants through a local Dask cluster of one worker process (two workers compile the
     kernels twice at once, which cost the suite's other pytest worker ~25 s of CPU), each in its own
@@ -96,6 +97,7 @@ def test_bad_sweep_range_is_exit_2_and_nothing_runs(tmp_path):
     assert not (tmp_path / "s").exists()
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_resume_with_a_body_is_bit_identical(tmp_path):
     """Deterministic run to 0.1 s, interrupted at 0.06 s (checkpoint), resumed: the same bodies.csv.
     In one process through the Python API that ``run --resume`` calls (the CLI's own resume after a
