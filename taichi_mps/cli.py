@@ -15,6 +15,7 @@ from pathlib import Path
 from taichi_mps import __version__
 from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response, significant_response
 from taichi_mps.analysis.run import analyze_run
+from taichi_mps.analysis.tank import tank_report_lines
 from taichi_mps.errors import ConfigError
 from taichi_mps.expectations.bodies import body_theory
 from taichi_mps.expectations.hydrostatics import default_added_mass, equilibrium_heel, hydrostatics
@@ -503,42 +504,6 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
-def _print_tank(r) -> None:
-    """``analyze`` on a moving tank: the first harmonics at the forcing period against linear theory."""
-    periods = ", ".join(f"{T:.4g}" for T in r["natural_periods"] or [])
-    print(f"tank {r['motion']} at T = {r['period']:g} s; natural periods {periods} s (linear theory); "
-          f"window from {r['window'][0]:.4g} s")
-    for name, g in r["gauges"].items():
-        line = f"{name}: {g['amplitude'] * 1000:.4g} mm"
-        if "error" in g:
-            line += f" (linear theory {g['theory'] * 1000:.4g} mm, {g['error']:+.1%})"
-        elif "note" in g:
-            line += f" (linear theory {g['theory'] * 1000:.2g} mm: {g['note']})"
-        print(line)
-    load = r.get("load")
-    if load:
-        unit = {"Fx": "N/m", "M": "N m/m"}[load["column"]]
-        line = f"{load['column']}: {load['amplitude']:.4g} {unit}"
-        if "theory" in load:
-            line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"
-        print(line)
-    if not r["gauges"] and not load:
-        stops = r.get("free", {}).get("from")
-        print("no whole forcing period in the window: " + (
-            f"the motion is ramped down from {r['window'][1]:.4g} s and stops at {stops:.4g} s"
-            if stops is not None and r["window"][1] is not None and r["window"][1] <= r["window"][0]
-            else "the record is too short"))
-    free = r.get("free")
-    if free:
-        if "note" in free:
-            print(f"free sloshing after t = {free['from']:.4g} s: {free['note']}")
-        for name, g in free["gauges"].items():
-            if "period_error" in g:
-                print(f"{name}: free sloshing after t = {free['from']:.4g} s at T = {g['period']:.4g} s (first "
-                      f"natural period {free['theory_period']:.4g} s, {g['period_error']:+.1%}), damping ratio "
-                      f"{g['damping_ratio']:.3g}")
-
-
 def _print_solitary(result) -> None:
     th = result["theory"]
     for name, g in result["gauges"].items():
@@ -815,7 +780,7 @@ def cmd_analyze(args) -> int:
 def _print_analysis(result: dict, scene, run_dir: Path):
     """What ``analyze`` prints of an analysis: the waves, run-up, bodies and reflection against theory."""
     if "tank" in result:
-        _print_tank(result["tank"])
+        print("\n".join(tank_report_lines(result["tank"])))
         return
     if result.get("theory", {}).get("wave") == "solitary":
         _print_solitary(result)

@@ -115,3 +115,42 @@ def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: flo
             entry["period_error"] = r["period"] / first_period - 1
         out["gauges"][g.name] = entry
     return out
+
+
+def tank_report_lines(r: dict) -> list[str]:
+    """What ``analyze`` prints of :func:`analyze_tank`'s result: the first harmonics at the forcing period
+    against linear theory, and the free sloshing."""
+    lines = []
+    periods = ", ".join(f"{T:.4g}" for T in r["natural_periods"] or [])
+    lines.append(f"tank {r['motion']} at T = {r['period']:g} s; natural periods {periods} s (linear theory); "
+                 f"window from {r['window'][0]:.4g} s")
+    for name, g in r["gauges"].items():
+        line = f"{name}: {g['amplitude'] * 1000:.4g} mm"
+        if "error" in g:
+            line += f" (linear theory {g['theory'] * 1000:.4g} mm, {g['error']:+.1%})"
+        elif "note" in g:
+            line += f" (linear theory {g['theory'] * 1000:.2g} mm: {g['note']})"
+        lines.append(line)
+    load = r.get("load")
+    if load:
+        unit = {"Fx": "N/m", "M": "N m/m"}[load["column"]]
+        line = f"{load['column']}: {load['amplitude']:.4g} {unit}"
+        if "theory" in load:
+            line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"
+        lines.append(line)
+    if not r["gauges"] and not load:
+        stops = r.get("free", {}).get("from")
+        lines.append("no whole forcing period in the window: " + (
+            f"the motion is ramped down from {r['window'][1]:.4g} s and stops at {stops:.4g} s"
+            if stops is not None and r["window"][1] is not None and r["window"][1] <= r["window"][0]
+            else "the record is too short"))
+    free = r.get("free")
+    if free:
+        if "note" in free:
+            lines.append(f"free sloshing after t = {free['from']:.4g} s: {free['note']}")
+        for name, g in free["gauges"].items():
+            if "period_error" in g:
+                lines.append(f"{name}: free sloshing after t = {free['from']:.4g} s at T = {g['period']:.4g} s "
+                             f"(first natural period {free['theory_period']:.4g} s, {g['period_error']:+.1%}), "
+                             f"damping ratio {g['damping_ratio']:.3g}")
+    return lines
