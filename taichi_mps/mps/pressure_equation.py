@@ -52,9 +52,6 @@ class CsrMatrix:
         y += odd
         return y
 
-    def entries(self) -> int:
-        return int(self.row_start[self.n])
-
     def check_capacity(self, entries: int, when: str):
         if entries > self.capacity:
             raise DivergenceError(
@@ -183,8 +180,6 @@ class PressureEquation:
                 missing_moment = ti.Vector([0.0, 0.0])
                 pi = self.position[i]
                 vi = self.velocity[i]
-                half_row_row = False
-                boundary_row = False
                 beside_dry = False
                 half_row_row = self.is_surface[i] == 1
                 boundary_row = self.kind[i] != FLUID

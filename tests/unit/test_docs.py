@@ -42,8 +42,8 @@ def test_no_file_cites_documents_outside_the_repository():
     beside it."""
     files = subprocess.run(["git", "ls-files", "*.py", "*.md", "*.yaml"], cwd=ROOT, capture_output=True,
                            text=True).stdout.split()
-    cited = [f for f in files if not f.startswith("docs/journal/")
-             and re.search(r"\b(DESIGN|REFERENCE)\.md\b|\.\./shared", (ROOT / f).read_text())]
+    cited = [f for f in files
+             if re.search(r"\b(DESIGN|REFERENCE)\.md\b|\.\./shared", (ROOT / f).read_text())]
     assert cited == [] or cited == ["tests/unit/test_docs.py"]
 
 
