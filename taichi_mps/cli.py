@@ -15,7 +15,6 @@ from pathlib import Path
 from taichi_mps import __version__
 from taichi_mps.analysis.bodies import potential_flow_decay, potential_flow_response, significant_response
 from taichi_mps.analysis.run import analyze_run
-from taichi_mps.analysis.tank import tank_report_lines
 from taichi_mps.errors import ConfigError
 from taichi_mps.expectations.bodies import body_theory
 from taichi_mps.expectations.hydrostatics import default_added_mass, equilibrium_heel, hydrostatics
@@ -461,7 +460,7 @@ def cmd_run(args) -> int:
     print(f"{status}: t = {sim.time:.4g} s, {sim.steps} steps, outputs in {out}", file=sys.stderr)
     if status == "completed" and sim.analysis is not None:
         print(f"result (taichi-mps analyze {out} gives the same, analysis.json the detail):")
-        _print_analysis(sim.analysis, sim.scene, out)
+        _print_analysis(sim.analysis)
     if status == "diverged":
         print(f"diagnosis: {sim.diagnosis}", file=sys.stderr)
         return EXIT_DIVERGED
@@ -504,254 +503,6 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
-def _print_solitary(result) -> None:
-    th = result["theory"]
-    for name, g in result["gauges"].items():
-        if "note" in g:
-            print(f"{name}: {g['note']}")
-            continue
-        line = (f"{name}: crest {g['crest'] * 1000:.3g} mm at {g['crest_time']:.4g} s (Boussinesq: "
-                f"{th['height'] * 1000:.3g} mm at {g['arrival_theory']:.4g} s)")
-        if "height_error" in g:
-            line += f", {g['height_error']:+.1%} in height, {g['arrival_error'] * 1000:+.3g} ms in arrival"
-        else:
-            line += ", over the beach, where the wave shoals"
-        print(line)
-        for key in ("reflection_note", "covered_note"):
-            if key in g:
-                print(f"{name}: {g[key]}")
-    if "celerity" in result:
-        c = result["celerity"]
-        print(f"celerity {c['measured']:.4g} m/s between x = {c['between'][0]:g} and {c['between'][1]:g} m "
-              f"(sqrt(g (h + H)) = {c['theory']:.4g} m/s, {c['error']:+.1%})")
-    for name, r in result.get("runup", {}).items():
-        law = r["theory"]
-        if "highest" not in r:
-            print(f"{name}: no edge read")
-            continue
-        print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at {r['time_of_highest']:.4g} s; "
-              f"Synolakis {law['runup'] * 1000:.3g} mm ({r['ratio']:.3g} x)"
-              + ("; the wave breaks on this beach (his law is for non-breaking waves)" if law["breaks"] else ""))
-
-
-def _print_irregular(result) -> None:
-    th = result["theory"]
-    for name, g in result["gauges"].items():
-        if "note" in g:
-            print(f"{name}: {g['note']}")
-            continue
-        print(f"{name}: H_m0 = {g['Hm0'] * 1000:.4g} mm (linear theory on the same window {g['Hm0_theory'] * 1000:.4g} mm, "
-              f"{g['Hm0_error']:+.1%}; target {th['Hm0'] * 1000:.4g} mm), T_p = {g['Tp']:.3g} s (theory {g['Tp_theory']:.3g}, "
-              f"target {th['Tp']:.3g}), T_m01 = {g['Tm01']:.3g} s (theory {g['Tm01_theory']:.3g}); H_1/3 = "
-              f"{g['H_one_third'] * 1000:.4g} mm, H_max = {g['H_max'] * 1000:.4g} mm over {g['waves']} waves; "
-              f"correlation with theory {g['correlation']:.3f} over {g['record_peak_periods']:.3g} peak periods")
-        if "covered_note" in g:
-            print(f"{name}: {g['covered_note']}")
-    r = result.get("reflection")
-    if r is None:
-        return
-    if "reflection_coefficient" not in r:
-        print("no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
-              + f": {r['error']}")
-        return
-    line = (f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])}, "
-            f"{r['spacing_m']:g} m apart, separating {r['resolved_variance_fraction']:.0%} of the target's variance): "
-            f"incident H_m0 = {r['incident_Hm0'] * 1000:.4g} mm")
-    if r.get("incident_Hm0_error") is not None:
-        line += (f" (linear theory over the same frequencies {r['incident_Hm0_theory'] * 1000:.4g} mm, "
-                 f"{r['incident_Hm0_error']:+.1%})")
-    print(line + f", reflected {r['reflected_Hm0'] * 1000:.4g} mm; on linear theory's sea, which reflects nothing, the "
-          f"same split reads {r['theory_reflection_coefficient']:.3f} (the method's floor on this window)")
-
-
-def _print_surge_decay(name: str, d: dict) -> None:
-    if "note" in d:
-        print(f"{name}: {d['note']}")
-    elif d.get("released_at_equilibrium"):
-        print(f"{name}: released at the moorings' balance, so no surge decay")
-    elif not d.get("periods"):
-        print(f"{name}: moored surge: too few turning points for a period (released "
-              f"{d['initial_offset'] * 1000:+.3g} mm off the moorings' balance)")
-    else:
-        ratio = d["amplitude_ratio_per_cycle"]
-        line = (f"{name}: moored surge, first swing {d['periods'][0]:.4g} s, mean period {d['period']:.4g} s, "
-                "amplitude ratio per cycle " + (f"{ratio:.3f}" if math.isfinite(ratio) else "(too few turning points)")
-                + f", from {d['initial_offset'] * 1000:+.3g} mm off the moorings' balance")
-        if "potential_flow" in d:
-            pf = d["potential_flow"]
-            line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
-        print(line)
-        if "potential_flow_note" in d:
-            print(f"{name}: {d['potential_flow_note']}")
-
-
-def _print_bodies(result, scene) -> None:
-    for name, b in result.get("bodies", {}).items():
-        if "decay" in b:
-            d = b["decay"]
-            line = f"{name}: damped roll period {d['period']:.4g} s, amplitude ratio per cycle {d['amplitude_ratio_per_cycle']:.3f}"
-            if "potential_flow" in b:
-                pf = b["potential_flow"]
-                line += f" (potential flow {pf['period']:.4g} s, radiation only {pf['radiation_amplitude_ratio_per_cycle']:.3f})"
-            print(line)
-            if "equilibrium_given_deg" in d:
-                print(f"{name}: amplitudes about the heel it settles to, {d['equilibrium_deg']:.3g} deg from its "
-                      f"extrema (hydrostatics with G in place: {d['equilibrium_given_deg']:.3g} deg)")
-            if "equilibrium_note" in d:
-                print(f"{name}: {d['equilibrium_note']}")
-            if "potential_flow_tank" in b:
-                pt = b["potential_flow_tank"]
-                print(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
-                      f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
-        if b.get("extremes"):
-            parts = [f"{dof} {e['min'] * (1 if dof == 'roll' else 1000):+.3g} to {e['max'] * (1 if dof == 'roll' else 1000):+.3g} "
-                     f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
-            print(f"{name}: over the record, " + ", ".join(parts) + (" (surge and heave from the start)"
-                                                                    if set(b["extremes"]) - {"roll"} else ""))
-        if "peak_loads" in b:
-            for column, r in b["peak_loads"].items():
-                print(f"{name}: {column} from its level before the wave, {r['level']:.4g}: up {r['rise']:.3g} at "
-                      f"{r['t_rise']:.3g} s, down {-r['fall']:.3g} at {r['t_fall']:.3g} s"
-                      + (" (N/m)" if column != "M_B" else " (N m/m)"))
-        if "wave_loads" in b:
-            for column, r in b["wave_loads"].items():
-                if column == "window":
-                    continue
-                line = f"{name}: wave {column} amplitude {r['amplitude']:.3g}, phase {r['phase_periods']:+.3f} T"
-                for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):
-                    th = b.get(key, {}).get("exciting", {}).get(column)
-                    if th is not None:
-                        line += (f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
-                                 if th["phase_periods"] is not None else f"; {what} 0")
-                print(line + (" (N/m)" if column != "M_B" else " (N m/m)"))
-        if "irregular" in b:
-            r = b["irregular"]
-            if "note" in r:
-                print(f"{name}: {r['note']}")
-            for dof in ("surge", "heave", "roll", "Fx", "Fy", "M_B"):
-                if dof not in r:
-                    continue
-                e = r[dof]
-                scale, unit = {"roll": (1.0, "deg"), "Fx": (1.0, "N/m"), "Fy": (1.0, "N/m"),
-                               "M_B": (1.0, "N m/m")}.get(dof, (1000.0, "mm"))
-                line = (f"{name}: significant {dof} {e['significant_amplitude'] * scale:.3g} {unit} (twice its standard "
-                        f"deviation) in H_m0 = {r['significant_height_incident'] * 1000:.3g} mm at G")
-                for key, what in (("potential_flow", "potential flow"), ("potential_flow_tank", "in this tank")):
-                    if key in e:
-                        line += f"; {what} {e[key]['significant_amplitude'] * scale:.3g} {unit}"
-                print(line)
-                gains = ", ".join(f"{fj:.3g} Hz {g:.3g}" for fj, g in zip(r["frequencies"], e["transfer"]))
-                print(f"{name}: {dof} transfer function ({e['transfer_unit']}): {gains}")
-        if "window_end_note" in b:
-            print(f"{name}: {b['window_end_note']}")
-        if "encounter" in b and "waves_note" not in b:
-            print(f"{name}: {b['encounter']['note']}")
-        if "waves_note" in b:
-            print(f"{name}: {b['waves_note']}")
-        if "roll_note" in b:
-            print(f"{name}: {b['roll_note']}")
-        if "surge_decay" in b:
-            _print_surge_decay(name, b["surge_decay"])
-        for j, m in b.get("moorings", {}).items():
-            line = (f"{name}: mooring {j} tension mean {m['mean']:.4g} N/m, {m['min']:.4g} to {m['max']:.4g}"
-                    + (f", slack {m['slack_fraction']:.0%} of the record" if m["slack_fraction"] > 0 else ""))
-            if "waves" in m:
-                mw = m["waves"]
-                line += f"; in the waves {mw['amplitude']:.3g} N/m about {mw['mean']:.4g}"
-                theory = [f"{what} {mw[key]:.3g}" for key, what in (("potential_flow", "potential flow"),
-                                                                    ("potential_flow_tank", "in this tank"))
-                          if key in mw]
-                if theory:
-                    line += " (" + ", ".join(theory) + ")"
-            print(line)
-        if "heave_decay" in b:
-            h = b["heave_decay"]
-            if h["sinks"]:
-                print(f"{name}: sinks (its equilibrium draft {h['equilibrium_draft']:.3g} m exceeds its height); "
-                      f"keel {h['final_keel_height'] * 1000:.3g} mm above the floor at the end")
-            elif h.get("released_at_equilibrium"):
-                print(f"{name}: released within a quarter spacing of its floating draft, so no heave decay; it "
-                      f"floats at a draft of {h['equilibrium_draft_measured']:.4g} m "
-                      f"(hydrostatics {h['equilibrium_draft']:.4g})")
-            elif math.isfinite(h["period"]):
-                ratio = h["amplitude_ratio_per_cycle"]
-                line = (f"{name}: damped heave period {h['period']:.4g} s, amplitude ratio per cycle "
-                        + (f"{ratio:.3f}" if math.isfinite(ratio) else "(too few turning points)")
-                        + f", from {h['initial_offset'] * 1000:+.3g} mm off "
-                        f"equilibrium; settles at a draft of {h['equilibrium_draft_measured']:.4g} m "
-                        f"(hydrostatics {h['equilibrium_draft']:.4g})")
-                if "potential_flow" in h:
-                    pf = h["potential_flow"]
-                    line += (f" (potential flow {pf['period']:.4g} s, radiation only "
-                             f"{pf['radiation_amplitude_ratio_per_cycle']:.3f})")
-                print(line)
-            else:
-                print(f"{name}: free heave: too few turning points for a period (released "
-                      f"{h['initial_offset'] * 1000:+.3g} mm off its equilibrium)")
-        if "forced" in b:
-            f = b["forced"]
-            line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"
-            if "potential_flow" in f:
-                line += (f" (potential flow {f['potential_flow']['added_inertia']:.4g}, "
-                         f"{f['potential_flow']['damping']:.4g})")
-            if "note" in f:
-                line += f" ({f['note']})"
-            print(line)
-        for dof, r in b.get("waves_translation", {}).items():
-            pf = b.get("potential_flow", {})
-            line = (f"{name}: steady {dof} amplitude {r['amplitude'] * 1000:.3g} mm (RAO {r['rao']:.3g}), "
-                    f"phase {r['phase_periods']:+.3f} T")
-            if f"{dof}_amplitude" in pf:
-                line += (f" (potential flow {pf[f'{dof}_amplitude'] * 1000:.3g} mm, "
-                         f"phase {pf[f'{dof}_phase_periods']:+.3f} T")
-                pt = b.get("potential_flow_tank", {})
-                if f"{dof}_amplitude" in pt:
-                    line += (f"; in this tank {pt[f'{dof}_amplitude'] * 1000:.3g} mm, "
-                             f"phase {pt[f'{dof}_phase_periods']:+.3f} T")
-                line += ")"
-            if "drift_per_s" in r:
-                line += f"; drifting {r['drift_per_s'] * 1000:+.3g} mm/s (fitted beside it)"
-            print(line)
-        if "waves" in b:
-            w = b["waves"]
-            line = f"{name}: steady roll amplitude {w['amplitude_deg']:.3g} deg, RAO {w['rao']:.3g}, M_B amplitude {w['M_B_amplitude']:.3g} N m"
-            if "phase_periods" in w:
-                line += f", phase {w['phase_periods']:+.3f} T against the linear incident wave at G"
-            if "potential_flow" in b:
-                pf = b["potential_flow"]
-                line += (f" (potential flow {pf['amplitude_deg']:.3g} deg, {pf['M_B_amplitude']:.3g} N m, "
-                         f"phase {pf['phase_periods']:+.3f} T; {' + '.join(pf['free'])} free)")
-            print(line)
-            if "potential_flow_tank" in b and "amplitude_deg" in b["potential_flow_tank"]:
-                pt = b["potential_flow_tank"]
-                print(f"{name}: potential flow in this tank (the paddle {pt['paddle_distance']:.3g} m away reflecting "
-                      f"the body's waves, the far end absorbing): {pt['amplitude_deg']:.3g} deg, "
-                      f"{pt['M_B_amplitude']:.3g} N m, phase {pt['phase_periods']:+.3f} T; it passes {pt['transmission']:.2f} "
-                      f"of the wave ({pt['transmission_body_held']:.2f} held)")
-                if pt.get("gauge_heights"):
-                    parts = []
-                    for g, h in pt["gauge_heights"].items():
-                        m = (result.get("gauges", {}).get(g) or {}).get("height")
-                        parts.append(f"{g} {h * 1000:.3g} mm" + (f" (measured {m * 1000:.3g})" if m is not None
-                                                                  and math.isfinite(m) else ""))
-                    print(f"{name}: wave heights in this tank by potential flow: " + ", ".join(parts))
-            if "free_transient_note" in w:
-                print(f"{name}: {w['free_transient_note']}")
-            if "free_transient" in w:
-                f = w["free_transient"]
-                print(f"{name}: with the free roll fitted beside it: steady amplitude {f['amplitude_deg']:.3g} deg"
-                      + (f", phase {f['phase_periods']:+.3f} T" if "phase_periods" in f else "")
-                      + f"; free roll {f['transient_amplitude_deg']:.3g} deg at {f['window'][0]:.3g} s, period "
-                      f"{f['transient_period']:.3g} s, damping ratio {f['transient_damping_ratio']:.3g}; "
-                      f"{f['beats_in_window']:.2f} beats in the window, RMS residual {f['rms_residual']:.3g} deg "
-                      f"(plain fit {f['rms_residual_plain']:.3g})")
-            if "incident_height_measured" in w:
-                pf = b.get("potential_flow", {})
-                print(f"{name}: measured incident wave H = {w['incident_height_measured']:.4g} m at {w['incident_gauge']}: "
-                      f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
-                      "height" if "amplitude_deg_at_measured_wave" in pf else ""))
-
-
 def _check_window(run_dir: Path, start, end):
     """``--start`` / ``--end`` inside the record of ``gauges.csv`` (else exit 2, analysis.json untouched)."""
     with open(run_dir / "gauges.csv", newline="") as f:
@@ -773,55 +524,14 @@ def cmd_analyze(args) -> int:
         raise ConfigError([("run_dir", str(run_dir), "not a run directory (no summary.json)")], subject="run directory")
     scene = validate(json.loads(summary.read_text())["parameters"])
     _check_window(run_dir, args.start, args.end)
-    _print_analysis(analyze_run(run_dir, scene, args.start, args.end), scene, run_dir)
+    _print_analysis(analyze_run(run_dir, scene, args.start, args.end))
     return EXIT_OK
 
 
-def _print_analysis(result: dict, scene, run_dir: Path):
-    """What ``analyze`` prints of an analysis: the waves, run-up, bodies and reflection against theory."""
-    if "tank" in result:
-        print("\n".join(tank_report_lines(result["tank"])))
-        return
-    if result.get("theory", {}).get("wave") == "solitary":
-        _print_solitary(result)
-        _print_bodies(result, scene)
-        return
-    if result.get("theory", {}).get("wave") == "irregular":
-        _print_irregular(result)
-        _print_bodies(result, scene)
-        return
-    for name, g in result["gauges"].items():
-        if "note" in g:
-            print(f"{name}: {g['note']}")
-            continue
-        print(f"{name}: H = {g['height']:.4g} m, T = {g['period']:.4g} s over {g['waves']} waves"
-              + (f", phase {g['phase_lag_periods']:+.3f} T against linear theory" if "phase_lag_periods" in g else ""))
-        if "covered_note" in g:
-            print(f"{name}: {g['covered_note']}")
-    for name, r in result.get("runup", {}).items():
-        if "theory" not in r:             # no wave-maker: the highest edge only
-            print(f"{name}: highest edge {r['highest'] * 1000:.3g} mm above the still water at t = {r['time_of_highest']:.4g} s")
-            continue
-        th = r["theory"]
-        if "note" in r:
-            print(f"{name}: {r['note']}")
-            continue
-        print(f"{name}: runup {r['runup'] * 1000:.3g} mm, rundown {r['rundown'] * 1000:.3g} mm, amplitude "
-              f"{r['amplitude'] * 1000:.3g} mm ({r['amplitude_ratio']:.3g} x the incident {th['incident_amplitude'] * 1000:.3g} mm, "
-              f"{th['incident_from']}), T = {r['period']:.4g} s over {r['waves']} swashes; linear shallow-water theory "
-              f"{th['amplitude'] * 1000:.3g} mm ({th['amplitude_ratio']:.3g} x; kh = {th['kh']:.3g})")
-    _print_bodies(result, scene)
-    if "reflection" in result:
-        r = result["reflection"]
-        if "reflection_coefficient" in r:
-            print(f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])})")
-        else:
-            print("no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
-                  + f": {r['error']}")
-    if not (result["gauges"] or result.get("runup") or result.get("bodies") or "reflection" in result):
-        kinds = sorted({g.type for g in scene.gauges}) or ["none"]
-        print(f"nothing to analyse in {run_dir}: analyze reads elevation and runup gauges and bodies, and this "
-              f"run has none (its gauges: {', '.join(kinds)}; their records are in gauges.csv)")
+def _print_analysis(result) -> None:
+    """What ``analyze`` prints of an analysis: its report lines (the analysis formats them)."""
+    for line in result.report_lines():
+        print(line)
 
 
 def cmd_sweep(args) -> int:

@@ -172,62 +172,9 @@ def gather(out: Path, scene_path: str, key: str, values: list[float], overrides:
                 result = analyze_run(r["run_dir"], scene)
             except Exception as exc:          # an analysis failure must not lose the other variants
                 row["analysis_error"] = str(exc)
-                result = {}
-            for name, b in result.get("bodies", {}).items():
-                if "waves" in b:
-                    row[f"{name}.amplitude_deg"] = b["waves"]["amplitude_deg"]
-                    row[f"{name}.rao"] = b["waves"]["rao"]
-                    f = b["waves"].get("free_transient")
-                    if f is not None:      # the steady part with the free roll fitted beside it
-                        row[f"{name}.steady_amplitude_deg"] = f["amplitude_deg"]
-                        row[f"{name}.beats_in_window"] = f["beats_in_window"]
-                    if "potential_flow" in b:
-                        row[f"{name}.rao_potential_flow"] = b["potential_flow"]["rao"]
-                elif "waves_note" in b:    # why there is no steady response (a record too short, ...)
-                    row[f"{name}.note"] = b["waves_note"]
-                for dof, r in b.get("waves_translation", {}).items():      # surge and heave, where free
-                    row[f"{name}.{dof}_amplitude"] = r["amplitude"]
-                    row[f"{name}.{dof}_rao"] = r["rao"]
-                    if f"{dof}_rao" in b.get("potential_flow", {}):
-                        row[f"{name}.{dof}_rao_potential_flow"] = b["potential_flow"][f"{dof}_rao"]
-                for column, r in b.get("wave_loads", {}).items():       # a body held in the waves
-                    if column != "window":
-                        row[f"{name}.{column}_amplitude"] = r["amplitude"]
-                        if "per_wave_amplitude" in r:
-                            row[f"{name}.{column}_per_wave"] = r["per_wave_amplitude"]
-                        for theory, suffix in (("potential_flow", "potential_flow"), ("potential_flow_tank", "tank")):
-                            th = b.get(theory, {}).get("exciting", {}).get(column)
-                            if th is not None:
-                                row[f"{name}.{column}_amplitude_{suffix}"] = th["amplitude"]
-                for dof, r in b.get("irregular", {}).items():             # free in an irregular sea
-                    if isinstance(r, dict) and "significant_amplitude" in r:
-                        row[f"{name}.{dof}_significant"] = r["significant_amplitude"]
-                        for theory, suffix in (("potential_flow", "potential_flow"), ("potential_flow_tank", "tank")):
-                            if theory in r:
-                                row[f"{name}.{dof}_significant_{suffix}"] = r[theory]["significant_amplitude"]
-                if "decay" in b:
-                    row[f"{name}.period"] = b["decay"]["period"]
-                if "forced" in b:
-                    row[f"{name}.added_inertia"] = b["forced"]["added_inertia"]
-                    row[f"{name}.damping"] = b["forced"]["damping"]
-            for name, g in result.get("gauges", {}).items():
-                if "crest" in g:            # a solitary wave's crest
-                    row[f"{name}.crest"] = g["crest"]
-                    continue
-                if "Hm0" in g:              # an irregular sea
-                    for k in ("Hm0", "Hm0_theory", "Tp", "Tm01", "correlation"):
-                        row[f"{name}.{k}"] = g[k]
-                    continue
-                row[f"{name}.height"] = g.get("height")
-                row[f"{name}.period"] = g.get("period")
-            if "reflection_coefficient" in result.get("reflection", {}):   # a beach's or a sponge's sweep
-                row["reflection_coefficient"] = result["reflection"]["reflection_coefficient"]
-            for name, r in result.get("runup", {}).items():
-                for k in ("highest", "runup", "rundown", "amplitude", "amplitude_ratio"):
-                    if k in r:
-                        row[f"{name}.{k}"] = r[k]
-                if "runup" in r.get("theory", {}):
-                    row[f"{name}.runup_synolakis"] = r["theory"]["runup"]
+                result = None
+            if result is not None:
+                row.update(result.headline_values())
         rows.append(row)
     summary = {"scene": scene_path, "key": key, "values": values, "overrides": overrides, "variants": rows}
     write_json_atomic(out / "sweep.json", summary)

@@ -58,9 +58,9 @@ def _uses_a_shared_fixture(item) -> bool:
 
 def pytest_collection_modifyitems(session, config, items):
     rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
-    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))     # stable: keeps order within a file
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)) if "unit" not in item.path.parts else len(rank))     # stable: keeps order within a file
     for item in items:
         if "validation" in item.path.parts:
             item.add_marker(pytest.mark.slow)
         if _uses_a_shared_fixture(item):
-            item.add_marker(pytest.mark.xdist_group(item.path.name))
+            item.add_marker(pytest.mark.xdist_group(str(item.path.relative_to(Path(__file__).parent))))

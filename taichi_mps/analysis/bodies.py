@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from taichi_mps.analysis.results import BodyAnalysis
 from taichi_mps.analysis.signals import decay_analysis, harmonic_coefficients, translation_decay_analysis
 from taichi_mps.analysis.waves import WELCH_PEAK_PERIODS, welch_cross_spectrum
 from taichi_mps.expectations.bodies import body_theory
@@ -330,7 +331,13 @@ def loads_at_row_times(t, load) -> np.ndarray:
     return np.interp(t, mid, load)
 
 
-def analyze_bodies(run_dir, scene, start=None, end=None) -> dict:
+def analyze_bodies(run_dir, scene, start=None, end=None) -> dict[str, BodyAnalysis]:
+    """Per body, its :class:`~taichi_mps.analysis.results.BodyAnalysis` (:func:`body_sections`)."""
+    return {name: BodyAnalysis.from_json(entry, name=name)
+            for name, entry in body_sections(run_dir, scene, start, end).items()}
+
+
+def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
     """Per body, the analysis its record calls for (decay, forced motion or waves), with plots
     ``roll_<body>.png`` (roll and M_B against time, with theory; not for a body that moves but never
     rolls, nor for one held in waves, which gets ``loads_<body>.png``), in waves ``moment_<body>.png`` (M_B

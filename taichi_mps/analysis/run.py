@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from taichi_mps.analysis.bodies import analyze_bodies
+from taichi_mps.analysis.bodies import body_sections
+from taichi_mps.analysis.results import RunAnalysis
 from taichi_mps.analysis.tank import analyze_tank
 from taichi_mps.analysis.waves import (
     _analyze_irregular,
@@ -30,7 +31,7 @@ from taichi_mps.io.files import read_bodies_csv, write_json_atomic
 from taichi_mps.theory.waves import group_velocity, paddle_motion, reflection_gauge_pairs
 
 
-def analyze_run(run_dir, scene, start=None, end=None) -> dict:
+def analyze_run(run_dir, scene, start=None, end=None) -> RunAnalysis:
     """Wave statistics of every elevation gauge of a run, phase against linear theory, and the
     reflection coefficient from the pair of elevation gauges whose spacing is nearest a quarter
     wavelength.  Writes ``analysis.json`` and ``gauges_theory.png`` into the run directory."""
@@ -46,7 +47,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
     records = {}
     if scene.bodies and (run_dir / "bodies.csv").is_file():
 
-        result["bodies"] = analyze_bodies(run_dir, scene, start, end)
+        result["bodies"] = body_sections(run_dir, scene, start, end)
         records = read_bodies_csv(run_dir / "bodies.csv")
     if scene.wavemaker is None and runup:       # no waves to compare with: the highest edge, and when
         result["runup"] = {}
@@ -57,26 +58,25 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
                 result["runup"][g.name] = {"highest": float(edge[i]), "time_of_highest": float(tw[i])}
     if scene.tank.motion is not None and (run_dir / "tank.csv").is_file():
 
-        result["tank"] = analyze_tank(run_dir, scene, start, end)
+        result["tank"] = analyze_tank(run_dir, scene, start, end).to_json()
     if scene.wavemaker is None or not (gauges or runup):
-        write_json_atomic(run_dir / "analysis.json", result)
-        return json.loads(json.dumps(result))
+        return _written(result, scene, run_dir)
     if scene.wavemaker.wave == "irregular":
         motion, spectra, series = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)
-        write_json_atomic(run_dir / "analysis.json", result)
+        typed = _written(result, scene, run_dir)
         if gauges:
             _write_spectra(run_dir, motion, spectra, result.get("reflection", {}).get("gauges"))
             _plot_gauges(run_dir, t, series, gauges,
                          lambda x: motion.linear_elevation(x, t), "linear theory (no ramp)",
                          f"irregular sea against linear theory: JONSWAP H_m0 = {motion.height} m, "
                          f"T_p = {motion.period} s", {n: e.get("covered_by", {}) for n, e in result["gauges"].items()})
-        return json.loads(json.dumps(result))
+        return typed
     if scene.wavemaker.wave == "solitary":
         _analyze_solitary(result, scene, t, rows, start, end, records)
-        write_json_atomic(run_dir / "analysis.json", result)
+        typed = _written(result, scene, run_dir)
         if gauges:
             _plot_solitary(run_dir, t, rows, gauges, paddle_motion(scene))
-        return json.loads(json.dumps(result))
+        return typed
     w = scene.wavemaker
     piston = paddle_motion(scene)
     cg = group_velocity(w.period, scene.water.depth, scene.physics.gravity)
@@ -120,11 +120,11 @@ def analyze_run(run_dir, scene, start=None, end=None) -> dict:
         _analyze_runup(result, scene, t, rows, piston, cg, start, t_end)
     result["theory"] = {"period": w.period, "height": w.height, "k": piston.k, "kh": piston.kh,
                         "stroke": piston.stroke, "group_velocity": cg}
-    write_json_atomic(run_dir / "analysis.json", result)
+    typed = _written(result, scene, run_dir)
     if gauges:
         _plot_against_theory(run_dir, t, series, gauges, piston,
                              {n: g.get("covered_by", {}) for n, g in result["gauges"].items()})
-    return json.loads(json.dumps(result))
+    return typed
 
 
 def _bodies_against_measured_waves(result, scene, piston):
@@ -155,3 +155,11 @@ def _plot_against_theory(run_dir, t, series, gauges, piston, covered=None):
     _plot_gauges(run_dir, t, series, gauges, lambda x: [piston.linear_elevation(x, s) for s in t],
                  "linear theory (no ramp)",
                  f"wave gauges against linear theory: T = {piston.period} s, H = {piston.height} m", covered)
+
+
+def _written(result: dict, scene, run_dir) -> RunAnalysis:
+    """The analysis as :class:`~taichi_mps.analysis.results.RunAnalysis`, its JSON written to ``analysis.json``."""
+    typed = RunAnalysis.from_json(json.loads(json.dumps(result)), gauge_types=tuple(g.type for g in scene.gauges),
+                                  run_dir=str(run_dir))
+    write_json_atomic(Path(run_dir) / "analysis.json", typed.to_json())
+    return typed

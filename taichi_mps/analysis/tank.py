@@ -8,6 +8,7 @@ from typing import Optional
 
 import numpy as np
 
+from taichi_mps.analysis.results import TankAnalysis
 from taichi_mps.analysis.signals import amplitude_phase, lag_behind_sine, translation_decay_analysis
 from taichi_mps.expectations.tank import linear_response
 from taichi_mps.theory.sloshing import TankMotionHistory, natural_frequencies
@@ -20,7 +21,7 @@ def fit_harmonic(t: np.ndarray, y: np.ndarray, period: float, extra_periods: Opt
     return amplitude, lag_behind_sine(phi)
 
 
-def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[float] = None) -> dict:
+def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[float] = None) -> TankAnalysis:
     """The steady response of a moving tank's run against linear theory: the first harmonic at the
     forcing period (the first free mode fitted beside it, which the ramp starts) of every elevation
     gauge and of the load that theory gives (``Fx`` for a sway, ``M`` for a roll), over [start, end]
@@ -79,7 +80,7 @@ def analyze_tank(run_dir, scene, start: Optional[float] = None, end: Optional[fl
                 r["theory"] = abs(value)
                 r["error"] = r["amplitude"] / r["theory"] - 1
             out["load"] = r
-    return out
+    return TankAnalysis.from_json(out)
 
 
 def _off_the_nodes(scene, x: float, wall: Optional[dict]) -> bool:
@@ -115,42 +116,3 @@ def _free_sloshing(scene, history: TankMotionHistory, t, rows, first_period: flo
             entry["period_error"] = r["period"] / first_period - 1
         out["gauges"][g.name] = entry
     return out
-
-
-def tank_report_lines(r: dict) -> list[str]:
-    """What ``analyze`` prints of :func:`analyze_tank`'s result: the first harmonics at the forcing period
-    against linear theory, and the free sloshing."""
-    lines = []
-    periods = ", ".join(f"{T:.4g}" for T in r["natural_periods"] or [])
-    lines.append(f"tank {r['motion']} at T = {r['period']:g} s; natural periods {periods} s (linear theory); "
-                 f"window from {r['window'][0]:.4g} s")
-    for name, g in r["gauges"].items():
-        line = f"{name}: {g['amplitude'] * 1000:.4g} mm"
-        if "error" in g:
-            line += f" (linear theory {g['theory'] * 1000:.4g} mm, {g['error']:+.1%})"
-        elif "note" in g:
-            line += f" (linear theory {g['theory'] * 1000:.2g} mm: {g['note']})"
-        lines.append(line)
-    load = r.get("load")
-    if load:
-        unit = {"Fx": "N/m", "M": "N m/m"}[load["column"]]
-        line = f"{load['column']}: {load['amplitude']:.4g} {unit}"
-        if "theory" in load:
-            line += f" (linear theory {load['theory']:.4g} {unit}, {load['error']:+.1%})"
-        lines.append(line)
-    if not r["gauges"] and not load:
-        stops = r.get("free", {}).get("from")
-        lines.append("no whole forcing period in the window: " + (
-            f"the motion is ramped down from {r['window'][1]:.4g} s and stops at {stops:.4g} s"
-            if stops is not None and r["window"][1] is not None and r["window"][1] <= r["window"][0]
-            else "the record is too short"))
-    free = r.get("free")
-    if free:
-        if "note" in free:
-            lines.append(f"free sloshing after t = {free['from']:.4g} s: {free['note']}")
-        for name, g in free["gauges"].items():
-            if "period_error" in g:
-                lines.append(f"{name}: free sloshing after t = {free['from']:.4g} s at T = {g['period']:.4g} s "
-                             f"(first natural period {free['theory_period']:.4g} s, {g['period_error']:+.1%}), "
-                             f"damping ratio {g['damping_ratio']:.3g}")
-    return lines

@@ -24,7 +24,7 @@ Loads: ``p = i omega rho phi``; the generalised normals are ``n_1 = n_x``, ``n_2
 ``-rho Int phi_j n_k dS = a_kj + i b_kj / omega``.  The exciting loads of a wave ``eta = a e^{i(k x -
 omega t)}`` travelling towards +x come from the radiation potentials by the Haskind relation, so no
 diffraction problem is solved.  Checked against docs/validation/references.md#potential-flow (Capytaine, a boundary-element
-solver) for the paper's box in ``tests/unit/test_potential_flow.py``.
+solver) for the paper's box in ``tests/unit/theory/test_potential_flow.py``.
 
 **In a wave tank** (``paddle_distance``): a vertical paddle at ``x = -L`` reflects what the body radiates
 and scatters towards it, and the far end absorbs (a beach, a sponge).  Between paddle and box
@@ -483,7 +483,7 @@ class FloatingSection:
     ``paddle_hinge`` above the bottom); its loads on the body, per unit amplitude of the open-water wave
     that the same paddle makes, are the exciting loads, and the coefficients carry ``transmission``,
     ``outgoing_right`` and :meth:`tank_elevation` as the box's do.  Checked against :class:`FloatingBox`
-    for a box, in open water and in the tank (``tests/unit/test_potential_flow.py``)."""
+    for a box, in open water and in the tank (``tests/unit/theory/test_potential_flow.py``)."""
 
     def __init__(self, hull, depth: float, x_g: float = 0.0, z_g: float = 0.0, density: float = 1000.0,
                  gravity: float = 9.81, panels: int = 160, margin: float | None = None, modes: int | None = None,

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from taichi_mps.analysis.results import RunAnalysis
 from taichi_mps.errors import ConfigError
 from taichi_mps.sweep import parse_range
 
@@ -150,7 +151,7 @@ def test_a_variant_with_no_steady_response_says_why_in_the_table(tmp_path, monke
                      "reflection": {"gauges": ["g1", "g2"], "reflection_coefficient": 0.12}},
                0.4: {"bodies": {"box": {"waves_note": note}}, "reflection": {"gauges": [], "error": "no pair"}}}
     monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
-                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+                        lambda run_dir, scene: RunAnalysis.from_json(results[float(Path(run_dir).name)]))
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     summary = gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "bodies[0].inertia", list(results), {},
                      outcomes)
@@ -178,7 +179,7 @@ def test_a_heave_only_body_gets_its_heave_rao_gathered_and_plotted(tmp_path, mon
                                            "potential_flow": {"heave_rao": 0.9 * T}}}}
                for T in (0.8, 1.0, 1.2)}
     monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
-                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+                        lambda run_dir, scene: RunAnalysis.from_json(results[float(Path(run_dir).name)]))
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "cylinder_in_waves.yaml"), "wavemaker.period", list(results), {},
                   outcomes)["variants"]
@@ -202,7 +203,7 @@ def test_a_solitary_wave_height_sweep_gathers_the_runup_against_synolakis(tmp_pa
                                       "theory": synolakis_runup(H, 0.2, 1 / 3)}}}
                for H in (0.02, 0.03, 0.04)}
     monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
-                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+                        lambda run_dir, scene: RunAnalysis.from_json(results[float(Path(run_dir).name)]))
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "solitary_runup.yaml"), "wavemaker.height", list(results), {},
                   outcomes)["variants"]
@@ -226,7 +227,7 @@ def test_a_held_body_sweep_gathers_its_wave_loads(tmp_path, monkeypatch):
                                       "potential_flow_tank": {"exciting": {"M_B": {"amplitude": 3 * T}}}}}}
                for T in (0.8, 1.2)}
     monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
-                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+                        lambda run_dir, scene: RunAnalysis.from_json(results[float(Path(run_dir).name)]))
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     rows = gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "bodies[0].inertia", list(results), {},
                   outcomes)["variants"]
@@ -251,7 +252,7 @@ def test_a_held_body_period_sweep_draws_the_exciting_loads(tmp_path, monkeypatch
                                                         for c in ("Fx", "Fy", "M_B")}}}}}
                for T in (0.8, 1.2)}
     monkeypatch.setattr(taichi_mps.sweep, "analyze_run",
-                        lambda run_dir, scene: results[float(Path(run_dir).name)])
+                        lambda run_dir, scene: RunAnalysis.from_json(results[float(Path(run_dir).name)]))
     outcomes = [{"status": "completed", "run_dir": str(tmp_path / str(v))} for v in results]
     gather(tmp_path, str(ROOT / "scenes" / "box_in_waves.yaml"), "wavemaker.period", list(results),
            {"bodies[0].free": []}, outcomes)

@@ -212,7 +212,7 @@ def test_a_bodys_transfer_function_in_an_irregular_sea_is_read_from_its_record()
     assert len(r["Fx"]["potential_flow"]["transfer"]) == len(r["frequencies"])
 
 
-def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path, capsys):
+def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path):
     """A JONSWAP sea (H_m0 = 0.05 m, T_p = 1.2 s, h = 0.3 m, 64 components over 0.5-2 f_p) at dp = 0.02
     (H_m0/dp = 2.5), dt = 4 ms, in a 2.4 m tank with a beach and a sponge: at 0.5 and 0.9 m, over the
     4-4.5 peak periods from the sea's arrival to 8.5 s, the record's correlation with linear theory's
@@ -244,10 +244,6 @@ def test_a_coarse_mps_sea_follows_linear_theory_wave_by_wave(tmp_path, capsys):
     r = result["reflection"]          # 4 peak periods of record: the split is rough (test above), so no bound on K_r
     assert r["gauges"] == ["g05", "g09"] and 0 <= r["reflection_coefficient"] < 1 and abs(r["incident_Hm0_error"]) < 0.2
     assert 0 <= r["theory_reflection_coefficient"] < 1
-    from taichi_mps.cli import _print_irregular
-
-    capsys.readouterr()                            # Taichi's start-up lines
-    _print_irregular(result)                       # what ``taichi-mps analyze`` prints for it
-    lines = capsys.readouterr().out.splitlines()
+    lines = result.report_lines()                  # what ``taichi-mps analyze`` prints for it
     assert lines[0].startswith("g05: H_m0 = ") and lines[1].startswith("g09: H_m0 = ")
     assert lines[2].startswith(f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges g05, g09, 0.4 m apart")

@@ -38,12 +38,12 @@ def test_a_lag_behind_the_motions_sine_is_the_same_number_for_waves_and_tanks(la
 
 def test_the_tank_analysis_reports_its_lines_without_the_cli():
     """analyze's lines for a moving tank come from the analysis (the CLI only prints them)."""
-    from taichi_mps.analysis.tank import tank_report_lines
+    from taichi_mps.analysis.results import TankAnalysis
 
-    r = {"motion": "sway", "period": 1.24, "window": [4.96, None], "natural_periods": [0.992, 0.58],
+    r = TankAnalysis.from_json({"motion": "sway", "period": 1.24, "window": [4.96, None], "natural_periods": [0.992, 0.58],
          "gauges": {"eta_right": {"amplitude": 0.012, "lag_rad": 0.0, "theory": 0.0123, "error": -0.024}},
-         "load": {"amplitude": 62.6, "lag_rad": 0.0, "column": "Fx", "theory": 64.2, "error": -0.025}}
-    lines = tank_report_lines(r)
+         "load": {"amplitude": 62.6, "lag_rad": 0.0, "column": "Fx", "theory": 64.2, "error": -0.025}})
+    lines = r.report_lines()
     assert lines[0].startswith("tank sway at T = 1.24 s; natural periods 0.992, 0.58 s")
     assert lines[1] == "eta_right: 12 mm (linear theory 12.3 mm, -2.4%)"
     assert lines[2] == "Fx: 62.6 N/m (linear theory 64.2 N/m, -2.5%)"

@@ -223,7 +223,7 @@ def test_every_shipped_scene_loads_and_is_named_after_its_file():
     """The scene files under ``scenes/`` are valid as shipped (a schema change must keep them so)."""
     from pathlib import Path
 
-    scenes = sorted((Path(__file__).resolve().parents[2] / "scenes").glob("*.yaml"))
+    scenes = sorted((Path(__file__).resolve().parents[3] / "scenes").glob("*.yaml"))
     assert len(scenes) >= 6
     for path in scenes:
         scene = load_scene(path)
@@ -257,7 +257,7 @@ def test_every_scene_file_loads_and_its_gauges_read_the_start():
     from taichi_mps.run.probes import evaluate_gauges
     from taichi_mps.setup.particles import build_particles
 
-    paths = sorted((Path(__file__).resolve().parents[2] / "scenes").glob("*.yaml"))
+    paths = sorted((Path(__file__).resolve().parents[3] / "scenes").glob("*.yaml"))
     assert len(paths) >= 9
     for path in paths:
         scene = load_scene(str(path), {"discretisation.spacing": 0.02, "time.dt": 0.002,

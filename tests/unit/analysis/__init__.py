@@ -1,0 +1,1 @@
+"""Unit tests of taichi_mps.analysis, a file a module."""

@@ -1,0 +1,1 @@
+"""Unit tests of taichi_mps.mps, a file a module."""

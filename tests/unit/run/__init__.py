@@ -1,0 +1,1 @@
+"""Unit tests of taichi_mps.run, a file a module."""

@@ -1,0 +1,1 @@
+"""Unit tests of taichi_mps.scene_checks, a file a module."""

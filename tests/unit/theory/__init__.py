@@ -1,0 +1,1 @@
+"""Unit tests of taichi_mps.theory, a file a module."""
