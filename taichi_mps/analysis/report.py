@@ -138,6 +138,11 @@ def surge_decay_lines(name: str, d: dict) -> list[str]:
 def body_lines(name: str, b, gauges) -> list[str]:
     """What ``analyze`` prints of one body's analysis (``gauges``: the run's gauge analyses, for the
     measured heights beside the tank theory's)."""
+    return [line for section in _BODY_SECTIONS for line in section(name, b, gauges)]
+
+
+def _decay_lines(name: str, b, gauges) -> list[str]:
+    """The roll decay's period and amplitude ratio against potential flow, the heel it settles to."""
     lines = []
     if "decay" in b:
         d = b["decay"]
@@ -155,16 +160,34 @@ def body_lines(name: str, b, gauges) -> list[str]:
             pt = b["potential_flow_tank"]
             lines.append(f"{name}: potential flow beside this tank's left wall: {pt['period']:.4g} s, radiation only "
                          f"{pt['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+    return lines
+
+
+def _extremes_lines(name: str, b, gauges) -> list[str]:
+    """The record's extremes of each free degree of freedom."""
+    lines = []
     if b.get("extremes"):
         parts = [f"{dof} {e['min'] * (1 if dof == 'roll' else 1000):+.3g} to {e['max'] * (1 if dof == 'roll' else 1000):+.3g} "
                  f"{'deg' if dof == 'roll' else 'mm'}" for dof, e in b["extremes"].items()]
         lines.append(f"{name}: over the record, " + ", ".join(parts) + (" (surge and heave from the start)"
                                                                        if set(b["extremes"]) - {"roll"} else ""))
+    return lines
+
+
+def _peak_loads_lines(name: str, b, gauges) -> list[str]:
+    """A held body's loads under a solitary wave, from their level before it."""
+    lines = []
     if "peak_loads" in b:
         for column, r in b["peak_loads"].items():
             lines.append(f"{name}: {column} from its level before the wave, {r['level']:.4g}: up {r['rise']:.3g} at "
                          f"{r['t_rise']:.3g} s, down {-r['fall']:.3g} at {r['t_fall']:.3g} s"
                          + (" (N/m)" if column != "M_B" else " (N m/m)"))
+    return lines
+
+
+def _wave_loads_lines(name: str, b, gauges) -> list[str]:
+    """A held body's wave loads against the exciting loads of potential flow."""
+    lines = []
     if "wave_loads" in b:
         for column, r in b["wave_loads"].items():
             if column == "window":
@@ -176,6 +199,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
                     line += (f"; {what} {th['amplitude']:.3g}, {th['phase_periods']:+.3f} T"
                              if th["phase_periods"] is not None else f"; {what} 0")
             lines.append(line + (" (N/m)" if column != "M_B" else " (N m/m)"))
+    return lines
+
+
+def _irregular_lines(name: str, b, gauges) -> list[str]:
+    """Significant responses and transfer functions in an irregular sea."""
+    lines = []
     if "irregular" in b:
         r = b["irregular"]
         if "note" in r:
@@ -194,6 +223,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
             lines.append(line)
             gains = ", ".join(f"{fj:.3g} Hz {g:.3g}" for fj, g in zip(r["frequencies"], e["transfer"]))
             lines.append(f"{name}: {dof} transfer function ({e['transfer_unit']}): {gains}")
+    return lines
+
+
+def _notes_lines(name: str, b, gauges) -> list[str]:
+    """Why a section is missing (window end, encounter, waves, roll) and the moored surge decay."""
+    lines = []
     if "window_end_note" in b:
         lines.append(f"{name}: {b['window_end_note']}")
     if "encounter" in b and "waves_note" not in b:
@@ -204,6 +239,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
         lines.append(f"{name}: {b['roll_note']}")
     if "surge_decay" in b:
         lines += surge_decay_lines(name, b["surge_decay"])
+    return lines
+
+
+def _moorings_lines(name: str, b, gauges) -> list[str]:
+    """Each mooring line's tension."""
+    lines = []
     for j, m in b.get("moorings", {}).items():
         line = (f"{name}: mooring {j} tension mean {m['mean']:.4g} N/m, {m['min']:.4g} to {m['max']:.4g}"
                 + (f", slack {m['slack_fraction']:.0%} of the record" if m["slack_fraction"] > 0 else ""))
@@ -216,6 +257,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
             if theory:
                 line += " (" + ", ".join(theory) + ")"
         lines.append(line)
+    return lines
+
+
+def _heave_decay_lines(name: str, b, gauges) -> list[str]:
+    """The free heave's period, decay and draft against hydrostatics and potential flow."""
+    lines = []
     if "heave_decay" in b:
         h = b["heave_decay"]
         if h["sinks"]:
@@ -240,6 +287,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
         else:
             lines.append(f"{name}: free heave: too few turning points for a period (released "
                          f"{h['initial_offset'] * 1000:+.3g} mm off its equilibrium)")
+    return lines
+
+
+def _forced_lines(name: str, b, gauges) -> list[str]:
+    """A forced motion's added inertia and damping against potential flow."""
+    lines = []
     if "forced" in b:
         f = b["forced"]
         line = f"{name}: forced {f['dof']}: added inertia {f['added_inertia']:.4g}, damping {f['damping']:.4g}"
@@ -249,6 +302,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
         if "note" in f:
             line += f" ({f['note']})"
         lines.append(line)
+    return lines
+
+
+def _waves_translation_lines(name: str, b, gauges) -> list[str]:
+    """The steady surge and heave in regular waves against potential flow."""
+    lines = []
     for dof, r in b.get("waves_translation", {}).items():
         pf = b.get("potential_flow", {})
         line = (f"{name}: steady {dof} amplitude {r['amplitude'] * 1000:.3g} mm (RAO {r['rao']:.3g}), "
@@ -264,6 +323,12 @@ def body_lines(name: str, b, gauges) -> list[str]:
         if "drift_per_s" in r:
             line += f"; drifting {r['drift_per_s'] * 1000:+.3g} mm/s (fitted beside it)"
         lines.append(line)
+    return lines
+
+
+def _waves_lines(name: str, b, gauges) -> list[str]:
+    """The steady roll in regular waves against potential flow, open and in this tank."""
+    lines = []
     if "waves" in b:
         w = b["waves"]
         line = f"{name}: steady roll amplitude {w['amplitude_deg']:.3g} deg, RAO {w['rao']:.3g}, M_B amplitude {w['M_B_amplitude']:.3g} N m"
@@ -303,6 +368,10 @@ def body_lines(name: str, b, gauges) -> list[str]:
                          f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
                          "height" if "amplitude_deg_at_measured_wave" in pf else ""))
     return lines
+
+
+_BODY_SECTIONS = (_decay_lines, _extremes_lines, _peak_loads_lines, _wave_loads_lines, _irregular_lines, _notes_lines,
+                  _moorings_lines, _heave_decay_lines, _forced_lines, _waves_translation_lines, _waves_lines)
 
 
 def tank_lines(r) -> list[str]:
