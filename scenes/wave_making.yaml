@@ -12,7 +12,7 @@ solver: {preconditioner: multigrid, tolerance: 1.0e-8}   # Jacobi is the referen
 time: {dt: 0.0004, end: 10.0}
 tank: {length: 5.5, height: 1.5}
 water: {depth: 0.9}
-wavemaker: {type: piston, period: 0.8, height: 0.029, ramp_periods: 2.0}
+wavemaker: {type: piston, period: 0.8, height: 0.029, ramp_periods: 2.0}   # the paper's rigid paddle: it reflects (absorbing_tank.yaml absorbs)
 beach: {start: 4.0, slope: 0.5}
 sponges: [{side: right, length: 1.0, strength: 10.0}]
 gauges:

@@ -411,6 +411,11 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
             lines.append(f"  beside the tank's left wall ({tank.paddle_distance:.3g} m away): natural roll period "
                          f"{d['period']:.4g} s, radiation-only amplitude ratio "
                          f"{d['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
+    if w is not None and w.absorption and lines:
+        far_end = scene.beach is not None or any(sp.side == "right" for sp in scene.sponges)
+        lines.append("  the paddle absorbs what the body sends back (wavemaker.absorption): "
+                     + ("open water's theory is this tank's" if far_end else
+                        "but the far end reflects (no beach, no right sponge), which none of these theories has"))
     return lines
 
 

@@ -7,9 +7,12 @@ from taichi_mps.theory.potential_flow import FloatingBox, FloatingSection
 
 def tank_applies(scene) -> bool:
     """The tank form of the theory (:func:`body_theory` with ``tank=True``) assumes a reflecting paddle or
-    wall at x = 0 (no left sponge) and a far end that absorbs (a beach or a right sponge)."""
+    wall at x = 0 (no left sponge, no absorbing paddle) and a far end that absorbs (a beach or a right
+    sponge).  With an absorbing paddle and an absorbing far end the outgoing condition holds at both ends:
+    open water's theory is the tank's."""
     sides = {s.side for s in scene.sponges}
-    return "left" not in sides and ("right" in sides or scene.beach is not None)
+    absorbing_paddle = scene.wavemaker is not None and scene.wavemaker.absorption
+    return "left" not in sides and not absorbing_paddle and ("right" in sides or scene.beach is not None)
 
 
 def body_theory(spec, scene, modes: int = 40, tank: bool = False):

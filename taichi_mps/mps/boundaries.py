@@ -28,6 +28,13 @@ class Paddle:
         self.motion = motion
         #: (x of the most recessed paddle wall particle at rest, the paddle's top), for the escape check
         self.rest_face = rest_face
+        #: the paddle's furthest retreat behind its rest position, m (the escape check's left bound; a plain
+        #: attribute: a subclass's property of this name read as this class's through ``ti.data_oriented``)
+        self.retreat = motion.retreat
+
+    def set_motion(self, motion, wavemaker=None):
+        """A new target motion (a changed wave height or period between runs)."""
+        self.motion = motion
 
     def move_to(self, t: float):
         m = self.motion

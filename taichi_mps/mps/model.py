@@ -23,6 +23,7 @@ import numpy as np
 import taichi as ti
 
 from taichi_mps.geometry.lattice import PISTON, WALL, boundary_layers, material
+from taichi_mps.mps.absorption import AbsorbingPaddle, front_of
 from taichi_mps.mps.body_coupling import BodyCoupling
 from taichi_mps.mps.boundaries import Gravity, MovingTankFrame, Paddle, Sponges, no_paddle_frame
 from taichi_mps.mps.cell_list import CellList
@@ -107,7 +108,12 @@ class MPSModel:
         paddle_wall = (particles.boundary == PISTON) & (particles.kind == WALL)
         rest_face = ((float(particles.position[paddle_wall, 0].min()),
                       float(particles.position[particles.boundary == PISTON, 1].max())) if paddle_wall.any() else None)
-        self.paddle = Paddle(f, self.piston, rest_face) if self.piston is not None else None
+        if self.piston is None:
+            self.paddle = None
+        elif scene.wavemaker.absorption:
+            self.paddle = AbsorbingPaddle(f, self.piston, rest_face, front_of(particles), dp, scene)
+        else:
+            self.paddle = Paddle(f, self.piston, rest_face)
         layers = [(sp.side, sp.length, sp.strength) for sp in scene.sponges]
         self.sponges = Sponges(f, scene.tank.length, layers) if layers else None
         self.has_sponges = self.sponges is not None
@@ -132,7 +138,7 @@ class MPSModel:
                                              c.gradient_norm_inverse_distance, half_row)
         self.collisions = Collisions(f, self.cells, dp, d.collision_distance, d.collision_restitution,
                                      d.wall_collision_distance)
-        retreat = self.piston.retreat if self.piston else 0.0
+        retreat = self.paddle.retreat if self.paddle is not None else 0.0
         self.guard = DivergenceGuard(f, particles.kind, dp, -0.5 * dp - retreat, scene.tank.length + 0.5 * dp,
                                      -0.5 * dp, scene.tank.height, self.max_neighbours)
 
@@ -227,7 +233,8 @@ class MPSModel:
         self.scene = scene
         self.pcg.max_iterations = scene.solver.max_iterations
         if self.paddle is not None:
-            self.piston = self.paddle.motion = paddle_motion(scene)
+            self.piston = paddle_motion(scene)
+            self.paddle.set_motion(self.piston, scene.wavemaker)
         if self.sponges is not None:
             self.sponges.set_layers([(sp.side, sp.length, sp.strength) for sp in scene.sponges])
             self.sponges.update_rates()
@@ -252,7 +259,8 @@ class MPSModel:
     def state_dict(self) -> dict:
         """What a restart needs beyond :meth:`state`: the warm start's older pressure and the last step's
         neighbour lists."""
-        return {"pressure_previous": self.fields.pressure_previous.to_numpy(), **self.cells.state_dict()}
+        paddle = self.paddle.state_dict() if isinstance(self.paddle, AbsorbingPaddle) else {}
+        return {"pressure_previous": self.fields.pressure_previous.to_numpy(), **self.cells.state_dict(), **paddle}
 
     def load_state_dict(self, state: dict):
         """Positions (also as the step's start), velocities, pressures and neighbour lists from a state
@@ -264,3 +272,5 @@ class MPSModel:
         f.pressure.from_numpy(state["pressure"])
         f.pressure_previous.from_numpy(state.get("pressure_previous", state["pressure"]))
         self.cells.load_state_dict(state)
+        if isinstance(self.paddle, AbsorbingPaddle):
+            self.paddle.load_state_dict(state)

@@ -143,11 +143,15 @@ def fluid_lattice(scene: Scene) -> np.ndarray:
 
 def piston_reach(scene: Scene) -> int:
     """Extra bottom columns under the piston's retreat (half its stroke; none for a solitary wave's
-    piston, which only advances, beyond the one every paddle has), in spacings."""
+    piston, which only advances, beyond the one every paddle has; an absorbing paddle's adds twice its
+    largest excursion), in spacings."""
     if scene.wavemaker is None or scene.water.depth is None:
         return 0
 
-    retreat = paddle_motion(scene).retreat
+    motion = paddle_motion(scene)
+    retreat = motion.retreat
+    if scene.wavemaker.absorption:        # absorbing returning waves and long ones: twice its excursion again
+        retreat += 2.0 * max(motion.retreat, motion.advance)
     return int(math.ceil(retreat / scene.spacing)) + 1
 
 
