@@ -19,6 +19,7 @@ SCENE = {
 }
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_an_absorbing_run_resumes_bit_identically(tmp_path):
     scene = load_scene(SCENE)
     whole = Simulation(scene, out_dir=tmp_path / "whole", deterministic=True, frames=False)

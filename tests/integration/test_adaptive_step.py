@@ -81,6 +81,7 @@ def test_adaptive_step_below_dt_min_stops_as_diverged():
     assert "time.dt_min" in sim.diagnosis and "adaptive step" in sim.diagnosis
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_adaptive_resume_is_bit_identical(tmp_path):
     scene = load_scene({**DAM_BREAK, "time": {"dt": 0.004, "end": 0.2, "adaptive": True},
                         "output": {"interval": 0.01, "checkpoint_interval": 0.05}})
@@ -150,6 +151,7 @@ def test_switching_the_step_between_runs_keeps_outputs_on_the_interval():
     np.testing.assert_allclose(t, 0.01 * np.arange(16), rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_adaptive_step_carries_a_light_free_body_through_a_dam_break():
     """A density-500 box free in surge, heave and roll, hit by a dam break (the added-mass stabiliser
     with a step that changes every step): it completes, and through 0.3 s the box's centre stays within

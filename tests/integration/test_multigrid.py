@@ -21,7 +21,7 @@ def _assembled(scene, steps=3):
     return model
 
 
-@pytest.mark.parametrize("spacing", [0.02, 0.01])
+@pytest.mark.parametrize("spacing", [0.02, pytest.param(0.01, marks=pytest.mark.slow)])   # 0.01: make test only
 def test_multigrid_pcg_solves_the_same_system_in_far_fewer_iterations(spacing):
     results = {}
     for pre in ("jacobi", "multigrid"):

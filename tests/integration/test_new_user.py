@@ -33,6 +33,7 @@ def scene_file(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_a_run_refuses_a_directory_that_holds_another_run_and_overwrite_replaces_it(scene_file, tmp_path):
     out = tmp_path / "run"
     assert _cli("run", scene_file, "--out", out, "--no-frames", "--quiet").returncode == 0
@@ -76,6 +77,7 @@ def test_render_refuses_snapshots_of_two_runs(tmp_path):
         render_run(tmp_path, load_scene(SCENE))
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_resume_reads_the_runs_own_scene_and_refuses_another_out(scene_file, tmp_path):
     out = tmp_path / "run"
     assert _cli("run", scene_file, "--out", out, "--no-frames", "--quiet", "--set", "time.end=0.01").returncode == 0

@@ -19,7 +19,8 @@ ROLL_TOLERANCE_DEG = 0.05
 MOMENT_RMS_TOLERANCE = 0.1
 
 
-@pytest.mark.parametrize("case", sorted(CASES))
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if c == "box_in_waves" else c
+                                  for c in sorted(CASES)])   # the box in waves: a long run, make test only
 def test_roll_history_matches_the_stored_one(case):
     stored = read_case(case)
     new = run_case(case)

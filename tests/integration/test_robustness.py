@@ -108,6 +108,7 @@ def test_sigterm_stops_with_a_checkpoint_and_exit_130(tmp_path):
     assert (out / "checkpoints" / "latest.npz").exists()
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_resume_refuses_a_different_scene(reference_run, tmp_path):
     scene, ref = reference_run
     other = _scene(tmp_path, **{"discretisation.gamma": 0.05})
@@ -254,6 +255,7 @@ def test_state_and_restart_copies_are_the_fields_themselves():
     assert not restart["neighbour"][~used].any()
 
 
+@pytest.mark.slow          # a long run: make test runs it, make test-fast leaves it out
 def test_a_splash_over_the_wall_top_is_diagnosed_as_such():
     """A fluid particle put above the tank's top and past the right wall stops the step with the
     escape diagnosis, which then names the wall height; one through the floor does not."""
