@@ -80,7 +80,7 @@ class AbsorbingPaddle(Paddle):
         self.gravity = scene.physics.gravity
         self.arm = self.depth - (w.hinge_height if w.type == "flap" else 0.0)
         self.front_x = front_x
-        self.distance = 2.0 * dp
+        self.distance = 3.0 * dp
         self.half_width = 1.5 * dp
         self.probe = SurfaceProbe(fields, dp)
         self.set_motion(motion, w)

@@ -130,7 +130,7 @@ class Wavemaker(_Section):
                                       "frequency, multiples of the peak frequency")
     seed: int = Field(1, ge=0, description="irregular: seed of the components' random phases")
     absorption: bool = Field(False, description="active absorption: the paddle's velocity corrected each step "
-                             "from the surface measured two spacings ahead of it, so that waves arriving from the "
+                             "from the surface measured three spacings ahead of it, so that waves arriving from the "
                              "tank are not reflected (docs/method/wave-maker.md); false: the paper's rigid paddle")
     absorption_drift_periods: float = Field(16.0, gt=1.0, description="absorption: periods over which the "
                                             "paddle's correction returns to its target mean position (and "

@@ -48,9 +48,10 @@ def absorbed(tmp_path_factory):
 
 
 def test_the_absorbing_paddle_sends_back_a_tenth_of_a_returning_solitary_wave(absorbed):
-    """Measured at dp = 0.0125: 37.4, 28.7 and 5.2 mm (the third a trough and the level the paddle leaves
-    after taking back a little more water than it pushed in: 0.18); the rigid paddle sends back 0.99 of it
-    (dp = 0.01).  The bound is the measurement's plus the 0.03 the crest readings scatter by between spacings."""
+    """Measured at dp = 0.0125: 35.8, 29.0 and 4.2 mm (the third a trough and the level the paddle leaves
+    after taking back a little more water than it pushed in: 0.14; 0.18 with the probe two spacings out);
+    the rigid paddle sends back 0.99 of it (dp = 0.01).  The bound is the larger measurement's plus the 0.03
+    the crest readings scatter by between probe placements."""
     (a1, a2, a3), _ = _passes(absorbed)
     assert a1 == pytest.approx(HEIGHT, rel=0.15)        # the wave it makes: Boussinesq's (Goring's motion)
     assert a2 > 0.7 * a1                                # the far wall sends it back
@@ -59,7 +60,7 @@ def test_the_absorbing_paddle_sends_back_a_tenth_of_a_returning_solitary_wave(ab
 
 def test_the_absorbing_paddle_ends_near_its_rest_position(absorbed):
     """The paddle pushed the wave's volume in and took it back: it ends near where it started (measured
-    -57 mm against a stroke of 206 mm: it also takes back the shelf that trails the wave), inside its
+    -53 mm against a stroke of 206 mm: it also takes back the shelf that trails the wave), inside its
     stroke limit."""
     p = absorbed.model.paddle
     assert abs(p.x) < 0.3 * p.motion.advance and p.x > -p.retreat_limit
