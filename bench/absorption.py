@@ -7,7 +7,7 @@ For each period, three runs of one tank (regular waves from a piston or flap, a 
   (c) no sponge, the rigid paddle (the paper's).
 
 The Goda-Suzuki split of two gauges near the paddle (the first 0.6 h or 0.3 L from it, clear of its
-near field; ``analysis.waves.reflection_two_gauges``' separation) over the last ``--window`` periods gives
+near field; ``analysis.waves.goda_suzuki_split``) over the last ``--window`` periods gives
 complex incident and reflected amplitudes at x = 0; the wave the paddle re-reflects is what (b) and (c)
 send towards the far wall beyond what (a) sends, over what comes back:
 
@@ -35,8 +35,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from taichi_mps.analysis.signals import amplitude_phase  # noqa: E402
-from taichi_mps.analysis.waves import wave_statistics  # noqa: E402
+from taichi_mps.analysis.waves import goda_suzuki_split, wave_statistics  # noqa: E402
 from taichi_mps.theory.waves import group_velocity, wavenumber  # noqa: E402
 
 ap = argparse.ArgumentParser()
@@ -52,15 +51,6 @@ ap.add_argument("--record", type=float, default=None, help="periods of record (d
 ap.add_argument("--window", type=float, default=6.0, help="periods analysed at the record's end")
 ap.add_argument("--threads", type=int, default=2)
 args = ap.parse_args()
-
-
-def complex_amplitudes(t, e1, e2, x1, x2, k, omega):
-    c = []
-    for e in (e1, e2):
-        a, phi = amplitude_phase(t, e, omega)
-        c.append(a * np.exp(-1j * phi))
-    m = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
-    return np.linalg.solve(m, np.array(c))                 # a_I, a_R at x = 0
 
 
 def run(scene: dict, out: Path) -> dict:
@@ -107,7 +97,7 @@ with tempfile.TemporaryDirectory() as tmp:
                 s["sponges"] = [{"side": "right", "length": round(min(wavelength, 0.3 * length), 3), "strength": 10.0}]
             r = run(s, Path(tmp) / f"T{T}_{name}")
             sel = r["t"] >= r["t"][-1] - args.window * T
-            a_i, a_r = complex_amplitudes(r["t"][sel], r["g1"][sel], r["g2"][sel], x1, x2, k, omega)
+            a_i, a_r = goda_suzuki_split(r["t"][sel], r["g1"][sel], r["g2"][sel], x1, x2, k, omega)
             cases[name] = (a_i, a_r, wave_statistics(r["t"], r["g1"], r["t"][-1] - args.window * T, r["t"][-1]))
         ai_a = cases["a"][0]
         rb = abs(cases["b"][0] - ai_a) / abs(cases["b"][1])

@@ -19,11 +19,8 @@ sys.path.insert(0, str(ROOT))
 
 from taichi_mps import Simulation  # noqa: E402
 from taichi_mps.scene_checks.problems import load_scene  # noqa: E402
+from taichi_mps.theory.dam_break import COLUMN_HEIGHT, COLUMN_TAU, FRONT_T, FRONT_Z  # noqa: E402
 
-FRONT_T = [1.19, 1.43, 1.63, 1.83, 1.98, 2.20, 2.32, 2.51, 2.65, 2.83, 2.98, 3.11]
-FRONT_Z = [1.44, 1.67, 1.89, 2.11, 2.33, 2.56, 2.78, 3.00, 3.22, 3.44, 3.67, 3.89]
-COLUMN_TAU = [0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00, 2.21, 2.45, 2.70, 3.06, 3.44, 4.20, 5.25]
-COLUMN = [0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50, 0.44, 0.39, 0.33, 0.28, 0.22, 0.17, 0.11]
 A, G = 0.1, 9.81
 
 ap = argparse.ArgumentParser()
@@ -41,7 +38,7 @@ for dp in args.spacings:
     t = np.asarray(h["t"])
     front = np.interp(FRONT_T, t * math.sqrt(2 * G / A), np.asarray(h["front"]) / A)
     error = front / np.array(FRONT_Z) - 1
-    column = np.interp(COLUMN_TAU, t * math.sqrt(G / A), np.asarray(h["h_wall"]) / (2 * A)) - np.array(COLUMN)
+    column = np.interp(COLUMN_TAU, t * math.sqrt(G / A), np.asarray(h["h_wall"]) / (2 * A)) - np.array(COLUMN_HEIGHT)
     print(f"dp = {dp:g} m, g = {args.gravity:g}: front mean {np.mean(error):+.3f}, largest {np.max(np.abs(error)):.3f}; "
           f"column mean {np.mean(column):+.3f}, largest {np.max(np.abs(column)):.3f} (of 2a)")
     print("  front by T:    " + " ".join(f"{T:.2f}:{e:+.2f}" for T, e in zip(FRONT_T, error)))

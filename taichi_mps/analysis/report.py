@@ -50,7 +50,7 @@ def runup_lines(runup) -> list[str]:
 
 
 def regular_reflection_lines(r) -> list[str]:
-    """The two-gauge reflection coefficient of a regular wave, or why there is none."""
+    """The two-gauge reflection coefficient of a regular wave, or why there is none (of any split)."""
     if "reflection_coefficient" in r:
         return [f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])})"]
     return ["no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
@@ -97,9 +97,7 @@ def irregular_lines(result) -> list[str]:
     if r is None:
         return lines
     if "reflection_coefficient" not in r:
-        lines.append("no reflection coefficient" + (f" from gauges {', '.join(r['gauges'])}" if r["gauges"] else "")
-                     + f": {r['error']}")
-        return lines
+        return lines + regular_reflection_lines(r)
     line = (f"reflection coefficient {r['reflection_coefficient']:.3f} (gauges {', '.join(r['gauges'])}, "
             f"{r['spacing_m']:g} m apart, separating {r['resolved_variance_fraction']:.0%} of the target's variance): "
             f"incident H_m0 = {r['incident_Hm0'] * 1000:.4g} mm")

@@ -122,10 +122,10 @@ class BodyAnalysis(_Result):
     moorings: Optional[dict] = None
     extremes: Optional[dict] = None
     name: str = field(default="", metadata={"json": False})
-    gauges: dict = field(default_factory=dict, metadata={"json": False})   # the run's, for measured heights
 
-    def report_lines(self) -> list[str]:
-        return report.body_lines(self.name, self.to_json(), self.gauges)
+    def report_lines(self, gauges: Optional[dict] = None) -> list[str]:
+        """``gauges``: the run's gauge analyses, for the measured heights beside the tank theory's."""
+        return report.body_lines(self.name, self.to_json(), gauges or {})
 
     def headline_values(self) -> dict:
         """The body's headline numbers as flat ``<body>.<quantity>`` columns (a sweep's row): the steady
@@ -191,11 +191,10 @@ class RunAnalysis(_Result):
     @classmethod
     def from_json(cls, data: Mapping, **extra):
         data = dict(data)
-        if data.get("tank") is not None:
+        if data.get("tank") is not None and not isinstance(data["tank"], TankAnalysis):
             data["tank"] = TankAnalysis.from_json(data["tank"])
         if data.get("bodies") is not None:
-            data["bodies"] = {name: BodyAnalysis.from_json(b, name=name, gauges=data.get("gauges", {}))
-                              for name, b in data["bodies"].items()}
+            data["bodies"] = {name: BodyAnalysis.from_json(b, name=name) for name, b in data["bodies"].items()}
         return super().from_json(data, **extra)
 
     def headline_values(self) -> dict:
@@ -234,7 +233,7 @@ class RunAnalysis(_Result):
         if self.tank is not None:
             return self.tank.report_lines()
         j = self.to_json()
-        bodies = [line for b in (self.bodies or {}).values() for line in b.report_lines()]
+        bodies = [line for b in (self.bodies or {}).values() for line in b.report_lines(self.gauges)]
         if self.wave == "solitary":
             return report.solitary_lines(j) + bodies
         if self.wave == "irregular":

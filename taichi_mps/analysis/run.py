@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import csv
-import json
 import math
 from pathlib import Path
 
@@ -58,7 +57,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> RunAnalysis:
                 result["runup"][g.name] = {"highest": float(edge[i]), "time_of_highest": float(tw[i])}
     if scene.tank.motion is not None and (run_dir / "tank.csv").is_file():
 
-        result["tank"] = analyze_tank(run_dir, scene, start, end).to_json()
+        result["tank"] = analyze_tank(run_dir, scene, start, end)
     if scene.wavemaker is None or not (gauges or runup):
         return _written(result, scene, run_dir)
     if scene.wavemaker.wave == "irregular":
@@ -159,7 +158,6 @@ def _plot_against_theory(run_dir, t, series, gauges, piston, covered=None):
 
 def _written(result: dict, scene, run_dir) -> RunAnalysis:
     """The analysis as :class:`~taichi_mps.analysis.results.RunAnalysis`, its JSON written to ``analysis.json``."""
-    typed = RunAnalysis.from_json(json.loads(json.dumps(result)), gauge_types=tuple(g.type for g in scene.gauges),
-                                  run_dir=str(run_dir))
+    typed = RunAnalysis.from_json(result, gauge_types=tuple(g.type for g in scene.gauges), run_dir=str(run_dir))
     write_json_atomic(Path(run_dir) / "analysis.json", typed.to_json())
     return typed

@@ -112,31 +112,36 @@ def phase_lag(t, eta, reference, omega, t0=None, t1=None) -> float:
     return float(d - math.floor(d + 0.5)) if d - math.floor(d + 0.5) != -0.5 else 0.5
 
 
+def goda_suzuki_split(t, eta1, eta2, x1, x2, k, omega) -> tuple[complex, complex]:
+    """The complex amplitudes ``(a_I, a_R)`` at x = 0 of ``eta = Re[a_I e^{i(omega t - k x)} + a_R e^{i(omega t + k x)}]``
+    from the first harmonics of two gauges over the samples given (Goda & Suzuki 1976)."""
+    c = []
+    for e in (eta1, eta2):
+        amp, phi = amplitude_phase(t, e, omega)
+        c.append(amp * np.exp(-1j * phi))           # A cos(wt - phi) = Re[A e^{-i phi} e^{iwt}]
+    # c_j = a_I e^{-i k x_j} + a_R e^{+i k x_j}
+    M = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
+    a_i, a_r = np.linalg.solve(M, np.array(c))
+    return complex(a_i), complex(a_r)
+
+
 def reflection_two_gauges(t, eta1, eta2, x1, x2, k, omega, t0=None, t1=None) -> dict:
-    """Goda-Suzuki separation at one frequency.  ``eta = Re[a_I e^{i(omega t - k x)} + a_R e^{i(omega t + k x)}]``;
-    ValueError where the gauges' spacing is outside ``GODA_SUZUKI_RANGE`` (modulo half a wavelength)."""
+    """Goda-Suzuki separation at one frequency (:func:`goda_suzuki_split`) over [t0, t1]; ValueError where the
+    gauges' spacing is outside ``GODA_SUZUKI_RANGE`` (modulo half a wavelength)."""
     t = np.asarray(t, float)
     sel = np.isfinite(eta1) & np.isfinite(eta2)
     if t0 is not None:
         sel &= t >= t0
     if t1 is not None:
         sel &= t <= t1
-
-    def complex_amplitude(e):
-        amp, phi = amplitude_phase(t[sel], np.asarray(e)[sel], omega)
-        return amp * np.exp(-1j * phi)               # A cos(wt - phi) = Re[A e^{-i phi} e^{iwt}]
-
     if not sel.any() or t[sel][-1] - t[sel][0] < 2 * math.pi / omega:
         raise ValueError("less than one wave period of record in the window")
-    c1, c2 = complex_amplitude(eta1), complex_amplitude(eta2)
-    # c_j = a_I e^{-i k x_j} + a_R e^{+i k x_j}
-    M = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
     spacing = abs(x2 - x1) * k / (2 * math.pi)      # in wavelengths; |det M| = 2 |sin(k dx)|
     if not GODA_SUZUKI_RANGE[0] <= spacing % 0.5 <= GODA_SUZUKI_RANGE[1]:
         raise ValueError(f"the gauges are {spacing:.3f} wavelengths apart: the two-gauge separation needs "
                          f"{GODA_SUZUKI_RANGE[0]}-{GODA_SUZUKI_RANGE[1]} of a wavelength (modulo a half), "
                          "outside which it is near-singular")
-    a_i, a_r = np.linalg.solve(M, np.array([c1, c2]))
+    a_i, a_r = goda_suzuki_split(t[sel], np.asarray(eta1)[sel], np.asarray(eta2)[sel], x1, x2, k, omega)
     return {"incident_amplitude": float(abs(a_i)), "reflected_amplitude": float(abs(a_r)),
             "reflection_coefficient": float(abs(a_r) / abs(a_i))}
 

@@ -105,7 +105,7 @@ class AbsorbingPaddle(Paddle):
                                             w.hinge_height if w.type == "flap" else None, self.distance)
         self.drift_time = w.absorption_drift_periods * period
         self.mean_time = 0.5 * self.drift_time
-        self.start_time = getattr(motion, "ramp_time", 0.0)
+        self.start_time = motion.ramp_time
 
     def measured_elevation(self) -> float:
         """The surface ``distance`` ahead of the face now, above the still reading (the first one)."""
@@ -137,8 +137,8 @@ class AbsorbingPaddle(Paddle):
         """The module's law: the velocity at the still water level over the step to ``t1``."""
         tr, m = self.transfer, self.motion
         gain = 0.5 * tr.velocity_gain / tr.standing_factor
-        inertia = gain * tr.displacement_coefficient / (tr.omega ** 2 * (t1 - self.time))   # the a_n+1 term's weight
         dt = t1 - self.time
+        inertia = gain * tr.displacement_coefficient / (tr.omega ** 2 * dt)   # the a_n+1 term's weight
         unexplained = eta - self.own_elevation()
         self.mean_unexplained += min(1.0, dt / self.mean_time) * (unexplained - self.mean_unexplained)
         on = min(1.0, t1 / self.start_time) if self.start_time > 0 else 1.0     # absorbing from rest, gently
@@ -174,7 +174,7 @@ class AbsorbingPaddle(Paddle):
                 "paddle_rest_reading": math.nan if self.rest_reading is None else self.rest_reading}
 
     def load_state_dict(self, state: dict):
-        if "paddle_x" in state:
+        if "paddle_x" in state:                      # a checkpoint written without absorption has none
             self.x, self.u, self.time = float(state["paddle_x"]), float(state["paddle_u"]), float(state["paddle_time"])
             self.mean_unexplained = float(state["paddle_mean_unexplained"])
             r = float(state["paddle_rest_reading"])

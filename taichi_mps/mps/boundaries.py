@@ -36,6 +36,13 @@ class Paddle:
         """A new target motion (a changed wave height or period between runs)."""
         self.motion = motion
 
+    def state_dict(self) -> dict:
+        """What a restart needs: nothing, the motion is a function of time."""
+        return {}
+
+    def load_state_dict(self, state: dict):
+        pass
+
     def move_to(self, t: float):
         m = self.motion
         if m.kind == "flap":

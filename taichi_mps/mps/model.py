@@ -259,7 +259,7 @@ class MPSModel:
     def state_dict(self) -> dict:
         """What a restart needs beyond :meth:`state`: the warm start's older pressure and the last step's
         neighbour lists."""
-        paddle = self.paddle.state_dict() if isinstance(self.paddle, AbsorbingPaddle) else {}
+        paddle = self.paddle.state_dict() if self.paddle is not None else {}
         return {"pressure_previous": self.fields.pressure_previous.to_numpy(), **self.cells.state_dict(), **paddle}
 
     def load_state_dict(self, state: dict):
@@ -272,5 +272,5 @@ class MPSModel:
         f.pressure.from_numpy(state["pressure"])
         f.pressure_previous.from_numpy(state.get("pressure_previous", state["pressure"]))
         self.cells.load_state_dict(state)
-        if isinstance(self.paddle, AbsorbingPaddle):
+        if self.paddle is not None:
             self.paddle.load_state_dict(state)

@@ -7,12 +7,10 @@ import numpy as np
 
 from taichi_mps import Simulation
 from taichi_mps.scene_checks.problems import load_scene
+from taichi_mps.theory.dam_break import COLUMN_HEIGHT, COLUMN_TAU
 
 SCENE = Path(__file__).resolve().parents[2] / "scenes" / "dam_break.yaml"
 A, G = 0.1, 9.81                                    # the column of scenes/dam_break.yaml: a wide, 2a high
-#: Martin & Moyce's residual column at the wall, eta / 2a against tau = t sqrt(g / a)
-TAU = [0.56, 0.77, 0.93, 1.08, 1.28, 1.46, 1.66, 1.84, 2.00, 2.21, 2.45, 2.70, 3.06, 3.44, 4.20, 5.25]
-HEIGHT = [0.94, 0.89, 0.83, 0.78, 0.72, 0.67, 0.61, 0.56, 0.50, 0.44, 0.39, 0.33, 0.28, 0.22, 0.17, 0.11]
 #: the mean and largest departure allowed, in units of 2a: measured +0.019 / 0.051 at dp = 0.005 and +0.014 /
 #: 0.045 at dp = 0.0025 (the discretisation moves the mean by 0.005), plus the table's own 0.02 between sources
 MEAN, LARGEST = 0.04, 0.07
@@ -25,7 +23,7 @@ def _column_departure(gravity: float) -> np.ndarray:
     assert sim.run() == "completed"
     h = sim.histories()
     tau = np.asarray(h["t"]) * math.sqrt(G / A)    # the table's scale is the real g's, whatever the run's
-    return np.interp(TAU, tau, np.asarray(h["h_wall"]) / (2 * A)) - np.array(HEIGHT)
+    return np.interp(COLUMN_TAU, tau, np.asarray(h["h_wall"]) / (2 * A)) - np.array(COLUMN_HEIGHT)
 
 
 def test_the_column_at_the_wall_falls_as_martin_and_moyces():
