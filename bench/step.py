@@ -2,9 +2,13 @@
 
 Usage: python bench/step.py [--threads N] [--spacing DP] [--steps N] [--preconditioner jacobi|multigrid]
                             [--scene SCENE.yaml [--set key=value ...] [--skip N]]
+                            [--arch cpu|cuda|vulkan] [--loops serial|cpu|gpu]
 
 With ``--scene`` the scene's own spacing, preconditioner, wave-maker, sponges and bodies are used (``--set``
 overrides as on the CLI; ``--skip`` steps are run untimed first, e.g. to get the waves to a body).
+``--arch`` picks the backend (a missing GPU falls back to the CPU: the first line says which ran) and
+``--loops`` forces a loop policy (taichi_mps/mps/loops.py; default: the backend's own), e.g. ``--loops gpu``
+on a CPU to time the GPU path's loops there.
 """
 import argparse
 import collections
@@ -21,12 +25,15 @@ ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="ja
 ap.add_argument("--scene", help="a scene file instead of the still-water tank")
 ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="scene overrides (with --scene)")
 ap.add_argument("--skip", type=int, default=0, help="untimed steps before the timed ones (with --scene)")
+ap.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
+ap.add_argument("--loops", choices=["serial", "cpu", "gpu"], help="force a loop policy (default: the backend's)")
 args = ap.parse_args()
 
 import taichi as ti  # noqa: E402
 
 from taichi_mps.setup.particles import build_particles  # noqa: E402
 from taichi_mps.run.simulation import init_taichi  # noqa: E402
+from taichi_mps.mps.loops import LoopPolicy  # noqa: E402
 from taichi_mps.mps.model import MPSModel  # noqa: E402
 
 if args.scene:
@@ -35,18 +42,19 @@ if args.scene:
     scene = load_scene(args.scene, parse_set_arguments(args.set))
 else:
     scene = paper_tank(args.spacing, preconditioner=args.preconditioner)
-init_taichi("cpu", args.threads)
+arch = init_taichi(args.arch, args.threads)
 t = time.perf_counter()
 particles = build_particles(scene)
 t_build = time.perf_counter() - t
 t = time.perf_counter()
-model = MPSModel(scene, particles)
+model = MPSModel(scene, particles, loops=LoopPolicy.named(args.loops) if args.loops else None)
 dt = scene.time.dt
 model.step(dt)
 ti.sync()
 t_first = time.perf_counter() - t
 for _ in range(args.skip):
     model.step(dt)
+print(f"arch {arch} (asked {args.arch}), loops {model.loops.name}, {args.threads} threads")
 print(f"particles: {particles.count}; scene build {t_build:.2f} s; model + first step (compile) {t_first:.2f} s")
 
 phases = collections.OrderedDict((k, 0.0) for k in
@@ -70,7 +78,7 @@ def staged_step():
     timed("neighbours+density", model.cells.update)
     timed("surface", model.surface.update)
     timed("assembly", lambda: model.operators.assemble(None, dt))
-    timed("groups", model.equation.pin)
+    timed("groups", model.grounding.pin)
     its, _ = timed("cg", model.operators.solve)
     iterations += its
     timed("correction", lambda: (model.correction.dummies(), model.correction.gradient(), model.correction.correct_by(dt)))
@@ -113,7 +121,7 @@ def timing(name, fn):
 
 
 launches = [(model, "predict", "predict (sponges, explicit, neighbours, density, surface, row sizes)"),
-            (model.equation, "fill_rows", "PPE fill"), (model.equation, "pin", "singular groups"),
+            (model.equation, "fill_rows", "PPE fill"), (model.grounding, "pin", "singular groups"),
             (model.pcg, "start_alone", "CG start"),
             (model, "finish", "finish (gradient, correction, collisions, checks)")]
 if model.paddle is not None:

@@ -20,7 +20,8 @@ from taichi_mps.expectations.bodies import body_theory
 from taichi_mps.expectations.hydrostatics import default_added_mass, equilibrium_heel, hydrostatics
 from taichi_mps.expectations.tank import linear_response
 from taichi_mps.io.run_dir import SCENE_FILE
-from taichi_mps.mps.model import PARALLEL_THRESHOLD, field_bytes_per_particle
+from taichi_mps.mps.loops import PARALLEL_THRESHOLD
+from taichi_mps.mps.model import field_bytes_per_particle
 from taichi_mps.mps.operators import LatticeConstants
 from taichi_mps.mps.rigid_body import mooring_matrices, spec_mooring_matrices, start_body
 from taichi_mps.run.simulation import Simulation, init_taichi
@@ -109,7 +110,10 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster), "
                        "e.g. --scheduler tcp://127.0.0.1:8786")
     sweep.add_argument("--threads", type=_positive_int, default=1, help="Taichi threads per variant (default 1)")
-    sweep.add_argument("--workers", type=_positive_int, help="local workers (default: cores // threads)")
+    sweep.add_argument("--workers", type=_positive_int,
+                       help="local workers (default: cores // threads; with a GPU --arch, the GPUs: default 1)")
+    sweep.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu",
+                       help="every variant's Taichi backend (default cpu); a GPU variant holds a Dask resource GPU")
     sweep.add_argument("--resume", action="store_true", help="continue interrupted variants from their checkpoints")
     render = command("render", help="re-render frames, video and plots of a run from its snapshots")
     render.add_argument("run_dir")
@@ -546,7 +550,7 @@ def cmd_sweep(args) -> int:
         print("error: sweep needs Dask: pip install 'taichi_mps[sweep]'", file=sys.stderr)
         return EXIT_INVALID
     result = run_sweep(args.scene, args.set_range, parse_set_arguments(args.overrides), args.out, args.scheduler,
-                       args.threads, args.workers, args.resume)
+                       args.threads, args.workers, args.resume, arch=args.arch)
     failed = [v for v in result["variants"] if v["status"] != "completed"]
     print(f"sweep of {result['key']}: {len(result['variants']) - len(failed)} of {len(result['variants'])} completed")
     return EXIT_OK if not failed else EXIT_DIVERGED

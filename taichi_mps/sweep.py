@@ -91,14 +91,15 @@ def _previous_run(out: Path, parameters: dict) -> Optional[str]:
 
 
 def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, resume: bool,
-                 parameters: Optional[dict] = None) -> dict:
+                 parameters: Optional[dict] = None, arch: str = "cpu") -> dict:
     """One variant (runs on a Dask worker): with ``resume``, reuse a completed run of the same resolved
     scene (``parameters``) and continue an unfinished one; otherwise run afresh."""
     out = Path(out_dir)
     previous = _previous_run(out, parameters) if resume and parameters is not None else None
     if previous == "completed":
         return {"run_dir": out_dir, "status": "completed", "skipped": True}
-    cmd = [sys.executable, "-m", "taichi_mps", "run", scene_path, "--no-frames", "--quiet", "--threads", str(threads)]
+    cmd = [sys.executable, "-m", "taichi_mps", "run", scene_path, "--no-frames", "--quiet", "--threads", str(threads),
+           "--arch", arch]
     for k, v in overrides.items():
         cmd += ["--set", f"{k}={v}"]
     if previous is not None and (out / "checkpoints" / "latest.npz").is_file():
@@ -117,8 +118,12 @@ def _run_variant(scene_path: str, overrides: dict, out_dir: str, threads: int, r
 
 def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] = None, out: Optional[Path] = None,
               scheduler: Optional[str] = None, threads: int = 1, workers: Optional[int] = None,
-              resume: bool = False, echo: bool = True) -> dict:
-    """Run every variant of ``set_range`` (with the fixed ``overrides``) and gather the analyses."""
+              resume: bool = False, echo: bool = True, arch: str = "cpu") -> dict:
+    """Run every variant of ``set_range`` (with the fixed ``overrides``) and gather the analyses.
+
+    ``arch``: every variant's backend. On a GPU backend each variant holds one Dask resource ``GPU``: a
+    local cluster gets one worker with one GPU unless ``workers`` says how many GPUs there are, and the
+    workers of a ``scheduler`` must be started with ``--resources GPU=1`` for each GPU they own."""
     overrides = dict(overrides or {})
     key, values = parse_range(set_range)
     scene_path = str(Path(scene_path).resolve())
@@ -130,18 +135,23 @@ def run_sweep(scene_path: str | Path, set_range: str, overrides: Optional[dict] 
 
     from dask.distributed import Client, LocalCluster, as_completed  # noqa: PLC0415
 
+    on_gpu = arch != "cpu"
     cluster = None
     if scheduler:
         client = Client(scheduler)
     else:
-        n = workers or max(1, (os.cpu_count() or 1) // max(1, threads))
+        if on_gpu:
+            n, extra = workers or 1, {"resources": {"GPU": 1}}
+        else:
+            n, extra = workers or max(1, (os.cpu_count() or 1) // max(1, threads)), {}
         cluster = LocalCluster(n_workers=min(n, len(values)), threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address=None, **extra)
         client = Client(cluster)
     try:
         futures = {client.submit(_run_variant, scene_path, {**overrides, key: v}, d, threads, resume,
-                                 scenes[v].model_dump(mode="json"), key=f"variant-{variant_name(key, v)}",
-                                 pure=False): (v, d) for v, d in variants}
+                                 scenes[v].model_dump(mode="json"), arch, key=f"variant-{variant_name(key, v)}",
+                                 pure=False, resources={"GPU": 1} if on_gpu else None): (v, d)
+                   for v, d in variants}
         if echo:
             print(f"sweep of {key}: {len(values)} variants on {len(client.scheduler_info()['workers'])} workers",
                   file=sys.stderr, flush=True)

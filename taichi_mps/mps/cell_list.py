@@ -8,6 +8,7 @@ import numpy as np
 import taichi as ti
 
 from taichi_mps.geometry.lattice import DUMMY
+from taichi_mps.mps.counting_sort import counting_for
 from taichi_mps.mps.operators import kernel_weight
 
 
@@ -36,6 +37,7 @@ class CellList:
         self.cell_sorted = ti.field(ti.i32, self.n)
         self.neighbour = ti.field(ti.i32, (self.n, max_neighbours))
         self.neighbour_count = ti.field(ti.i32, self.n)
+        self.counting = counting_for(fields.loops, ncell)
 
     @ti.func
     def cell_index(self, p):
@@ -64,19 +66,9 @@ class CellList:
 
     @ti.func
     def sort_into_cells(self):
-        """Counting sort: serial prefix sum and serial scatter, so the order within a cell is the
-        particle order (deterministic neighbour lists)."""
-        ti.loop_config(serialize=True)
-        for c in range(self.ncx * self.ncy):
-            if c == 0:
-                self.cell_start[0] = 0
-            self.cell_start[c + 1] = self.cell_start[c] + self.cell_count[c]
-            self.cell_count[c] = 0
-        ti.loop_config(serialize=True)
-        for i in range(self.n):
-            c = self.cell_of[i]
-            self.cell_sorted[self.cell_start[c] + self.cell_count[c]] = i
-            self.cell_count[c] += 1
+        """Counting sort of the particles by cell (:mod:`taichi_mps.mps.counting_sort`): within a cell in
+        particle order, so the neighbour lists come out the same on every backend."""
+        self.counting.sort(self.n, self.cell_of, self.cell_count, self.cell_start, self.cell_sorted)
 
     @ti.func
     def build_neighbour_lists(self):

@@ -12,13 +12,15 @@ import taichi as ti
 class ParticleFields:
     """Positions, velocities, kinds and the scalar fields of the step, for ``n`` particles.
 
-    ``serial``: every loop runs serially (small models, ``--deterministic``); ``streaming_serial``: the
-    loops that only stream memory (axpy, dot products, copies) do, which is faster on a CPU."""
+    ``loops``: the model's :class:`~taichi_mps.mps.loops.LoopPolicy`; its ``serial`` (every loop runs
+    serially) and ``streaming_serial`` (the loops that only stream memory do) are copied here, as every
+    component's loops read them."""
 
-    def __init__(self, particles, serial: bool, streaming_serial: bool):
+    def __init__(self, particles, loops):
         self.n = n = particles.kind.size
-        self.serial = serial
-        self.streaming_serial = streaming_serial
+        self.loops = loops
+        self.serial = loops.serial
+        self.streaming_serial = loops.streaming_serial
         self.position = ti.Vector.field(2, ti.f64, n)
         self.position_n = ti.Vector.field(2, ti.f64, n)
         self.velocity = ti.Vector.field(2, ti.f64, n)

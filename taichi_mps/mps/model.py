@@ -32,7 +32,9 @@ from taichi_mps.mps.correction import PressureCorrection
 from taichi_mps.mps.explicit import ExplicitStage
 from taichi_mps.mps.fields import ParticleFields
 from taichi_mps.mps.free_surface import FreeSurface
+from taichi_mps.mps.grounding import grounding_for
 from taichi_mps.mps.guard import DivergenceGuard
+from taichi_mps.mps.loops import LoopPolicy
 from taichi_mps.mps.multigrid import CellMultigrid
 from taichi_mps.mps.operator_access import ModelOperators
 from taichi_mps.mps.operators import DIM, LatticeConstants
@@ -50,11 +52,6 @@ MAX_NEIGHBOURS = 48
 MATRIX_ENTRIES_PER_PARTICLE = 32
 #: the square lattice's neighbours within re = 2.3 dp, for which the two capacities above are sized
 REFERENCE_LATTICE_NEIGHBOURS = 20
-#: particle count from which kernels run their loops in parallel on a CPU (on a GPU they always do)
-PARALLEL_THRESHOLD = 30000
-#: on a CPU, run the streaming loops (axpy, dot products, restriction, prolongation) serially even above
-#: PARALLEL_THRESHOLD: a serial pass over 137,000 doubles takes ~60 us, a parallel one ~200 us (dispatch)
-SERIAL_STREAMING_LOOPS_ON_CPU = True
 
 
 def list_capacities(lattice_neighbours: int = REFERENCE_LATTICE_NEIGHBOURS) -> tuple[int, int]:
@@ -78,7 +75,8 @@ def field_bytes_per_particle(lattice_neighbours: int = REFERENCE_LATTICE_NEIGHBO
 class MPSModel:
     """The components of one scene's step, allocated once, and the step that runs them."""
 
-    def __init__(self, scene: Scene, particles: ParticleSet, serial=None):
+    def __init__(self, scene: Scene, particles: ParticleSet, loops: Optional[LoopPolicy] = None):
+        """``loops``: how the loops run (default :meth:`LoopPolicy.for_backend` of the running backend)."""
         self.scene, self.particles = scene, particles
         d, dp = scene.discretisation, scene.spacing
         self.dp, self.re = dp, scene.cutoff_radius
@@ -91,9 +89,12 @@ class MPSModel:
         half_row = 0.5 * dp * (1.0 if cell is None else cell[1])
         rho, g = scene.physics.density, scene.physics.gravity
         self.n = n = particles.kind.size
-        on_cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
-        self.serial = bool(serial) if serial is not None else (on_cpu and n < PARALLEL_THRESHOLD)
-        self.fields = f = ParticleFields(particles, self.serial, self.serial or (SERIAL_STREAMING_LOOPS_ON_CPU and on_cpu))
+        if loops is None:
+            on_cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
+            loops = LoopPolicy.for_backend("cpu" if on_cpu else "gpu", n)
+        self.loops = loops
+        self.serial = loops.serial
+        self.fields = f = ParticleFields(particles, loops)
 
         nl, reach = boundary_layers(d.re_ratio), piston_reach(scene)
         x0, y0 = -(nl + reach + 1) * dp, -(nl + 1) * dp
@@ -130,6 +131,7 @@ class MPSModel:
         self.matrix = CsrMatrix(f, n * entries)
         self.equation = PressureEquation(f, self.cells, self.surface, self.matrix, c.n0, self.re, rho, d.gamma,
                                          c.laplacian_scale, half_row, d.surface_beta * c.n0)
+        self.grounding = grounding_for(loops, f, self.matrix)
         self.pcg = PCG(f, self.matrix, scene.solver.max_iterations)
         self.mg = None
         if scene.solver.preconditioner == "multigrid":
@@ -175,7 +177,7 @@ class MPSModel:
         """Serial models: fill the PPE, pin ungrounded unknowns, start CG; returns (||b||, pinned, then the
         CG status) from one launch; a parallel model launches the three in turn."""
         self.equation.fill(dt)
-        pinned = self.equation.pin_ungrounded()
+        pinned = self.grounding.pin_ungrounded()
         bnorm = self.pcg.start(tolerance)
         return bnorm, ti.cast(pinned, ti.f64), self.pcg.scalar[1], self.pcg.scalar[4], self.pcg.scalar[5]
 
@@ -207,7 +209,7 @@ class MPSModel:
             self.last_floating_groups = int(pinned)
         else:
             self.equation.fill_rows(dt)
-            self.last_floating_groups = self.equation.pin()
+            self.last_floating_groups = self.grounding.pin()
             bnorm = self.pcg.start_alone(tolerance)
         self.last_cg_iterations, self.last_cg_residual = self.pcg.solve(bnorm, tolerance, started)
         speed, overflow, off_grid, escaped = self.finish(dt, self.collisions.restitution,

@@ -61,10 +61,6 @@ OVERCORRECTION = 1.8
 MIN_CELLS = 16
 
 
-#: levels with fewer cells run their loops serially (a parallel dispatch costs more than the work)
-SERIAL_CELLS = 8192
-
-
 #: the 3 x 3 stencil's centre entry
 CENTRE = 4
 
@@ -239,10 +235,22 @@ class CellLevels:
                 self.gauss_seidel_update(l, self.colour_cell(l, colour, j), 0)
 
     @ti.func
+    def coarsest_colours_static(self):
+        """The coarsest level where every level runs in parallel: from zero, COARSEST_GS_PAIRS forward +
+        backward four-colour sweeps."""
+        l = ti.static(self.levels - 1)
+        ti.loop_config(serialize=self.level_serial[l])
+        for c in range(ti.static(self.shape[l][0] * self.shape[l][1])):
+            self.zero_correction(l, c)
+        for _ in ti.static(range(COARSEST_GS_PAIRS)):
+            self.gauss_seidel_colours_static(l, False)
+            self.gauss_seidel_colours_static(l, True)
+
+    @ti.func
     def cell_hierarchy(self):
         """The levels above ``first_serial_level`` unrolled into parallel loops (none on a CPU), the rest as
         one serial task."""
-        first = ti.static(self.first_serial_level)
+        first = ti.static(min(self.first_serial_level, self.levels - 1))
         for l in ti.static(range(first)):
             n = ti.static(self.shape[l][0] * self.shape[l][1])
             ti.loop_config(serialize=self.level_serial[l])
@@ -253,10 +261,12 @@ class CellLevels:
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(n):
                 self.restrict_residual(l, c)
-        if ti.static(first < self.levels):
+        if ti.static(self.first_serial_level < self.levels):
             ti.loop_config(serialize=True)
             for _ in range(1):
                 self.cell_hierarchy_serial(first)
+        else:
+            self.coarsest_colours_static()
         for k in ti.static(range(first)):
             l = ti.static(first - 1 - k)
             n = ti.static(self.shape[l][0] * self.shape[l][1])
@@ -346,7 +356,8 @@ class CellMultigrid(CellLevels):
         self.has_far_pair = ti.field(ti.i32, self.n)
         self.serial = fields.serial
         self.streaming_serial = fields.streaming_serial
-        self.level_serial = [fields.streaming_serial or nx * ny < SERIAL_CELLS for nx, ny in self.shape]
+        #: a level runs serially where the streaming loops do (a CPU) or below the policy's serial_cells
+        self.level_serial = [fields.streaming_serial or nx * ny < fields.loops.serial_cells for nx, ny in self.shape]
         #: levels from this one down run serially (levels only shrink), as one task with a run-time level
         #: loop; the levels above it (none on a CPU) are unrolled into parallel loops
         self.first_serial_level = self.level_serial.index(True) if True in self.level_serial else self.levels
@@ -405,11 +416,12 @@ class CellMultigrid(CellLevels):
             ti.loop_config(serialize=self.level_serial[l])
             for c in range(ti.static(self.shape[l][0] * self.shape[l][1])):
                 self.galerkin_restrict(l, c)
-        ti.loop_config(serialize=True)
-        for _ in range(1):
-            for l in range(first, self.levels - 1):
-                for c in range(self.level_cells(l)):
-                    self.galerkin_restrict(l, c)
+        if ti.static(first < self.levels - 1):
+            ti.loop_config(serialize=True)
+            for _ in range(1):
+                for l in range(first, self.levels - 1):
+                    for c in range(self.level_cells(l)):
+                        self.galerkin_restrict(l, c)
         # the inverse diagonals, and the box of the finest level's occupied cells (a loop of no atomic
         # contention where streaming loops are serial, as on a CPU)
         self.box[0] = nx1
@@ -432,7 +444,12 @@ class CellMultigrid(CellLevels):
                 ti.atomic_max(self.box[3], c % ny1)
                 ti.atomic_min(self.column_first[c // ny1], c % ny1)
                 ti.atomic_max(self.column_last[c // ny1], c % ny1)
-        # a coarse column's rows: those its two child columns' rows fall in
+        # a coarse column's rows: those its two child columns' rows fall in (only the serial levels read them)
+        if ti.static(self.first_serial_level < self.levels):
+            self.coarse_column_rows()
+
+    @ti.func
+    def coarse_column_rows(self):
         ti.loop_config(serialize=True)
         for _ in range(1):
             for l in range(self.levels - 1):

@@ -50,6 +50,8 @@ class PCG:
         self.n = n = fields.n
         self.serial = fields.serial
         self.streaming_serial = fields.streaming_serial
+        #: iterations between residual checks with a global preconditioner (the loop policy's)
+        self.check_every = fields.loops.cg_check_every
         self.is_unknown = fields.is_unknown
         self.pressure = fields.pressure
         self.pressure_previous = fields.pressure_previous
@@ -187,8 +189,10 @@ class PCG:
 
     # ------------------------------------------------------------------ global: two halves an iteration
     @ti.func
-    def matrix_half(self):
-        """First half of an iteration: Ap, alpha, x += alpha p, r -= alpha Ap."""
+    def matrix_half(self, max_iterations):
+        """First half of an iteration: Ap, alpha, x += alpha p, r -= alpha Ap; nothing changes once CG has
+        converged, broken down or run ``max_iterations`` (so a launch may hold more iterations than run)."""
+        active = self.scalar[4] == 0.0 and self.scalar[5] < max_iterations
         pAp = 0.0
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
@@ -196,10 +200,10 @@ class PCG:
                 ap = self.A.row_times(self.p, i)
                 self.Ap[i] = ap
                 pAp += self.p[i] * ap
-        if pAp <= 0.0:
+        if active and pAp <= 0.0:
             self.scalar[4] = 2.0
         alpha = 0.0
-        if self.scalar[4] == 0.0:
+        if active and self.scalar[4] == 0.0:
             alpha = self.scalar[0] / pAp
         rr = 0.0
         ti.loop_config(serialize=self.streaming_serial)
@@ -209,7 +213,7 @@ class PCG:
                 r = self.r[i] - alpha * self.Ap[i]
                 self.r[i] = r
                 rr += r * r
-        if self.scalar[4] == 0.0:
+        if active and self.scalar[4] == 0.0:
             self.scalar[1] = rr
             self.scalar[5] += 1.0
             if rr <= self.scalar[2]:
@@ -227,8 +231,8 @@ class PCG:
                 self.p[i] = self.z[i] + beta * self.p[i]
 
     @ti.kernel
-    def matrix_step(self):
-        self.matrix_half()
+    def matrix_step(self, max_iterations: ti.i32):
+        self.matrix_half(max_iterations)
 
     @ti.kernel
     def precondition_step(self):
@@ -240,7 +244,7 @@ class PCG:
         go = 1
         while go == 1:
             self.precondition_half()       # the first: p = z = M^-1 r0 (start left p = 0)
-            self.matrix_half()
+            self.matrix_half(max_iterations)
             go = 1 if self.scalar[4] == 0.0 and self.scalar[5] < max_iterations else 0
         return self.scalar[1], self.scalar[4], self.scalar[5]
 
@@ -276,8 +280,19 @@ class PCG:
             if self.serial:
                 return self._result(self.global_solve_serial(max_it), bnorm)
             self.precondition_step()       # p = z = M^-1 r0 (start left p = 0)
+            if self.check_every > 1:
+                # launches queue on a GPU without waiting; only reading the status waits for the device.
+                # The iterations past convergence change nothing (matrix_half), so the pressures and the
+                # count are those of checking after each
+                while True:
+                    for _ in range(self.check_every):
+                        self.matrix_step(max_it)
+                        self.precondition_step()
+                    status = self.status()
+                    if status[1] != 0.0 or status[2] >= max_it:
+                        return self._result(status, bnorm)
             while True:
-                self.matrix_step()
+                self.matrix_step(max_it)
                 status = self.status()
                 if status[1] != 0.0 or status[2] >= max_it:
                     return self._result(status, bnorm)

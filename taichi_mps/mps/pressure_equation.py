@@ -1,5 +1,4 @@
-"""The pressure Poisson equation (eq. 12) as a packed CSR matrix, and the pinning of unknowns with no path to
-a Dirichlet row.
+"""The pressure Poisson equation (eq. 12) as a packed CSR matrix (its ungrounded unknowns: :mod:`taichi_mps.mps.grounding`).
 
 ``-lap(P) = -[(1 - gamma) rho / dt div(u*) - gamma rho / dt^2 (n* - n0) / n0]`` for each unknown, with
 eq. 9's Laplacian normalised on the lattice (docs/method/mps-step.md). The matrix is symmetric; its rows
@@ -10,6 +9,7 @@ import taichi as ti
 
 from taichi_mps.errors import DivergenceError
 from taichi_mps.geometry.lattice import DUMMY, FIRST_BODY, FLUID
+from taichi_mps.mps.counting_sort import counting_for
 from taichi_mps.mps.operators import DIM, kernel_weight_from, laplacian_weight_from, pair_reciprocals
 
 
@@ -79,7 +79,7 @@ class CsrMatrix:
 
 @ti.data_oriented
 class PressureEquation:
-    """Fills :class:`CsrMatrix` with eq. 12 at the temporary positions, and pins ungrounded unknowns."""
+    """Fills :class:`CsrMatrix` with eq. 12 at the temporary positions."""
 
     def __init__(self, fields, cells, surface, matrix: CsrMatrix, n0: float, re: float, rho: float, gamma: float,
                  laplacian_scale: float, half_row: float, surface_high: float):
@@ -101,7 +101,7 @@ class PressureEquation:
         self.laplacian_scale = laplacian_scale
         self.half_row = half_row
         self.surface_high = surface_high
-        self.grounded = ti.field(ti.i32, self.n)
+        self.counting = counting_for(fields.loops, self.n)
 
     @ti.func
     def count_entries(self):
@@ -114,11 +114,7 @@ class PressureEquation:
                     if self.is_unknown[self.neighbour[i, k]] == 1:
                         m += 1
             self.A.matrix_len[i] = m
-        ti.loop_config(serialize=True)
-        for i in range(self.n):
-            if i == 0:
-                self.A.row_start[0] = 0
-            self.A.row_start[i + 1] = self.A.row_start[i] + self.A.matrix_len[i]
+        self.counting.exclusive_sum(self.A.matrix_len, self.A.row_start)
 
     @ti.func
     def in_divergence(self, i, j, kind_j) -> ti.i32:
@@ -240,43 +236,6 @@ class PressureEquation:
             if self.is_unknown[i] == 0 and self.kind[i] != DUMMY:
                 self.pressure[i] = 0.0
 
-    @ti.func
-    def pin_ungrounded(self):
-        """Makes the PPE definite where a group of unknowns has no Dirichlet neighbour (fluid sealed
-        from the surface): their diagonal grows by 1e-3, which pins the group's pressure near 0 offset.
-        Returns the number of unknowns pinned.
-
-        An unknown is *grounded* when its row has a Dirichlet weight or a grounded column.  Serial sweeps
-        over the rows, alternately forward and backward in memory order, mark a row grounded as soon as
-        one of its columns is, so one sweep carries the mark along every chain of increasing (or
-        decreasing) index at once, and rows already marked are skipped.  A tank's fluid, grounded at its
-        surface, is marked in one or two sweeps, and a last sweep that marks nothing ends the loop."""
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.n):
-            self.grounded[i] = 0
-            if self.is_unknown[i] == 1 and self.A.dirichlet_weight[i] > 1e-12 * self.A.diag[i]:
-                self.grounded[i] = 1
-        marked = 1
-        sweep = 0
-        while marked > 0:                  # the loops nested in a while run serially
-            marked = 0
-            for k in range(self.n):
-                i = k if sweep % 2 == 0 else self.n - 1 - k
-                if self.is_unknown[i] == 1 and self.grounded[i] == 0:
-                    for m in range(self.A.row_start[i], self.A.row_start[i + 1]):
-                        if self.grounded[self.A.col[m]] == 1:
-                            self.grounded[i] = 1
-                            marked += 1
-                            break
-            sweep += 1
-        pinned = 0
-        ti.loop_config(serialize=self.serial)
-        for i in range(self.n):
-            if self.is_unknown[i] == 1 and self.grounded[i] == 0:
-                self.A.diag[i] *= 1.0 + 1e-3
-                pinned += 1
-        return pinned
-
     @ti.kernel
     def count(self) -> ti.i32:
         """:meth:`count_entries` in a launch of its own; returns the off-diagonal entries."""
@@ -288,7 +247,3 @@ class PressureEquation:
         """:meth:`fill` in a launch of its own."""
         self.fill(dt)
 
-    @ti.kernel
-    def pin(self) -> ti.i32:
-        """:meth:`pin_ungrounded` in a launch of its own."""
-        return self.pin_ungrounded()

@@ -29,6 +29,7 @@ from taichi_mps.analysis.run import analyze_run
 from taichi_mps.errors import ConfigError, DivergenceError
 from taichi_mps.io import run_dir
 from taichi_mps.io.files import write_json_atomic, write_text_atomic
+from taichi_mps.mps.loops import LoopPolicy
 from taichi_mps.mps.model import MPSModel
 from taichi_mps.run import checkpoint, frontend_cache
 from taichi_mps.run.log import RunLog
@@ -98,7 +99,7 @@ class Simulation:
 
     def __init__(self, scene: Scene, out_dir: Optional[str | Path] = None, arch: str = "cpu",
                  threads: Optional[int] = None, echo: bool = False, deterministic: bool = False,
-                 resume: bool = False, frames: bool = True, overwrite: bool = False):
+                 resume: bool = False, frames: bool = True, overwrite: bool = False, loops: Optional[str] = None):
         self.scene = scene
         if out_dir is not None:
             if resume:
@@ -116,8 +117,11 @@ class Simulation:
         self._generation = _generation
         self._settings = (arch, threads)
         self.particles = build_particles(scene)
-        # deterministic: every loop (reductions included) runs serially, in particle order
-        self.model = MPSModel(scene, self.particles, serial=True if deterministic else None)
+        # deterministic: every loop (reductions included) runs serially, in particle order; ``loops`` names
+        # a policy to force (``gpu`` on a CPU: how the tests check the GPU path's loops)
+        policy = (LoopPolicy.named(loops) if loops is not None
+                  else LoopPolicy.for_backend(self.arch, self.particles.kind.size, deterministic))
+        self.model = MPSModel(scene, self.particles, loops=policy)
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
         self.out_dir = Path(out_dir) if out_dir is not None else None
@@ -127,6 +131,9 @@ class Simulation:
         if self.arch != arch:
             self.warnings.insert(0, f"arch = {arch!r}: not available on this machine; Taichi fell back to "
                                     f"{self.arch!r}, so this run's timings are the {self.arch.upper()}'s")
+        if deterministic and self.arch != "cpu":
+            self.warnings.insert(0, f"--deterministic on {self.arch!r}: every loop runs on one GPU thread, far "
+                                    "slower than the CPU; bit-identical runs are a CPU feature")
         self.diagnosis: Optional[str] = None
         self.runlog = RunLog(self.warnings, echo)
         self.callbacks: list[tuple[Callable, int]] = []

@@ -84,6 +84,7 @@ def run_summary(sim) -> dict:
             "arch_requested": sim.arch_requested,
             "threads": sim.threads,
             "serial_loops": model.serial,
+            "loops": model.loops.name,
             "deterministic": sim.deterministic,
             "taichi_version": ".".join(map(str, ti.__version__)),
         },

@@ -184,13 +184,15 @@ def test_parallel_loops_give_the_serial_step(preconditioner):
     what the tolerance allows (1e-8 of the pressure equation's right-hand side)."""
     from taichi_mps.setup.particles import build_particles
     from taichi_mps.run.simulation import init_taichi
+    from taichi_mps.mps.loops import LoopPolicy
     from taichi_mps.mps.model import MPSModel
 
     scene = load_scene("scenes/dam_break.yaml", overrides={"solver.preconditioner": preconditioner})
     init_taichi("cpu")
     runs = []
     for variant in ("serial", "parallel") + (("parallel, finest cell level unrolled",) if preconditioner == "multigrid" else ()):
-        model = MPSModel(scene, build_particles(scene), serial=variant == "serial")
+        model = MPSModel(scene, build_particles(scene),
+                         loops=LoopPolicy.serial_cpu() if variant == "serial" else LoopPolicy.parallel_cpu())
         if variant.endswith("unrolled"):
             mg = model.mg
             assert mg.hierarchy_serial and mg.levels > 2

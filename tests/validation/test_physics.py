@@ -8,6 +8,7 @@ import scipy.sparse.linalg as spla
 from helpers import box_scene
 from taichi_mps.scene.schema import Body
 from taichi_mps.geometry.lattice import FLUID
+from taichi_mps.mps.grounding import LabelGrounding, SweepGrounding
 from taichi_mps.run.simulation import Simulation
 
 
@@ -127,11 +128,13 @@ def test_pcg_matches_scipy_on_the_still_water_system():
     assert np.linalg.norm(x - ref) / np.linalg.norm(ref) < 1e-5
 
 
-def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_component():
-    """MPSModel.pin_floating_groups against scipy's connected components: the still-water tank's unknowns
-    cut by three strips wider than re into six pieces, Dirichlet weights kept on a few rows only (the
-    first, the last and a middle row of some pieces, so the marks must travel both ways in memory
-    order); exactly the pieces without one are pinned, their diagonal grown by 1e-3 and no other."""
+@pytest.mark.parametrize("search", [SweepGrounding, LabelGrounding])
+def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_component(search):
+    """Both grounding searches (the CPU's sweeps, the GPU's label propagation) against scipy's connected
+    components: the still-water tank's unknowns cut by three strips wider than re into six pieces,
+    Dirichlet weights kept on a few rows only (the first, the last and a middle row of some pieces, so
+    the marks must travel both ways in memory order); exactly the pieces without one are pinned, their
+    diagonal grown by 1e-3 and no other."""
     import scipy.sparse.csgraph as csgraph
 
     scene, model, A, _, unknown = _still_water_system()
@@ -152,14 +155,16 @@ def test_unknowns_cut_off_from_every_dirichlet_row_are_pinned_component_by_compo
     model.fields.is_unknown.from_numpy(kept.astype(np.int32))
     model.matrix.dirichlet_weight.from_numpy(weight)
     diagonal = model.matrix.diag.to_numpy()
-    pinned = model.equation.pin()
+    grounding = search(model.fields, model.matrix)
+    pinned = grounding.pin()
     expected = np.isin(label, label[np.isin(rows, seeds)], invert=True)
     assert pinned == expected.sum() > 0
     grown = np.flatnonzero(model.matrix.diag.to_numpy() != diagonal)
     np.testing.assert_array_equal(grown, rows[expected])
     np.testing.assert_allclose(model.matrix.diag.to_numpy()[grown], diagonal[grown] * (1 + 1e-3), rtol=1e-15)
+    np.testing.assert_array_equal(np.flatnonzero(grounding.grounded_unknowns()), rows[~expected])
     model.matrix.dirichlet_weight.from_numpy(np.zeros(model.n))
-    assert model.equation.pin() == kept.sum()                # no Dirichlet row: all of them
+    assert grounding.pin() == kept.sum()                     # no Dirichlet row: all of them
 
 
 def test_matrix_product_is_the_assembled_matrix_on_rows_of_either_parity():
