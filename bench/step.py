@@ -103,6 +103,8 @@ for _ in range(args.steps):
     model.step(dt)
 ti.sync()
 print(f"model.step (the fused kernels a run launches): {(time.perf_counter() - t) / args.steps * 1e3:.2f} ms/step")
+if hasattr(model.grounding, "rounds"):
+    print(f"grounding: {model.grounding.rounds} rounds of label propagation (the last step)")
 
 # The same fused step, each of its launches timed alone (wrapped in syncs).  This host's timings are noisy
 # (a launch's median is 1.3-1.5x its fastest call), so each launch reports its fastest and median call.
