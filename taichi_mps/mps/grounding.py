@@ -10,12 +10,16 @@ same grounded set:
   order, mark a row grounded as soon as one of its columns is, so a sweep carries the mark along every
   chain of increasing (or decreasing) index at once; a tank's fluid is marked in one or two sweeps, and a
   last sweep that marks nothing ends the search.
-* :class:`LabelGrounding` (a GPU): parallel min-label propagation with shortcutting. Each unknown starts
-  with its own index as label, a grounded one with -1; a round takes, for every unknown, the least label of
-  its row's columns, then the label of the unknown its label names. A label is always -1 or an unknown of
-  the same connected group, and labels only fall, so the rounds end; when one changes nothing, every label is
-  constant over its group, so -1 exactly on the groups that hold a grounded row. The shortcut carries a label
-  along a chain in a number of rounds that grows about with the logarithm of its length.
+* :class:`LabelGrounding` (a GPU): parallel min-label propagation with shortcutting. Unknown ``i`` starts
+  with label ``n - 1 - i`` (naming unknown ``i``), a grounded one with -1; a round takes, for every
+  unknown, the least label of its row's columns, then the label of the unknown its label names. A label is
+  always -1 or names an unknown of the same connected group, and labels only fall, so the rounds end; when
+  one changes nothing, every label is constant over its group, so -1 exactly on the groups that hold a
+  grounded row. The shortcut carries a label along a chain in a number of rounds that grows about with the
+  logarithm of its length. Labels count down from the last index because the water is laid out column by
+  column from the bottom up: the least label near a particle then names one above it, toward the free
+  surface where the grounded rows are, and the -1 comes down the shortcuts. On the paper-size still-water
+  tank that takes 8 rounds; labels counting up (naming particles below) took 32 (docs/performance.md).
 """
 import taichi as ti
 
@@ -103,8 +107,8 @@ class LabelGrounding:
 
     @ti.func
     def round(self) -> ti.i32:
-        """One round: each unknown's label to its columns' least, then to its label's label; returns the
-        labels changed."""
+        """One round: each unknown's label to its columns' least, then to the label of the unknown its
+        label names (label ``l`` names unknown ``n - 1 - l``); returns the labels changed."""
         changed = 0
         for i in range(self.n):
             if self.is_unknown[i] == 1:
@@ -118,7 +122,7 @@ class LabelGrounding:
             if self.is_unknown[i] == 1:
                 own = self.label[i]
                 if own >= 0:
-                    further = self.label[own]
+                    further = self.label[self.n - 1 - own]
                     if further < own:
                         self.label[i] = further
                         changed += 1
@@ -126,8 +130,9 @@ class LabelGrounding:
 
     @ti.func
     def start_labels(self):
+        """Unknown i names itself (label n - 1 - i); a row with a Dirichlet weight is grounded (-1)."""
         for i in range(self.n):
-            self.label[i] = i
+            self.label[i] = self.n - 1 - i
             if self.is_unknown[i] == 1 and self.A.dirichlet_weight[i] > 1e-12 * self.A.diag[i]:
                 self.label[i] = -1
 
