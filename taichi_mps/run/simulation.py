@@ -93,6 +93,18 @@ def running_arch() -> str:
     return "cpu" if arch in (ti.x64, ti.arm64) else str(arch).split(".")[-1]
 
 
+DETERMINISTIC_ON_GPU = ("--deterministic on {!r}: every loop runs on one GPU thread, far slower than the CPU; "
+                        "bit-identical runs are a CPU feature")
+
+
+def loop_policy(loops: Optional[str], arch: str, particles, deterministic: bool) -> LoopPolicy:
+    """The model's loop policy: ``loops`` where it names one (``gpu`` on a CPU: how the tests check the
+    GPU path's loops), else the backend's; ``deterministic``: every loop serial, in particle order."""
+    if loops is not None:
+        return LoopPolicy.named(loops)
+    return LoopPolicy.for_backend(arch, particles.kind.size, deterministic)
+
+
 class Simulation:
     """Advance ``scene`` with its ``dt`` (fixed, or adaptive with ``time.adaptive``); write the run
     directory if ``out_dir`` is given."""
@@ -117,11 +129,7 @@ class Simulation:
         self._generation = _generation
         self._settings = (arch, threads)
         self.particles = build_particles(scene)
-        # deterministic: every loop (reductions included) runs serially, in particle order; ``loops`` names
-        # a policy to force (``gpu`` on a CPU: how the tests check the GPU path's loops)
-        policy = (LoopPolicy.named(loops) if loops is not None
-                  else LoopPolicy.for_backend(self.arch, self.particles.kind.size, deterministic))
-        self.model = MPSModel(scene, self.particles, loops=policy)
+        self.model = MPSModel(scene, self.particles, loops=loop_policy(loops, self.arch, self.particles, deterministic))
         self.dt = scene.time.dt
         self.stop_time = scene.time.end
         self.out_dir = Path(out_dir) if out_dir is not None else None
@@ -132,8 +140,7 @@ class Simulation:
             self.warnings.insert(0, f"arch = {arch!r}: not available on this machine; Taichi fell back to "
                                     f"{self.arch!r}, so this run's timings are the {self.arch.upper()}'s")
         if deterministic and self.arch != "cpu":
-            self.warnings.insert(0, f"--deterministic on {self.arch!r}: every loop runs on one GPU thread, far "
-                                    "slower than the CPU; bit-identical runs are a CPU feature")
+            self.warnings.insert(0, DETERMINISTIC_ON_GPU.format(self.arch))
         self.diagnosis: Optional[str] = None
         self.runlog = RunLog(self.warnings, echo)
         self.callbacks: list[tuple[Callable, int]] = []
