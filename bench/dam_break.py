@@ -19,7 +19,7 @@ With --step both (the default) the run is made twice in the same process: with t
 with the adaptive, Courant-limited step (time.adaptive, Courant number 0.2, --dt-max the largest step),
 so the two are compared on the same machine state.
 
-Usage: python bench/dam_break.py [--threads 2] [--preconditioner jacobi|multigrid] [--end 0.5]
+Usage: python bench/dam_break.py [--threads 2] [--arch cpu|cuda] [--preconditioner jacobi|multigrid] [--end 0.5]
        [--step fixed|adaptive|both] [--dt 2e-4] [--dt-max 2e-3] [--courant 0.2] [--spacing 0.005]
        [--height 3] [--tolerance 1e-8] [--peer PYTHON]
 """
@@ -35,6 +35,7 @@ import numpy as np
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--threads", type=int, default=2)
+ap.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu", help="our runs' backend (DFSPH: CPU)")
 ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="multigrid")
 ap.add_argument("--end", type=float, default=0.5)
 ap.add_argument("--dt", type=float, default=2e-4, help="the fixed step")
@@ -64,7 +65,7 @@ def run(adaptive: bool):
                         "solver": {"preconditioner": args.preconditioner,
                                    **({} if args.tolerance is None else {"tolerance": args.tolerance})},
                         "gauges": [{"name": "front", "type": "front"}], "output": {"interval": 0.01}})
-    sim = Simulation(scene, threads=args.threads, frames=False)
+    sim = Simulation(scene, arch=args.arch, threads=args.threads, frames=False)
     courant = []
     sim.add_callback(lambda s: courant.append(s.model.last_courant))
     t = time.perf_counter()

@@ -3,7 +3,7 @@
 Each spacing runs in its own process (so peak RSS is its own): the paper-size still-water tank,
 one warm-up step (compile), then N timed steps.  Prints a table and the fitted slopes:
 time per step ~ N^a, and peak RSS per additional particle between the two largest sizes.
-Usage: python bench/scaling.py [--spacings 0.01 0.005 0.004 0.002] [--steps 5] [--threads 2]
+Usage: python bench/scaling.py [--spacings 0.01 0.005 0.004 0.002] [--steps 5] [--threads 2] [--arch cpu|cuda]
        [--preconditioner jacobi|multigrid]
 """
 import argparse
@@ -21,7 +21,7 @@ from taichi_mps.setup.particles import build_particles
 from taichi_mps.run.simulation import init_taichi
 from taichi_mps.mps.model import MPSModel
 scene = paper_tank({dp}, preconditioner={pre!r})
-init_taichi("cpu", {threads})
+print("ARCH", init_taichi("{arch}", {threads}))
 m = MPSModel(scene, build_particles(scene))
 m.step(scene.time.dt); ti.sync()
 its = 0
@@ -42,12 +42,13 @@ def main():
     ap.add_argument("--spacings", type=float, nargs="+", default=[0.01, 0.005, 0.004, 0.002])
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--arch", choices=["cpu", "cuda", "vulkan"], default="cpu")
     ap.add_argument("--preconditioner", choices=["jacobi", "multigrid"], default="jacobi")
     args = ap.parse_args()
     here = os.path.dirname(os.path.abspath(__file__))
     rows = []
     for dp in args.spacings:
-        code = CHILD.format(bench=here, root=os.path.dirname(here), dp=dp, threads=args.threads, steps=args.steps,
+        code = CHILD.format(bench=here, root=os.path.dirname(here), dp=dp, threads=args.threads, arch=args.arch, steps=args.steps,
                            pre=args.preconditioner)
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
         line = [ln for ln in out.stdout.splitlines() if ln.startswith("RESULT ")]
