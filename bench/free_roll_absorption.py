@@ -5,8 +5,8 @@ rolls freely; the paddle makes no wave. With the paper's rigid paddle the waves 
 back from it and drive the box again; an absorbing paddle (``wavemaker.absorption``, its gains set at
 ``--period``, the roll's period) should take them out, so that the roll decays cycle after cycle as in open
 water. The open-water reference is the same box with sponges at both ends, the paddle removed
-(``open``). Prints each run's successive roll peaks (the largest |roll| between zero crossings) and
-whether any grows after ``--from`` seconds.
+(``open``). Prints each run's successive roll peaks (the largest |roll| between zero crossings), each
+cycle's amplitude (two successive peaks' mean) and whether one grows after ``--from`` seconds.
 
     python bench/free_roll_absorption.py [--spacing 0.02] [--end 10] [--heel 5] [--period 1.05]
                                          [--cases rigid absorbing open]
@@ -74,14 +74,24 @@ def peaks(t, theta):
     return out
 
 
+def cycles(p):
+    """Each full cycle's amplitude: the mean of two successive half-cycle peaks (a port and a starboard
+    one, so that a small mean heel cancels), at the mean of their times."""
+    return [(0.5 * (p[k][0] + p[k + 1][0]), 0.5 * (p[k][1] + p[k + 1][1])) for k in range(0, len(p) - 1, 2)]
+
+
 for case in args.cases:
     status, t, theta = roll_history(case)
     p = peaks(t, theta)
-    late = [a for ti, a in p if ti >= args.t_from]
-    grows = [(p[k + 1][0], p[k][1], p[k + 1][1]) for k in range(len(p) - 1)
-             if p[k][0] >= args.t_from and p[k + 1][1] > p[k][1]]
-    print(f"{case:10s} dp = {dp}: {status}; peaks (t s, |roll| deg): "
+    c = cycles(p)
+    late = [(tc, a) for tc, a in c if tc >= args.t_from]
+    grows = [(c[k + 1][0], c[k][1], c[k + 1][1]) for k in range(len(c) - 1)
+             if c[k][0] >= args.t_from and c[k + 1][1] > c[k][1]]
+    ratios = [c[k + 1][1] / c[k][1] for k in range(len(c) - 1)]
+    print(f"{case:10s} dp = {dp}: {status}; half-cycle peaks (t s:|roll| deg): "
           + " ".join(f"{ti:.2f}:{a:.3f}" for ti, a in p))
-    print(f"{case:10s} after {args.t_from} s: largest {max(late) if late else math.nan:.3f} deg, "
-          f"last {late[-1] if late else math.nan:.3f} deg; {len(grows)} peaks larger than the one before"
+    print(f"{case:10s} cycle amplitudes: " + " ".join(f"{tc:.2f}:{a:.3f}" for tc, a in c)
+          + "; ratios " + " ".join(f"{r:.3f}" for r in ratios))
+    print(f"{case:10s} after {args.t_from} s: last cycle {late[-1][1] if late else math.nan:.3f} deg at "
+          f"{late[-1][0] if late else math.nan:.2f} s; {len(grows)} cycles larger than the one before"
           + (f" (first at {grows[0][0]:.2f} s: {grows[0][1]:.3f} -> {grows[0][2]:.3f} deg)" if grows else ""))

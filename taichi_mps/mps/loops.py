@@ -6,8 +6,9 @@ serially, streaming loops (axpy, dot products) run serially at any size, and the
 counting sort's prefix sums, the sweeps that find ungrounded unknowns, the multigrid's cell levels) stay
 serial because they are cheap there. On a GPU one thread is ~100 times slower than a CPU core, so every
 loop must be parallel: the prefix sums become a parallel scan, the grounding search a min-label
-propagation, every multigrid level a four-colour Gauss-Seidel, and CG checks its residual every few
-iterations instead of after each one (each check waits for the device).
+propagation, every multigrid level a four-colour Gauss-Seidel, and CG reads its residual where the last
+step's count says it will have converged, then every few iterations, instead of after each one (each
+read waits for the device).
 
 :class:`LoopPolicy` holds those choices; :meth:`LoopPolicy.for_backend` picks one, and each component
 takes the variant its policy names when it is built (:mod:`taichi_mps.mps.counting_sort`,
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 PARALLEL_THRESHOLD = 30000
 #: a multigrid cell level with fewer cells runs serially on a CPU (a parallel dispatch costs more)
 SERIAL_CELLS_ON_CPU = 8192
-#: CG iterations a launch, with a global preconditioner, between the GPU path's residual checks
+#: CG iterations, with a global preconditioner, between the GPU path's residual checks (after the first)
 GPU_CG_CHECK_EVERY = 4
 
 
@@ -33,8 +34,9 @@ class LoopPolicy:
     stream memory do; ``parallel_scans``: the prefix sums and the counting sort's scatter run in parallel
     (else serially); ``parallel_grounding``: the ungrounded unknowns are found by parallel min-label
     propagation (else by serial sweeps); ``serial_cells``: a multigrid level with fewer cells runs
-    serially (0: every level runs in parallel colours); ``cg_check_every``: CG iterations a launch with a
-    global preconditioner (1: a check after each)."""
+    serially (0: every level runs in parallel colours); ``cg_check_every``: with a global preconditioner,
+    CG reads its residual first one iteration before the last solve's count, then every ``cg_check_every``
+    iterations (1: after each, the CPU's way)."""
 
     name: str
     serial: bool

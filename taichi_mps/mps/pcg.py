@@ -52,6 +52,8 @@ class PCG:
         self.streaming_serial = fields.streaming_serial
         #: iterations between residual checks with a global preconditioner (the loop policy's)
         self.check_every = fields.loops.cg_check_every
+        #: the iterations of the last solve that checked every few (where the next one's first check falls)
+        self.last_iterations = 0
         self.is_unknown = fields.is_unknown
         self.pressure = fields.pressure
         self.pressure_previous = fields.pressure_previous
@@ -283,14 +285,18 @@ class PCG:
             if self.check_every > 1:
                 # launches queue on a GPU without waiting; only reading the status waits for the device.
                 # The iterations past convergence change nothing (matrix_half), so the pressures and the
-                # count are those of checking after each
+                # count are those of checking after each. The warm start makes a step's count close to the
+                # last one's: the first check comes one iteration before it, then every check_every
+                block = max(1, self.last_iterations - 1)
                 while True:
-                    for _ in range(self.check_every):
+                    for _ in range(block):
                         self.matrix_step(max_it)
                         self.precondition_step()
                     status = self.status()
                     if status[1] != 0.0 or status[2] >= max_it:
+                        self.last_iterations = int(status[2])
                         return self._result(status, bnorm)
+                    block = self.check_every
             while True:
                 self.matrix_step(max_it)
                 status = self.status()
