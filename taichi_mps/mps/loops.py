@@ -6,9 +6,9 @@ serially, streaming loops (axpy, dot products) run serially at any size, and the
 counting sort's prefix sums, the sweeps that find ungrounded unknowns, the multigrid's cell levels) stay
 serial because they are cheap there. On a GPU one thread is ~100 times slower than a CPU core, so every
 loop must be parallel: the prefix sums become a parallel scan, the grounding search a min-label
-propagation, every multigrid level a four-colour Gauss-Seidel, and CG reads its residual where the last
-step's count says it will have converged, then every few iterations, instead of after each one (each
-read waits for the device).
+propagation, every multigrid level a four-colour Gauss-Seidel, and CG reads its residual first where the
+last step's count says it will nearly have converged, instead of after each iteration (each read waits
+for the device).
 
 :class:`LoopPolicy` holds those choices; :meth:`LoopPolicy.for_backend` picks one, and each component
 takes the variant its policy names when it is built (:mod:`taichi_mps.mps.counting_sort`,
@@ -21,8 +21,6 @@ from dataclasses import dataclass
 PARALLEL_THRESHOLD = 30000
 #: a multigrid cell level with fewer cells runs serially on a CPU (a parallel dispatch costs more)
 SERIAL_CELLS_ON_CPU = 8192
-#: CG iterations, with a global preconditioner, between the GPU path's residual checks (after the first)
-GPU_CG_CHECK_EVERY = 4
 
 
 @dataclass(frozen=True)
@@ -34,9 +32,9 @@ class LoopPolicy:
     stream memory do; ``parallel_scans``: the prefix sums and the counting sort's scatter run in parallel
     (else serially); ``parallel_grounding``: the ungrounded unknowns are found by parallel min-label
     propagation (else by serial sweeps); ``serial_cells``: a multigrid level with fewer cells runs
-    serially (0: every level runs in parallel colours); ``cg_check_every``: with a global preconditioner,
-    CG reads its residual first one iteration before the last solve's count, then every ``cg_check_every``
-    iterations (1: after each, the CPU's way)."""
+    serially (0: every level runs in parallel colours); ``cg_predicted_checks``: with a global
+    preconditioner, CG reads its residual first one iteration before the last solve's count, then after
+    each iteration (else after each from the first, the CPU's way)."""
 
     name: str
     serial: bool
@@ -44,19 +42,19 @@ class LoopPolicy:
     parallel_scans: bool
     parallel_grounding: bool
     serial_cells: int
-    cg_check_every: int
+    cg_predicted_checks: bool
 
     @classmethod
     def serial_cpu(cls) -> "LoopPolicy":
-        return cls("serial", True, True, False, False, SERIAL_CELLS_ON_CPU, 1)
+        return cls("serial", True, True, False, False, SERIAL_CELLS_ON_CPU, False)
 
     @classmethod
     def parallel_cpu(cls) -> "LoopPolicy":
-        return cls("cpu", False, True, False, False, SERIAL_CELLS_ON_CPU, 1)
+        return cls("cpu", False, True, False, False, SERIAL_CELLS_ON_CPU, False)
 
     @classmethod
     def gpu(cls) -> "LoopPolicy":
-        return cls("gpu", False, False, True, True, 0, GPU_CG_CHECK_EVERY)
+        return cls("gpu", False, False, True, True, 0, True)
 
     @classmethod
     def named(cls, name: str) -> "LoopPolicy":

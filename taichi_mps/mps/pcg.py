@@ -50,9 +50,9 @@ class PCG:
         self.n = n = fields.n
         self.serial = fields.serial
         self.streaming_serial = fields.streaming_serial
-        #: iterations between residual checks with a global preconditioner (the loop policy's)
-        self.check_every = fields.loops.cg_check_every
-        #: the iterations of the last solve that checked every few (where the next one's first check falls)
+        #: with a global preconditioner, the first residual read one iteration before the last solve's count
+        self.predicted_checks = fields.loops.cg_predicted_checks
+        #: the iterations of the last such solve
         self.last_iterations = 0
         self.is_unknown = fields.is_unknown
         self.pressure = fields.pressure
@@ -282,25 +282,18 @@ class PCG:
             if self.serial:
                 return self._result(self.global_solve_serial(max_it), bnorm)
             self.precondition_step()       # p = z = M^-1 r0 (start left p = 0)
-            if self.check_every > 1:
-                # launches queue on a GPU without waiting; only reading the status waits for the device.
-                # The iterations past convergence change nothing (matrix_half), so the pressures and the
-                # count are those of checking after each. The warm start makes a step's count close to the
-                # last one's: the first check comes one iteration before it, then every check_every
-                block = max(1, self.last_iterations - 1)
-                while True:
-                    for _ in range(block):
-                        self.matrix_step(max_it)
-                        self.precondition_step()
-                    status = self.status()
-                    if status[1] != 0.0 or status[2] >= max_it:
-                        self.last_iterations = int(status[2])
-                        return self._result(status, bnorm)
-                    block = self.check_every
+            # launches queue on a GPU without waiting; only reading the status waits for the device. With
+            # predicted checks the first read comes one iteration before the last solve's count (the warm
+            # start keeps the counts close); the iterations past convergence change nothing (matrix_half),
+            # so the pressures and the count are those of reading after each
+            for _ in range(max(0, self.last_iterations - 2) if self.predicted_checks else 0):
+                self.matrix_step(max_it)
+                self.precondition_step()
             while True:
                 self.matrix_step(max_it)
                 status = self.status()
                 if status[1] != 0.0 or status[2] >= max_it:
+                    self.last_iterations = int(status[2])
                     return self._result(status, bnorm)
                 self.precondition_step()
         if self.serial:
