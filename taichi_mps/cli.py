@@ -221,6 +221,11 @@ def cmd_check(args) -> int:
             print(f"  record           the sea is established at x = {g.x:g} m ({g.name}) from about "
                   f"{irregular_arrival(p, g.x):.3g} s: {(scene.time.end - irregular_arrival(p, g.x)) / w.period:.3g} "
                   f"peak periods to t = {scene.time.end:g} s")
+    elif scene.wavemaker is not None and scene.incident_waves is None:
+        w = scene.wavemaker
+        p = paddle_motion(scene)
+        print(f"  absorbing paddle no wave made (height 0); its gains set at T = {w.period} s (kh = {p.kh:.3g}, "
+              f"L = {2 * math.pi / p.k:.4g} m)")
     elif scene.wavemaker is not None:
 
         w = scene.wavemaker
@@ -362,7 +367,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
         decay = potential_flow_decay(box, hydro["C44"], body.body_inertia)
         lines.append(f"potential flow: natural roll period {decay['period']:.4g} s (G held; a44 {decay['a44']:.4g} "
                      f"kg m^2), radiation-only amplitude ratio {decay['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
-    w = scene.wavemaker
+    w = scene.incident_waves
     if w is not None and w.wave == "regular" and body.free and body.motion is None:
         omega = 2 * math.pi / w.period
         xi = potential_flow_response(box, omega, body.free, body.body_mass, body.body_inertia, hydro["C44"],
@@ -415,7 +420,7 @@ def _potential_flow_preview(body, scene, hydro: dict) -> list[str]:
             lines.append(f"  beside the tank's left wall ({tank.paddle_distance:.3g} m away): natural roll period "
                          f"{d['period']:.4g} s, radiation-only amplitude ratio "
                          f"{d['radiation_amplitude_ratio_per_cycle']:.3f} a cycle")
-    if w is not None and w.absorption and lines:
+    if scene.wavemaker is not None and scene.wavemaker.absorption and lines:
         far_end = scene.beach is not None or any(sp.side == "right" for sp in scene.sponges)
         lines.append("  the paddle absorbs what the body sends back (wavemaker.absorption): "
                      + ("open water's theory is this tank's" if far_end else

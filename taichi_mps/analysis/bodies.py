@@ -348,6 +348,7 @@ def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
 
 
     run_dir = Path(run_dir)
+    waves = scene.incident_waves          # None without a wave-maker or where it only absorbs
     records = read_bodies_csv(run_dir / "bodies.csv")
     for rec in records.values():
         for column in ("Fx", "Fy", "M_B"):
@@ -381,7 +382,7 @@ def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
             coeff = forced_motion_coefficients(t, disp, load, omega, restoring, t0, t1)
             entry["forced"] = {"dof": dof, "omega": omega, "restoring": restoring, **coeff}
             box = body_theory(spec, scene)
-            if scene.wavemaker is not None:
+            if waves is not None:
                 entry["forced"]["note"] = ("waves run too, so the load holds their exciting force beside the "
                                            "radiation load: these are not still water's added inertia and damping")
             elif box is not None:
@@ -391,10 +392,10 @@ def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
                 pf = {"added_inertia": float(c.added_mass[i, i]), "damping": float(c.damping[i, i])}
                 entry["forced"]["potential_flow"] = pf
                 entry["forced"]["added_inertia_error"] = coeff["added_inertia"] / pf["added_inertia"] - 1
-        elif "roll" in spec.free and scene.wavemaker is None and scene.water.depth is None:
+        elif "roll" in spec.free and waves is None and scene.water.depth is None:
             entry["roll_note"] = ("no roll decay analysed: the water is given as blocks, so it is not still "
                                   "at the start and the roll is not a free decay")
-        elif "roll" in spec.free and scene.wavemaker is None:
+        elif "roll" in spec.free and waves is None:
 
             heel = equilibrium_heel(spec, scene)
             d = decay_analysis(t, rec["theta_deg"], equilibrium_deg=math.degrees(heel) if math.isfinite(heel) else 0.0)
@@ -409,15 +410,15 @@ def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
                 tank_box = body_theory(spec, scene, tank=True)
                 if tank_box is not None:
                     entry["potential_flow_tank"] = potential_flow_decay(tank_box, hydro["C44"], inertia)
-        elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "irregular":
+        elif spec.free and waves is not None and waves.wave == "irregular":
             t1 = _window_end_in_open_tank(entry, spec, rec, scene, end, t1)
             entry["irregular"] = irregular_response(spec, scene, rec, start, t1, hydro, inertia)
-        elif spec.free and scene.wavemaker is not None and scene.wavemaker.wave == "solitary":
+        elif spec.free and waves is not None and waves.wave == "solitary":
             entry["waves_note"] = ("a solitary wave passes: there is no steady response, and the extremes are "
                                    "the record's")
-        elif spec.free and scene.wavemaker is not None:
+        elif spec.free and waves is not None:
 
-            w = scene.wavemaker
+            w = waves
             piston = paddle_motion(scene)
             x = spec.gravity_centre[0]
             t0 = steady_window_start(spec, scene, start)
@@ -481,16 +482,16 @@ def body_sections(run_dir, scene, start=None, end=None) -> dict[str, dict]:
                         gauges = [(g.name, g.x) for g in scene.gauges if g.type == "elevation"]
                         entry[key] = _theory_in_waves(box, piston, spec, inertia, hydro["C44"], a, gauges,
                                                       mooring)
-        if not spec.free and spec.motion is None and scene.wavemaker is not None:
-            if scene.wavemaker.wave == "regular":
+        if not spec.free and spec.motion is None and waves is not None:
+            if waves.wave == "regular":
                 _held_body_in_waves(entry, spec, scene, rec, start, t1, hydro)
-            elif scene.wavemaker.wave == "irregular":
+            elif waves.wave == "irregular":
                 entry["irregular"] = irregular_response(spec, scene, rec, start, t1, hydro, inertia)
             else:
                 entry["peak_loads"] = solitary_peak_loads(spec, scene, rec)
-        if spec.motion is None and scene.wavemaker is None and "heave" in spec.free and hydro:
+        if spec.motion is None and waves is None and "heave" in spec.free and hydro:
             entry["heave_decay"] = heave_decay(spec, scene, rec, hydro)
-        if spec.moorings and spec.motion is None and scene.wavemaker is None and "surge" in spec.free and hydro:
+        if spec.moorings and spec.motion is None and waves is None and "surge" in spec.free and hydro:
             entry["surge_decay"] = moored_surge_decay(spec, scene, rec)
         if spec.moorings and (run_dir / "moorings.csv").is_file():
             entry["moorings"] = mooring_statistics(spec, scene, run_dir / "moorings.csv", start, t1)
@@ -545,7 +546,7 @@ def mooring_statistics(spec, scene, path, start=None, end=None) -> dict:
             if row["body"] == spec.name:
                 rows.setdefault(int(row["line"]), []).append((float(row["t"]), float(row["tension"])))
     out = {}
-    w = scene.wavemaker
+    w = scene.incident_waves
     theory = _tension_theory(spec, scene) if w is not None and w.wave == "regular" else {}
     for j, samples in sorted(rows.items()):
         t, tension = (np.array(v) for v in zip(*samples))

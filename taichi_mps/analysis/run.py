@@ -58,7 +58,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> RunAnalysis:
     if scene.tank.motion is not None and (run_dir / "tank.csv").is_file():
 
         result["tank"] = analyze_tank(run_dir, scene, start, end)
-    if scene.wavemaker is None or not (gauges or runup):
+    if scene.incident_waves is None or not (gauges or runup):
         return _written(result, scene, run_dir)
     if scene.wavemaker.wave == "irregular":
         motion, spectra, series = _analyze_irregular(result, scene, t, rows, gauges, start, end, records)

@@ -381,7 +381,7 @@ class Simulation:
         try:
             self.analysis = analyze_run(self.out_dir, self.scene)
             self.log(f"analysis: {self.out_dir / 'analysis.json'}")
-            w = self.scene.wavemaker
+            w = self.scene.incident_waves
             if (self.model.bodies and w is not None and w.wave == "regular"
                     and self.time >= w.period + self.scene.output.frames.interval):
                 self.log(f"phases: {phases_image(self.out_dir, self.scene)}")

@@ -123,8 +123,9 @@ class Wavemaker(_Section):
         "regular", description="regular waves, one solitary wave, or an irregular (JONSWAP) sea")
     period: Optional[float] = Field(None, gt=0, description="target wave period, s (regular waves; the peak "
                                     "period T_p of irregular ones)")
-    height: float = Field(gt=0, description="target wave height, m (the significant height H_m0 of irregular "
-                          "waves)")
+    height: float = Field(ge=0, description="target wave height, m (the significant height H_m0 of irregular "
+                          "waves); 0 with absorption: true and regular waves: the paddle makes no wave and only "
+                          "absorbs what arrives, its gains set at period (e.g. a body's roll period in a free decay)")
     ramp_periods: float = Field(2.0, ge=0, description="periods over which the stroke ramps up")
     hinge_height: float = Field(0.0, ge=0, description="flap: its hinge above the bottom, m (0: bottom-hinged)")
     gamma: float = Field(3.3, ge=1.0, le=20.0, description="irregular: JONSWAP peak enhancement (1: "
@@ -377,6 +378,12 @@ class Scene(_Section):
     @property
     def cutoff_radius(self) -> float:
         return self.discretisation.re_ratio * self.discretisation.spacing
+
+    @property
+    def incident_waves(self) -> Optional[Wavemaker]:
+        """The wave-maker where it makes waves; None without one or where it only absorbs (height 0)."""
+        w = self.wavemaker
+        return w if w is not None and w.height > 0 else None
 
     @property
     def collision_time(self) -> float:

@@ -111,6 +111,11 @@ def _check_consistency(scene: Scene) -> list[tuple[str, Any, str]]:
                              f"(water.depth = {scene.water.depth}, spacing = {dp})"))
         elif w.type == "piston" and w.hinge_height != 0.0:
             problems.append(("wavemaker.hinge_height", w.hinge_height, "only a flap has a hinge (wavemaker.type: flap)"))
+        elif w.height == 0 and not (w.absorption and w.wave == "regular" and w.period is not None):
+            problems.append(("wavemaker.height", w.height, "a paddle of height 0 makes no wave: it only absorbs, "
+                             "so it needs absorption: true, wave: regular and the period of the waves to absorb"))
+        elif w.height == 0:
+            pass                                   # an absorber only: none of the checks of a wave's height
         elif w.wave == "solitary":
             if w.type != "piston":
                 problems.append(("wavemaker.type", w.type, "a solitary wave is made by a piston (Goring's motion)"))

@@ -86,7 +86,7 @@ def scene_warnings(scene: Scene) -> list[str]:
                    "beach.surface: plane builds the slope from layers parallel to it")
     if scene.wavemaker is not None and scene.water.depth is not None and scene.wavemaker.wave == "solitary":
         out.extend(_solitary_warnings(scene))
-    elif scene.wavemaker is not None and scene.water.depth is not None:
+    elif scene.incident_waves is not None and scene.water.depth is not None:
 
         w = scene.wavemaker
         k = wavenumber(w.period, scene.water.depth, scene.physics.gravity)

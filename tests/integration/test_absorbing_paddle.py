@@ -44,3 +44,16 @@ def test_the_bottom_runs_on_under_the_absorbing_paddles_further_retreat():
     p = sim.model.paddle
     assert p.retreat == p.retreat_limit > 2 * p.motion.retreat
     assert sim.model.guard.left == pytest.approx(-0.5 * 0.025 - p.retreat_limit)
+
+
+def test_a_paddle_that_only_absorbs_leaves_a_free_rolls_decay_to_be_analysed(tmp_path):
+    """scenes/absorbing_free_roll.yaml, coarse and short: the paddle makes no wave (height 0), the run's
+    end-of-run analysis reads the roll as a free decay (not a response to waves) against potential flow."""
+    scene = load_scene("scenes/absorbing_free_roll.yaml", {"discretisation.spacing": 0.02, "time.dt": 0.002,
+                                                           "time.end": 1.2, "output.interval": 0.02})
+    sim = Simulation(scene, out_dir=tmp_path / "run", frames=False)
+    assert sim.run() == "completed"
+    sim.finish()
+    box = sim.analysis.bodies["box"]
+    assert box.decay is not None and box.waves is None
+    assert abs(box.decay["period"] / box.potential_flow["period"] - 1) < 0.1

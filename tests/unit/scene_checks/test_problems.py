@@ -428,3 +428,21 @@ def test_non_finite_huge_and_degenerate_numbers_are_named_without_numpy_warnings
             with pytest.raises(ConfigError) as exc:
                 load_scene({**base, **change})
         assert key in [k for k, _, _ in exc.value.problems] and why in str(exc.value), exc.value
+
+
+@pytest.mark.parametrize("wavemaker", [
+    {"period": 1.0, "height": 0.0},                                        # no absorption: it would do nothing
+    {"period": 1.0, "height": 0.0, "absorption": True, "wave": "irregular"},
+    {"height": 0.0, "absorption": True, "wave": "solitary"},
+])
+def test_a_paddle_of_height_zero_must_be_a_regular_absorber(wavemaker):
+    with pytest.raises(ConfigError) as exc:
+        load_scene(dict(BASE, wavemaker=wavemaker))
+    assert "wavemaker.height" in _keys(exc.value) and "only absorbs" in str(exc.value)
+
+
+def test_a_paddle_that_only_absorbs_makes_no_incident_wave():
+    scene = load_scene(dict(BASE, wavemaker={"period": 1.0, "height": 0.0, "absorption": True}))
+    assert scene.wavemaker.height == 0.0 and scene.incident_waves is None
+    waves = load_scene(dict(BASE, wavemaker={"period": 1.0, "height": 0.05}))
+    assert waves.incident_waves is waves.wavemaker
