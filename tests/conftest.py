@@ -40,6 +40,7 @@ LONGEST_FIRST = [
     "test_sweep.py",
     "test_lattice.py",
     "test_multigrid.py",
+    "test_loop_policy.py",
     "test_moorings.py",
     "test_regression.py",
 ]

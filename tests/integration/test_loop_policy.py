@@ -94,7 +94,6 @@ def run_steps(loops, steps, overrides=None, scene=SCENE):
     return sim, its
 
 
-@pytest.mark.xdist_group("test_loop_policy")
 def test_the_gpu_path_compiles_no_serialised_loop():
     with serial_loop_recorder() as found:
         sim, _ = run_steps("gpu", 3)
@@ -107,7 +106,6 @@ def test_the_gpu_path_compiles_no_serialised_loop():
     assert {"loop_config(serialize=True)", "a top-level while"} <= reasons
 
 
-@pytest.mark.xdist_group("test_loop_policy")
 @pytest.mark.parametrize("preconditioner", ["jacobi", "multigrid"])
 def test_the_gpu_path_gives_the_cpu_paths_pressures(preconditioner):
     """20 steps of the box in waves at dp = 0.02 on each path: the same neighbour lists (the counting sort
