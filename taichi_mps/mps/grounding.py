@@ -21,6 +21,7 @@ same grounded set:
   surface where the grounded rows are, and the -1 comes down the shortcuts. On the paper-size still-water
   tank that takes 8 rounds; labels counting up (naming particles below) took 32 (docs/performance.md).
 """
+import numpy as np
 import taichi as ti
 
 #: the diagonal's growth on an ungrounded unknown
@@ -30,24 +31,50 @@ ROUNDS_PER_LAUNCH = 4
 
 
 @ti.data_oriented
-class SweepGrounding:
-    """Serial forward and backward sweeps, in the launch of the caller (:meth:`pin_ungrounded`)."""
+class _Grounding:
+    """What both searches share: the fields, the Dirichlet test a search starts from, and the numpy view
+    of its answer (each search says, by :meth:`is_grounded`, which unknowns it found grounded)."""
 
     def __init__(self, fields, matrix):
         self.n = fields.n
         self.serial = fields.serial
         self.is_unknown = fields.is_unknown
         self.A = matrix
+
+    @ti.func
+    def has_dirichlet_weight(self, i) -> ti.i32:
+        return self.is_unknown[i] == 1 and self.A.dirichlet_weight[i] > 1e-12 * self.A.diag[i]
+
+    @ti.kernel
+    def _grounded_out(self, out: ti.types.ndarray()):
+        for i in range(self.n):
+            out[i] = 1 if self.is_unknown[i] == 1 and self.is_grounded(i) else 0
+
+    def grounded_unknowns(self) -> np.ndarray:
+        """1 for each grounded unknown, else 0 (after :meth:`pin`)."""
+        out = np.zeros(self.n, dtype=np.int32)
+        self._grounded_out(out)
+        return out
+
+
+@ti.data_oriented
+class SweepGrounding(_Grounding):
+    """Serial forward and backward sweeps, in the launch of the caller (:meth:`pin_ungrounded`)."""
+
+    def __init__(self, fields, matrix):
+        super().__init__(fields, matrix)
         self.grounded = ti.field(ti.i32, self.n)
+
+    @ti.func
+    def is_grounded(self, i) -> ti.i32:
+        return self.grounded[i] == 1
 
     @ti.func
     def pin_ungrounded(self) -> ti.i32:
         """Marks the grounded unknowns and pins the rest; returns how many were pinned."""
         ti.loop_config(serialize=self.serial)
         for i in range(self.n):
-            self.grounded[i] = 0
-            if self.is_unknown[i] == 1 and self.A.dirichlet_weight[i] > 1e-12 * self.A.diag[i]:
-                self.grounded[i] = 1
+            self.grounded[i] = 1 if self.has_dirichlet_weight(i) else 0
         marked = 1
         sweep = 0
         while marked > 0:                  # the loops nested in a while run serially
@@ -77,28 +104,13 @@ class SweepGrounding:
         """:meth:`pin_ungrounded` in a launch of its own; returns the unknowns pinned."""
         return int(self.pin_alone())
 
-    @ti.kernel
-    def _grounded_out(self, out: ti.types.ndarray()):
-        for i in range(self.n):
-            out[i] = 1 if self.is_unknown[i] == 1 and self.grounded[i] == 1 else 0
-
-    def grounded_unknowns(self):
-        """1 for each grounded unknown, else 0 (numpy, after :meth:`pin`)."""
-        import numpy as np  # noqa: PLC0415  (tests and tools only)
-
-        out = np.zeros(self.n, dtype=np.int32)
-        self._grounded_out(out)
-        return out
-
 
 @ti.data_oriented
-class LabelGrounding:
+class LabelGrounding(_Grounding):
     """Parallel min-label propagation, ROUNDS_PER_LAUNCH rounds a launch until a round changes nothing."""
 
     def __init__(self, fields, matrix):
-        self.n = fields.n
-        self.is_unknown = fields.is_unknown
-        self.A = matrix
+        super().__init__(fields, matrix)
         self.label = ti.field(ti.i32, self.n)
         #: 0: changes in the launch's last round, 1: unknowns pinned by the launch
         self.count = ti.field(ti.i32, 2)
@@ -132,9 +144,7 @@ class LabelGrounding:
     def start_labels(self):
         """Unknown i names itself (label n - 1 - i); a row with a Dirichlet weight is grounded (-1)."""
         for i in range(self.n):
-            self.label[i] = self.n - 1 - i
-            if self.is_unknown[i] == 1 and self.A.dirichlet_weight[i] > 1e-12 * self.A.diag[i]:
-                self.label[i] = -1
+            self.label[i] = -1 if self.has_dirichlet_weight(i) else self.n - 1 - i
 
     @ti.func
     def rounds_then_pin(self):
@@ -145,7 +155,7 @@ class LabelGrounding:
         self.count[0] = changed
         pinned = 0
         for i in range(self.n):
-            if self.count[0] == 0 and self.is_unknown[i] == 1 and self.label[i] != -1:
+            if self.count[0] == 0 and self.is_unknown[i] == 1 and not self.is_grounded(i):
                 self.A.diag[i] *= 1.0 + PIN
                 pinned += 1
         self.count[1] = pinned
@@ -170,18 +180,9 @@ class LabelGrounding:
             self.rounds += ROUNDS_PER_LAUNCH
         return int(pinned)
 
-    @ti.kernel
-    def _grounded_out(self, out: ti.types.ndarray()):
-        for i in range(self.n):
-            out[i] = 1 if self.is_unknown[i] == 1 and self.label[i] == -1 else 0
-
-    def grounded_unknowns(self):
-        """1 for each grounded unknown, else 0 (numpy, after :meth:`pin`)."""
-        import numpy as np  # noqa: PLC0415  (tests and tools only)
-
-        out = np.zeros(self.n, dtype=np.int32)
-        self._grounded_out(out)
-        return out
+    @ti.func
+    def is_grounded(self, i) -> ti.i32:
+        return self.label[i] == -1
 
 
 def grounding_for(loops, fields, matrix):
