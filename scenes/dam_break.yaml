@@ -11,4 +11,5 @@ water:
 gauges:
   - {name: front, type: front}
   - {name: h_wall, type: column_height, x: 0.0025}
+  - {name: p_wall, type: pressure, point: [0.4, 0.01]}      # a sensor on the far wall, 10 mm above the floor
 output: {interval: 0.01}

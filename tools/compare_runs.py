@@ -68,15 +68,19 @@ def _is_number(v: str) -> bool:
 
 
 def difference(a: Path, b: Path) -> float:
-    """Largest |a - b| over the file, each column relative to its range in ``a`` (0 for identical files)."""
+    """Largest |a - b| over the columns both files have, each relative to its range in ``a`` (0 for
+    identical files; a column only one side has, such as a new gauge, is named on stderr and left out)."""
     ha, va = read(a)
     hb, vb = read(b)
-    if ha != hb or len(va) != len(vb):
+    if len(va) != len(vb) or not set(ha) & set(hb):
         return float("inf")
+    for name in sorted(set(ha) ^ set(hb)):
+        print(f"{b.parent.name}/{b.name}: column {name!r} in only one run, not compared", file=sys.stderr)
     worst = 0.0
-    for j in range(len(ha)):
-        col_a = [r[j] for r in va]
-        col_b = [r[j] for r in vb]
+    for name in (h for h in ha if h in hb):
+        ja, jb = ha.index(name), hb.index(name)
+        col_a = [r[ja] for r in va]
+        col_b = [r[jb] for r in vb]
         finite = [x for x in col_a if x == x]
         scale = (max(finite) - min(finite)) if finite else 0.0
         scale = scale or max((abs(x) for x in finite), default=0.0) or 1.0

@@ -1,4 +1,4 @@
-"""Where the water is, read from particle centres: surface height, front, run-up edge, mean pressure.
+"""Where the water is, read from particle centres: surface height, front and run-up edge.
 
 The rule (each walk stops at the first gap wider than :data:`GAP` spacings) is documented in
 :mod:`taichi_mps.run.probes`, which evaluates a scene's gauges with it.
@@ -74,9 +74,3 @@ def runup_elevation(fluid_pos: np.ndarray, dp: float, start: float, slope: float
     edge = _walk(along[band], dp)
     top = y[band][np.argmin(np.abs(along[band] - edge))]
     return float(top + (0.5 * dp if half_row is None else half_row) - level)
-
-
-def mean_pressure(fluid_pos: np.ndarray, fluid_p: np.ndarray, point, radius: float) -> float:
-    d = np.hypot(fluid_pos[:, 0] - point[0], fluid_pos[:, 1] - point[1])
-    sel = d < radius
-    return float(fluid_p[sel].mean()) if sel.any() else np.nan

@@ -40,6 +40,7 @@ from taichi_mps.mps.operator_access import ModelOperators
 from taichi_mps.mps.operators import DIM, LatticeConstants
 from taichi_mps.mps.pcg import PCG
 from taichi_mps.mps.pressure_equation import CsrMatrix, PressureEquation
+from taichi_mps.mps.pressure_sensors import PressureSensors
 from taichi_mps.mps.rigid_body import make_bodies
 from taichi_mps.scene.schema import Scene
 from taichi_mps.setup.particles import ParticleSet, lattice_geometry, piston_reach
@@ -141,6 +142,10 @@ class MPSModel:
         self.collisions = Collisions(f, self.cells, dp, d.collision_distance, d.collision_restitution,
                                      d.wall_collision_distance, scene.collision_time, self.coupling,
                                      rho * self.particle_area)
+        sensed = [g for g in scene.gauges if g.type == "pressure"]
+        #: the ``pressure`` gauges, read at every step (None without one)
+        self.sensors = (PressureSensors(f, [g.point for g in sensed], [g.radius or 2.0 * dp for g in sensed])
+                        if sensed else None)
         retreat = self.paddle.retreat if self.paddle is not None else 0.0
         self.guard = DivergenceGuard(f, particles.kind, dp, -0.5 * dp - retreat, scene.tank.length + 0.5 * dp,
                                      -0.5 * dp, scene.tank.height, self.max_neighbours)
@@ -218,6 +223,8 @@ class MPSModel:
         self.max_speed = speed
         if self.coupling is not None:
             self.coupling.advance(t1, dt)                                 # step 6
+        if self.sensors is not None:
+            self.sensors.accumulate()
         self.time, self.step_count = t1, self.step_count + 1
         self.last_courant = speed * dt / self.dp
         self.guard.check(self.step_count, self.time, dt, speed, self.last_cg_residual, int(overflow), int(off_grid),
@@ -264,7 +271,9 @@ class MPSModel:
         """What a restart needs beyond :meth:`state`: the warm start's older pressure and the last step's
         neighbour lists."""
         paddle = self.paddle.state_dict() if self.paddle is not None else {}
-        return {"pressure_previous": self.fields.pressure_previous.to_numpy(), **self.cells.state_dict(), **paddle}
+        sensors = self.sensors.state_dict() if self.sensors is not None else {}
+        return {"pressure_previous": self.fields.pressure_previous.to_numpy(), **self.cells.state_dict(), **paddle,
+                **sensors}
 
     def load_state_dict(self, state: dict):
         """Positions (also as the step's start), velocities, pressures and neighbour lists from a state
@@ -278,3 +287,5 @@ class MPSModel:
         self.cells.load_state_dict(state)
         if self.paddle is not None:
             self.paddle.load_state_dict(state)
+        if self.sensors is not None:
+            self.sensors.load_state_dict(state)

@@ -1,6 +1,7 @@
 """Wave gauges, diagnostics and the run directory's writers (docs/guide/outputs.md).
 
-Gauges are evaluated in numpy on the state copied at output intervals (never per step).
+Gauges are evaluated in numpy on the state copied at output intervals, except ``pressure``, which the
+model's :class:`~taichi_mps.mps.pressure_sensors.PressureSensors` read at every step.
 
 * ``elevation`` / ``column_height`` at ``x``: fluid particles whose centre lies within one spacing of
   ``x`` are sorted by height and walked upward from the lowest; the walk stops at the first vertical gap
@@ -15,7 +16,9 @@ Gauges are evaluated in numpy on the state copied at output intervals (never per
   above the floor up instead: over a wet bed of depth ``d`` (water already on the floor ahead, whose
   floor band runs to the far wall) a level above ``d`` reads the bore's front, the leading edge of
   the water deeper than ``h``.
-* ``pressure``: mean pressure of fluid particles within ``radius`` (default two spacings) of ``point``.
+* ``pressure``: the pressure at ``point`` fitted (linear least squares) to the fluid and wall particles
+  within ``radius`` (default two spacings) of it at every step, averaged over the output interval
+  (:mod:`taichi_mps.mps.pressure_sensors`).
 * ``runup``: the water's edge on the beach, in m above the still water: fluid particles from ``level``
   (default one spacing) to ``level`` + two spacings above the slope along its normal, walked up the
   slope from its toe with the same gap rule (a gap of 2.5 spacings along the slope stops it, so a drop
@@ -32,11 +35,13 @@ import numpy as np
 
 from taichi_mps.geometry.lattice import FLUID
 from taichi_mps.geometry.outline import body_x_extent
-from taichi_mps.geometry.surface import front_position, mean_pressure, runup_elevation, surface_height, surface_profile
+from taichi_mps.geometry.surface import front_position, runup_elevation, surface_height, surface_profile
 from taichi_mps.setup.particles import lattice_geometry
 
 
-def evaluate_gauges(scene, state: dict) -> dict:
+def evaluate_gauges(scene, state: dict, pressures=None) -> dict:
+    """One row of ``gauges.csv`` from ``state``; ``pressures``: the sensors' readings, in the order of the
+    scene's ``pressure`` gauges (None: the row leaves those out)."""
 
     dp = scene.spacing
     cell = lattice_geometry(scene)
@@ -44,6 +49,7 @@ def evaluate_gauges(scene, state: dict) -> dict:
     fluid = state["kind"] == FLUID
     pos = state["position"][fluid]
     out = {}
+    sensed = iter(() if pressures is None else pressures)
     for g in scene.gauges:
         if g.type == "elevation":
             level = scene.still_water_level or 0.0
@@ -55,8 +61,8 @@ def evaluate_gauges(scene, state: dict) -> dict:
         elif g.type == "runup":
             out[g.name] = runup_elevation(pos, dp, scene.beach.start, scene.beach.slope, scene.still_water_level,
                                           half_row, g.level)
-        elif g.type == "pressure":
-            out[g.name] = mean_pressure(pos, state["pressure"][fluid], g.point, g.radius or 2.0 * dp)
+        elif g.type == "pressure" and pressures is not None:
+            out[g.name] = float(next(sensed))
     return out
 
 

@@ -82,7 +82,8 @@ class Recorders:
 
     def record(self, time: float, state: dict):
         """Every record's row at ``time`` from the model and ``state`` (a numpy copy of this step's)."""
-        gauges = evaluate_gauges(self.scene, state)
+        sensors = self.model.sensors
+        gauges = evaluate_gauges(self.scene, state, sensors.read() if sensors is not None else ())
         self.history["t"].append(time)
         for k, v in gauges.items():
             self.history.setdefault(k, []).append(v)

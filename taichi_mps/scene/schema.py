@@ -329,9 +329,11 @@ GAUGE_KEYS = {"elevation": ("x",), "column_height": ("x",), "front": ("direction
 class Gauge(_Section):
     name: str = Field(description="the column of gauges.csv")
     type: Literal["elevation", "front", "column_height", "pressure", "runup"] = Field(
-        description="surface elevation or water column height at x, the front, the mean pressure about point, the run-up edge")
+        description="surface elevation or water column height at x, the front, the pressure at point (a sensor: "
+                    "fitted to the disc's particles every step, averaged over the output interval), the run-up edge")
     x: Optional[float] = Field(None, description="elevation, column_height: where, m")
-    point: Optional[tuple[float, float]] = Field(None, description="pressure: the disc's centre, m")
+    point: Optional[tuple[float, float]] = Field(None, description="pressure: the sensor's point and its disc's "
+                                                 "centre, m (on a wall's face for a wall sensor)")
     radius: Optional[float] = Field(None, gt=0, description="pressure: the disc's radius, m (default two spacings)")
     direction: Optional[Literal["right", "left"]] = Field(
         None, description="front gauges: the way the front runs (default right, +x)")

@@ -269,14 +269,15 @@ def _gauge_placement_warnings(scene: Scene) -> list[str]:
 
 
 def _pressure_gauge_inside_a_solid(scene: Scene, i: int, g: Gauge, solids) -> list[str]:
-    """A pressure gauge whose whole disc (``point``, ``radius``: probes.mean_pressure) lies inside one of
-    ``solids`` (``(where, polygon, how)``: the bodies' initial outlines, the beach's wedge) holds no fluid
-    particle, so it reads NaN."""
+    """A pressure gauge whose whole disc (``point``, ``radius``: mps.pressure_sensors) lies inside one of
+    ``solids`` (``(where, polygon, how)``: the bodies' initial outlines, the beach's wedge) deeper than the
+    solid's wall layer holds no fluid or wall particle, so it reads NaN."""
 
     radius = g.radius or 2.0 * scene.spacing
     point = np.asarray([g.point], dtype=float)
     return [f"gauges[{i}].point = {list(g.point)}: {where} (its disc of radius {radius:g} m {how}), where no fluid "
-            "particle is, so it reads NaN" for where, poly, how in solids if signed_distance(point, poly)[0] <= -radius]
+            "or wall particle is, so it reads NaN" for where, poly, how in solids
+            if signed_distance(point, poly)[0] <= -(radius + scene.spacing)]
 
 
 def _front_band_bed(scene: Scene, level: float, direction: str) -> Optional[float]:

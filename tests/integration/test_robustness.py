@@ -15,7 +15,8 @@ import yaml
 
 SCENE = {"name": "db", "discretisation": {"spacing": 0.01}, "time": {"dt": 0.0005, "end": 0.6},
          "tank": {"length": 0.4, "height": 0.6}, "water": {"blocks": [{"x": [0.0, 0.1], "y": [0.0, 0.2]}]},
-         "gauges": [{"name": "front", "type": "front"}, {"name": "h_wall", "type": "column_height", "x": 0.005}],
+         "gauges": [{"name": "front", "type": "front"}, {"name": "h_wall", "type": "column_height", "x": 0.005},
+                    {"name": "p_wall", "type": "pressure", "point": [0.0, 0.02]}],
          "output": {"interval": 0.01, "checkpoint_interval": 0.02}}
 
 

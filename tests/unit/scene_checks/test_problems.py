@@ -249,11 +249,12 @@ def test_a_gauge_over_a_body_or_a_dry_beach_warns():
 
 def test_every_scene_file_loads_and_its_gauges_read_the_start():
     """Each scene under scenes/ validates, and its gauges read a number from the initial particles
-    (a runup gauge its still level, 0 within a row)."""
+    (a runup gauge its still level, 0 within a row; a pressure gauge's disc holds a fluid or wall particle)."""
     from pathlib import Path
 
     import numpy as np
 
+    from taichi_mps.geometry.lattice import DUMMY
     from taichi_mps.run.probes import evaluate_gauges
     from taichi_mps.setup.particles import build_particles
 
@@ -265,6 +266,10 @@ def test_every_scene_file_loads_and_its_gauges_read_the_start():
         ps = build_particles(scene)
         values = evaluate_gauges(scene, {"kind": ps.kind, "position": ps.position, "pressure": np.zeros(len(ps.kind))})
         assert all(np.isfinite(v) for v in values.values()), (path.name, values)
+        for g in scene.gauges:
+            if g.type == "pressure":
+                d = np.hypot(*(ps.position - np.asarray(g.point)).T)
+                assert ((d < (g.radius or 2 * scene.spacing)) & (ps.kind != DUMMY)).any(), (path.name, g.name)
         if "edge" in values:
             assert abs(values["edge"]) <= 0.02, path.name
 

@@ -1,0 +1,106 @@
+"""Pressure sensors: the pressure at a point, fitted to its disc's particles at every step and averaged over each output interval.
+
+A sensor (a ``pressure`` gauge) is a disc of radius ``R`` about a point ``x_s``, on a wall or in the water.
+At every step it takes the fluid and wall particles (the pressure equation's particles; dummies, whose
+pressure is a copy, are left out) whose centres lie in the disc and fits the linear field
+
+    P(x) ~ a + b . (x - x_s)
+
+to their pressures by least squares (normal equations ``sum_j q_j q_j^T c = sum_j q_j P_j`` with
+``q_j = (1, x_j - x_s)``); ``a`` is the step's reading. The fit is exact for a hydrostatic field, so a
+sensor on a floor or at a free surface reads the pressure at its point, where the plain mean of a disc
+cut by a wall reads it at the particles' centroid. A disc with fewer than three particles, or with all
+of them on one line, reads their mean.
+
+The reported value is the mean of the step readings since the previous row: a transducer sampled at the
+output rate behind an averaging filter. The steps' own scatter (the MPS pressure's step-to-step
+oscillation) is in the readings, not in the row-to-row series (measured in docs/validation,
+"Wall pressure").
+"""
+import math
+
+import numpy as np
+import taichi as ti
+
+from taichi_mps.geometry.lattice import DUMMY
+
+
+@ti.data_oriented
+class PressureSensors:
+    """The scene's ``pressure`` gauges, in the order given: ``points`` (m, (G, 2)) and ``radii`` (m, G)."""
+
+    def __init__(self, fields, points, radii):
+        self.n = fields.n
+        self.count = g = len(radii)
+        self.serial = fields.streaming_serial
+        self.position = fields.position
+        self.pressure = fields.pressure
+        self.kind = fields.kind
+        self.point = ti.Vector.field(2, ti.f64, g)
+        self.radius = ti.field(ti.f64, g)
+        #: the normal equations of the current step's fit, per sensor
+        self.normal = ti.Matrix.field(3, 3, ti.f64, g)
+        self.moment = ti.Vector.field(3, ti.f64, g)
+        #: the sum of the step readings since the last row, and how many steps gave one
+        self.total = ti.field(ti.f64, g)
+        self.samples = ti.field(ti.i32, g)
+        self.point.from_numpy(np.asarray(points, dtype=np.float64).reshape(g, 2))
+        self.radius.from_numpy(np.asarray(radii, dtype=np.float64))
+        self.total.fill(0.0)
+        self.samples.fill(0)
+
+    @ti.func
+    def _reading(self, s):
+        """The fitted ``a`` of sensor ``s`` (module docstring); NaN-free: the mean where the fit is singular."""
+        A = self.normal[s]
+        b = self.moment[s]
+        value = b[0] / A[0, 0]
+        det = A.determinant()
+        # singular: fewer than three particles or all on one line (det scales as count^3 R^4)
+        if A[0, 0] >= 3.0 and det > 1e-6 * A[0, 0] ** 3 * self.radius[s] ** 4:
+            value = (A.inverse() @ b)[0]
+        return value
+
+    @ti.kernel
+    def accumulate(self):
+        """One step's readings added to the running sums."""
+        for s in range(self.count):
+            self.normal[s] = ti.Matrix.zero(ti.f64, 3, 3)
+            self.moment[s] = ti.Vector.zero(ti.f64, 3)
+        ti.loop_config(serialize=self.serial)
+        for i in range(self.n):
+            if self.kind[i] != DUMMY:
+                for s in range(self.count):
+                    d = self.position[i] - self.point[s]
+                    if d.norm() < self.radius[s]:
+                        q = ti.Vector([1.0, d[0], d[1]])
+                        self.normal[s] += q.outer_product(q)
+                        self.moment[s] += q * self.pressure[i]
+        for s in range(self.count):
+            if self.normal[s][0, 0] > 0.0:
+                self.total[s] += self._reading(s)
+                self.samples[s] += 1
+
+    def read(self) -> np.ndarray:
+        """Each sensor's mean over the steps since the last call (G,), the running sums then cleared. With
+        no step since then (the first row) the present step is read; a sensor whose disc held no particle
+        at any of the steps reads NaN."""
+        if not self.samples.to_numpy().any():     # no step since the last row: the present one
+            self.accumulate()
+        samples, totals = self.samples.to_numpy(), self.total.to_numpy()
+        self.total.fill(0.0)
+        self.samples.fill(0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(samples > 0, totals / np.maximum(samples, 1), math.nan)
+
+    def state_dict(self) -> dict:
+        """The running sums (a checkpoint between rows resumes the interval's mean)."""
+        return {"sensor_total": self.total.to_numpy(), "sensor_samples": self.samples.to_numpy()}
+
+    def load_state_dict(self, state: dict):
+        if "sensor_total" in state and len(state["sensor_total"]) == self.count:
+            self.total.from_numpy(np.asarray(state["sensor_total"], dtype=np.float64))
+            self.samples.from_numpy(np.asarray(state["sensor_samples"], dtype=np.int32))
+        else:
+            self.total.fill(0.0)
+            self.samples.fill(0)
