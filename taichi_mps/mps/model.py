@@ -224,7 +224,7 @@ class MPSModel:
         if self.coupling is not None:
             self.coupling.advance(t1, dt)                                 # step 6
         if self.sensors is not None:
-            self.sensors.accumulate()
+            self.sensors.sample()
         self.time, self.step_count = t1, self.step_count + 1
         self.last_courant = speed * dt / self.dp
         self.guard.check(self.step_count, self.time, dt, speed, self.last_cg_residual, int(overflow), int(off_grid),

@@ -44,10 +44,19 @@ class PressureSensors:
         #: the sum of the step readings since the last row, and how many steps gave one
         self.total = ti.field(ti.f64, g)
         self.samples = ti.field(ti.i32, g)
+        #: over the run: the last step's reading, the sums of the readings' squares and of the squared
+        #: changes from one step to the next, and how many changes (the oscillation the rows average out)
+        self.last = ti.field(ti.f64, g)
+        self.square = ti.field(ti.f64, g)
+        self.change = ti.field(ti.f64, g)
+        self.changes = ti.field(ti.i32, g)
+        self.readings = ti.field(ti.i32, g)
+        self.has_last = ti.field(ti.i32, g)
         self.point.from_numpy(np.asarray(points, dtype=np.float64).reshape(g, 2))
         self.radius.from_numpy(np.asarray(radii, dtype=np.float64))
-        self.total.fill(0.0)
-        self.samples.fill(0)
+        for f in (self.total, self.samples, self.last, self.square, self.change, self.changes, self.readings,
+                  self.has_last):
+            f.fill(0)
 
     @ti.func
     def _reading(self, s):
@@ -61,9 +70,13 @@ class PressureSensors:
             value = (A.inverse() @ b)[0]
         return value
 
+    def sample(self):
+        """A step's readings: into the row's running sums and the run's oscillation."""
+        self._accumulate(1)
+
     @ti.kernel
-    def accumulate(self):
-        """One step's readings added to the running sums."""
+    def _accumulate(self, track: ti.i32):
+        """The present readings added to the row's running sums; with ``track``, to the run's too."""
         for s in range(self.count):
             self.normal[s] = ti.Matrix.zero(ti.f64, 3, 3)
             self.moment[s] = ti.Vector.zero(ti.f64, 3)
@@ -78,29 +91,58 @@ class PressureSensors:
                         self.moment[s] += q * self.pressure[i]
         for s in range(self.count):
             if self.normal[s][0, 0] > 0.0:
-                self.total[s] += self._reading(s)
+                value = self._reading(s)
+                self.total[s] += value
                 self.samples[s] += 1
+                if track:
+                    self.square[s] += value * value
+                    self.readings[s] += 1
+                    if self.has_last[s]:
+                        self.change[s] += (value - self.last[s]) ** 2
+                        self.changes[s] += 1
+                    self.last[s] = value
+                    self.has_last[s] = 1
+            elif track:
+                self.has_last[s] = 0
 
     def read(self) -> np.ndarray:
         """Each sensor's mean over the steps since the last call (G,), the running sums then cleared. With
         no step since then (the first row) the present step is read; a sensor whose disc held no particle
         at any of the steps reads NaN."""
         if not self.samples.to_numpy().any():     # no step since the last row: the present one
-            self.accumulate()
+            self._accumulate(0)
         samples, totals = self.samples.to_numpy(), self.total.to_numpy()
         self.total.fill(0.0)
         self.samples.fill(0)
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(samples > 0, totals / np.maximum(samples, 1), math.nan)
 
+    def oscillation(self) -> list[dict]:
+        """Per sensor, over the run's steps (a resumed run's included): ``step_to_step_rms`` (Pa), the RMS change of the
+        reading from one step to the next, and ``relative``, that over the readings' RMS (None where
+        no two successive steps gave a reading)."""
+        n, change, square, samples = (f.to_numpy() for f in (self.changes, self.change, self.square, self.readings))
+        out = []
+        for k in range(self.count):
+            if n[k] == 0:
+                out.append({"step_to_step_rms": None, "relative": None})
+                continue
+            rms_change = math.sqrt(change[k] / n[k])
+            rms = math.sqrt(square[k] / max(samples[k], 1))
+            out.append({"step_to_step_rms": rms_change, "relative": rms_change / rms if rms > 0 else None})
+        return out
+
+    _SAVED = ("total", "samples", "last", "square", "change", "changes", "readings", "has_last")
+
     def state_dict(self) -> dict:
-        """The running sums (a checkpoint between rows resumes the interval's mean)."""
-        return {"sensor_total": self.total.to_numpy(), "sensor_samples": self.samples.to_numpy()}
+        """The running sums (a checkpoint between rows resumes the interval's mean and the oscillation's sums)."""
+        return {f"sensor_{name}": getattr(self, name).to_numpy() for name in self._SAVED}
 
     def load_state_dict(self, state: dict):
-        if "sensor_total" in state and len(state["sensor_total"]) == self.count:
-            self.total.from_numpy(np.asarray(state["sensor_total"], dtype=np.float64))
-            self.samples.from_numpy(np.asarray(state["sensor_samples"], dtype=np.int32))
-        else:
-            self.total.fill(0.0)
-            self.samples.fill(0)
+        for name in self._SAVED:
+            field = getattr(self, name)
+            saved = state.get(f"sensor_{name}")
+            if saved is not None and len(saved) == self.count:
+                field.from_numpy(np.asarray(saved, dtype=field.to_numpy().dtype))
+            else:
+                field.fill(0)

@@ -44,6 +44,16 @@ def _level_drift(levels: list) -> Optional[dict]:
     return {"mean_level_first": h0, "t_first": t0, "mean_level_last": h1, "t_last": t1, "level_drift_m": h1 - h0}
 
 
+def _sensor_oscillation(sim) -> Optional[dict]:
+    """Per ``pressure`` gauge: how much its step readings swing from one step to the next (the rows
+    average that out; :meth:`~taichi_mps.mps.pressure_sensors.PressureSensors.oscillation`)."""
+    sensors = sim.model.sensors
+    if sensors is None:
+        return None
+    names = [g.name for g in sim.scene.gauges if g.type == "pressure"]
+    return dict(zip(names, sensors.oscillation()))
+
+
 def run_summary(sim) -> dict:
     """The summary of ``sim`` (a :class:`~taichi_mps.run.simulation.Simulation`) as it stands."""
     its, taken, model = sim._cg_iterations, sim._dt_taken, sim.model
@@ -66,6 +76,7 @@ def run_summary(sim) -> dict:
         "warnings": sim.warnings + sim.runlog.repeated_lines(),
         "resumed_from": sim.resumed_from,
         "volume": _level_drift(sim.records.levels),
+        "pressure_sensors": _sensor_oscillation(sim),
         "frames": {"count": sim.frame_count,
                    "ms_per_frame": sim.frame_time_s / sim.frame_count * 1e3 if sim.frame_count else None},
         "derived": {

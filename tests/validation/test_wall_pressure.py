@@ -51,7 +51,7 @@ def _settled_dam_break(gravity=G):
                     {"name": "h", "type": "column_height", "x": wall - 0.5 * dp}])
     sim = Simulation(load_scene(data))
     assert sim.run() == "completed"
-    return {k: np.asarray(v) for k, v in sim.histories().items()}, dt
+    return {k: np.asarray(v) for k, v in sim.histories().items()}, dt, sim.summary()["pressure_sensors"]
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +69,7 @@ def test_the_water_piled_against_the_far_wall_after_a_dam_break_presses_hydrosta
     water's area over the tank's length): the sensor's time mean within 5 % of the time mean of
     ``rho g (h(t) - y)`` (measured 0.994 and 0.995; 0.973 and 0.958 over 3-4 s, 0.970 and 0.959 at dp =
     0.01 over 4-5 s, the spread the tolerance allows for)."""
-    h, _ = settled
+    h, _, _ = settled
     m = _window(h)
     ratio = h[sensor][m].mean() / (RHO * G * (h["h"][m] - y)).mean()
     assert ratio == pytest.approx(1.0, abs=0.05)
@@ -80,7 +80,7 @@ def test_the_sensor_row_averages_out_the_step_to_step_oscillation(settled, senso
     """The same window: the raw step readings change by 12-23 % of the reading RMS from one step to the
     next (the MPS pressure's oscillation; measured 0.119 and 0.225), the rows of a 0.01 s output interval
     (their means) by 1.3-2.3 % (row-to-row RMS under 5 %)."""
-    h, dt = settled
+    h, dt, summary = settled
     m = _window(h)
     p = h[sensor][m]
     scale = (RHO * G * (h["h"][m] - y)).mean()
@@ -88,3 +88,5 @@ def test_the_sensor_row_averages_out_the_step_to_step_oscillation(settled, senso
     rows = p[: len(p) // per_row * per_row].reshape(-1, per_row).mean(axis=1)
     assert np.sqrt(np.mean(np.diff(p) ** 2)) / scale > 0.08
     assert np.sqrt(np.mean(np.diff(rows) ** 2)) / scale < 0.05
+    whole = h[sensor][1:]                           # a row every step; the first row is t = 0's reading
+    assert summary[sensor]["step_to_step_rms"] == pytest.approx(np.sqrt(np.mean(np.diff(whole) ** 2)), rel=1e-9)

@@ -29,7 +29,7 @@ def test_a_linear_field_is_read_exactly_at_the_point_on_a_floor_a_wall_and_in_th
     model, particles, scene = _sensing(points)
     field = lambda x, y: 2000.0 - 9810.0 * y + 300.0 * x
     _set_pressure(model, particles, field)
-    model.sensors.accumulate()
+    model.sensors.sample()
     got = model.sensors.read()
     want = np.array([field(*p) for p in points])
     assert np.abs(got - want).max() < 1e-9
@@ -46,16 +46,19 @@ def test_the_row_is_the_mean_of_the_steps_since_the_last_and_the_first_row_the_p
     assert read()[0] == pytest.approx(100.0)           # nothing accumulated: the present step
     for value in (100.0, 200.0, 600.0):
         _set_pressure(model, particles, lambda x, y, v=value: np.full_like(x, v))
-        model.sensors.accumulate()
+        model.sensors.sample()
     assert read()[0] == pytest.approx(300.0)
-    model.sensors.accumulate()                          # sums cleared by the read: only this step
+    model.sensors.sample()                          # sums cleared by the read: only this step
     assert read()[0] == pytest.approx(600.0)
+    swing = model.sensors.oscillation()[0]          # the run's steps: 100, 200, 600, 600 (not the first row's)
+    assert swing["step_to_step_rms"] == pytest.approx(math.sqrt((100.0**2 + 400.0**2 + 0.0) / 3))
+    assert swing["relative"] == pytest.approx(swing["step_to_step_rms"] / math.sqrt((1e4 + 4e4 + 2 * 36e4) / 4))
 
 
 def test_a_disc_with_no_particle_reads_nan_and_one_with_too_few_for_the_fit_their_mean():
     model, particles, scene = _sensing([(0.2, 0.35), (0.2, 0.2 - 0.5 * 0.02)], radius=0.011)
     _set_pressure(model, particles, lambda x, y: 50.0 + 1000.0 * x)
-    model.sensors.accumulate()
+    model.sensors.sample()
     empty, row = model.sensors.read()
     assert math.isnan(empty)
     pos = particles.position
@@ -68,7 +71,7 @@ def test_a_checkpoint_between_rows_keeps_the_running_mean():
     model, particles, _ = _sensing([(0.2, 0.05)])
     for value in (100.0, 300.0):
         _set_pressure(model, particles, lambda x, y, v=value: np.full_like(x, v))
-        model.sensors.accumulate()
+        model.sensors.sample()
     saved = model.sensors.state_dict()
     model.sensors.read()
     model.sensors.load_state_dict(saved)
