@@ -365,6 +365,8 @@ def _waves_lines(name: str, b, gauges) -> list[str]:
             lines.append(f"{name}: measured incident wave H = {w['incident_height_measured']:.4g} m at {w['incident_gauge']}: "
                          f"RAO {w['rao_measured_wave']:.3g}" + (f", potential flow {pf['amplitude_deg_at_measured_wave']:.3g} deg at that "
                          "height" if "amplitude_deg_at_measured_wave" in pf else ""))
+        elif "incident_note" in w:
+            lines.append(f"{name}: {w['incident_note']}")
     return lines
 
 

@@ -114,7 +114,7 @@ def analyze_run(run_dir, scene, start=None, end=None) -> RunAnalysis:
                 result["reflection"] = {"gauges": [a.name, b.name], "window": [t0, t_end], **r}
             except (ValueError, np.linalg.LinAlgError) as exc:
                 result["reflection"] = {"gauges": [a.name, b.name], "error": str(exc)}
-    _bodies_against_measured_waves(result, scene, piston)
+    _bodies_against_measured_waves(result, scene, piston, cg, t, series)
     if runup:
         _analyze_runup(result, scene, t, rows, piston, cg, start, t_end)
     result["theory"] = {"period": w.period, "height": w.height, "k": piston.k, "kh": piston.kh,
@@ -126,9 +126,16 @@ def analyze_run(run_dir, scene, start=None, end=None) -> RunAnalysis:
     return typed
 
 
-def _bodies_against_measured_waves(result, scene, piston):
+def _bodies_against_measured_waves(result, scene, piston, cg, t, series):
     """Roll RAO on the wave height measured at the nearest elevation gauge upstream of each body (the
-    generated wave may differ from the target), and the potential-flow amplitude scaled to it."""
+    generated wave may differ from the target), and the potential-flow amplitude scaled to it.
+
+    The height is read only before the body's own reflection is back at the gauge: from the gauge's
+    window start (the wave's arrival plus a period) to ``(2 x_face - x_gauge) / c_g``, the time the
+    front of the wave, reflected by the body's upstream face, returns (the wave starts at the paddle at
+    t = 0). A gauge with under two periods in that window gives no incident height: it sees the
+    body's reflection standing on the incident wave, whose local height is not the incident's (a
+    gauge 0.3 m ahead of the paper's box read 0.0065 m of a 0.026 m wave), and ``incident_note`` says so."""
     for spec in scene.bodies:
         entry = result.get("bodies", {}).get(spec.name, {})
         if "waves" not in entry:
@@ -138,14 +145,23 @@ def _bodies_against_measured_waves(result, scene, piston):
         if not upstream:
             continue
         name, g = max(upstream, key=lambda item: item[1]["x"])
-        a = 0.5 * g["height"]
         w = entry["waves"]
+        t0 = g["window"][0]
+        back = (2.0 * spec.x_range[0] - g["x"]) / cg
+        clean = wave_statistics(t, series[name], t0, back) if back - t0 >= 2.0 * piston.period else {"waves": 0}
+        if not clean["waves"]:
+            w["incident_note"] = (f"no incident height from {name}: the body's reflection is back there at "
+                                  f"{back:.3g} s, before two periods of the wave it makes from {t0:.3g} s")
+            continue
+        height = clean["height"]
+        a = 0.5 * height
         w["incident_gauge"] = name
-        w["incident_height_measured"] = g["height"]
+        w["incident_height_measured"] = height
+        w["incident_window"] = [t0, back]
         w["rao_measured_wave"] = math.radians(w["amplitude_deg"]) / (piston.k * a)
         if "potential_flow" in entry:
             entry["potential_flow"]["amplitude_deg_at_measured_wave"] = (
-                entry["potential_flow"]["amplitude_deg"] * g["height"] / scene.wavemaker.height)
+                entry["potential_flow"]["amplitude_deg"] * height / scene.wavemaker.height)
 
 
 def _plot_against_theory(run_dir, t, series, gauges, piston, covered=None):

@@ -300,20 +300,32 @@ def test_the_measured_wave_rao_takes_the_nearest_gauge_upstream_of_any_section(b
                         "wavemaker": {"type": "piston", "period": 1.0, "height": 0.04},
                         "sponges": [{"side": "right", "length": 1.0, "strength": 10.0}],
                         "bodies": [{"name": "hull", "density": 500.0, "free": ["roll"], **body}]})
-    result = {"gauges": {"g050": {"x": 0.5, "waves": 5, "height": 0.030},
-                         "g088": {"x": 0.88, "waves": 5, "height": 0.035},
-                         "g160": {"x": 1.6, "waves": 5, "height": 0.020}},
+    heights = {"g050": 0.030, "g088": 0.035, "g160": 0.020}
+    result = {"gauges": {name: {"x": float(name[1:]) / 100, "waves": 5, "height": 0.0, "window": [1.0, 10.0]}
+                         for name in heights},
               "bodies": {"hull": {"waves": {"amplitude_deg": 2.0}, "potential_flow": {"amplitude_deg": 2.5}}}}
     piston = paddle_motion(scene)
-    _bodies_against_measured_waves(result, scene, piston)
+    t = np.arange(0.0, 10.0, 0.01)
+    series = {name: 0.5 * h * np.sin(piston.omega * t) for name, h in heights.items()}
+    # a slow group velocity: the body's reflection is back at the gauges after 8 s
+    _bodies_against_measured_waves(result, scene, piston, 0.1, t, series)
     waves = result["bodies"]["hull"]["waves"]
     left = scene.bodies[0].x_range[0]
     expected = "g088" if left > 0.88 else "g050"
     assert left == pytest.approx(0.9 if body.get("shape") == "circle" else 0.85)
     assert waves["incident_gauge"] == expected
-    height = result["gauges"][expected]["height"]
-    assert waves["rao_measured_wave"] == pytest.approx(math.radians(2.0) / (piston.k * 0.5 * height))
-    assert result["bodies"]["hull"]["potential_flow"]["amplitude_deg_at_measured_wave"] == pytest.approx(2.5 * height / 0.04)
+    height = heights[expected]
+    assert waves["incident_height_measured"] == pytest.approx(height, rel=0.01)
+    assert waves["rao_measured_wave"] == pytest.approx(math.radians(2.0) / (piston.k * 0.5 * height), rel=0.01)
+    assert result["bodies"]["hull"]["potential_flow"]["amplitude_deg_at_measured_wave"] == pytest.approx(
+        2.5 * height / 0.04, rel=0.01)
+    # the wave's real group velocity: the reflection is back before the wave is established there
+    for entry in result["bodies"]["hull"]["waves"], result["bodies"]["hull"]["potential_flow"]:
+        for k in ("incident_gauge", "incident_height_measured", "rao_measured_wave", "amplitude_deg_at_measured_wave"):
+            entry.pop(k, None)
+    _bodies_against_measured_waves(result, scene, piston, 0.8, t, series)
+    waves = result["bodies"]["hull"]["waves"]
+    assert "rao_measured_wave" not in waves and "reflection is back there" in waves["incident_note"]
 
 
 def test_no_free_roll_is_fitted_where_the_natural_period_does_not_fit_the_window(tmp_path):
@@ -509,7 +521,7 @@ def test_a_body_at_rest_on_average_keeps_the_wave_frequency(tmp_path):
 def test_gauges_a_drifting_body_passed_over_are_flagged_and_left_out_of_the_reflection(tmp_path):
     """The box drifting at 0.2 m/s from 1.05 m crosses the gauges at 2.0 and 2.25 m: each is flagged with
     the times the body lay over it, the reflection pair (those two) is not formed, and the upstream gauge
-    at 0.6 m stays open.  Held in place, the same box flags none."""
+    at 0.6 m stays open (the one the incident height is sought at).  Held in place, the same box flags none."""
     from taichi_mps.analysis.run import analyze_run
 
     scene, _ = _drifting_box_run(tmp_path, 0.2)
@@ -521,7 +533,9 @@ def test_gauges_a_drifting_body_passed_over_are_flagged_and_left_out_of_the_refl
     assert last == pytest.approx(2.0 + (2.0 + 0.15 - 1.05) / 0.2, abs=0.15)
     assert "box" in g["g225"]["covered_by"]
     assert result["reflection"]["gauges"] == []
-    assert result["bodies"]["box"]["waves"]["incident_gauge"] == "g060"
+    # the gauge the incident height would come from (in this tank the box's reflection is back there
+    # before the wave is established, so it gives none and says so)
+    assert "from g060:" in result["bodies"]["box"]["waves"]["incident_note"]
 
     still, _ = _drifting_box_run(tmp_path, 0.0)
     result = analyze_run(tmp_path, still)
