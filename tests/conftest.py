@@ -37,6 +37,7 @@ LONGEST_FIRST = [
     "test_wave_tank.py",
     "test_robustness.py",
     "test_physics.py",
+    "test_wall_pressure.py",
     "test_sweep.py",
     "test_lattice.py",
     "test_multigrid.py",
