@@ -119,17 +119,18 @@ class PressureSensors:
 
     def oscillation(self) -> list[dict]:
         """Per sensor, over the run's steps (a resumed run's included): ``step_to_step_rms`` (Pa), the RMS change of the
-        reading from one step to the next, and ``relative``, that over the readings' RMS (None where
-        no two successive steps gave a reading)."""
+        reading from one step to the next, ``relative``, that over the readings' RMS (None where no two
+        successive steps gave a reading), and ``changes``, how many step-to-step changes it counts."""
         n, change, square, samples = (f.to_numpy() for f in (self.changes, self.change, self.square, self.readings))
         out = []
         for k in range(self.count):
             if n[k] == 0:
-                out.append({"step_to_step_rms": None, "relative": None})
+                out.append({"step_to_step_rms": None, "relative": None, "changes": 0})
                 continue
             rms_change = math.sqrt(change[k] / n[k])
             rms = math.sqrt(square[k] / max(samples[k], 1))
-            out.append({"step_to_step_rms": rms_change, "relative": rms_change / rms if rms > 0 else None})
+            out.append({"step_to_step_rms": rms_change, "relative": rms_change / rms if rms > 0 else None,
+                        "changes": int(n[k])})
         return out
 
     _SAVED = ("total", "samples", "last", "square", "change", "changes", "readings", "has_last")

@@ -40,18 +40,27 @@ def test_still_water_wall_and_floor_sensors_read_hydrostatic():
 
 def _settled_dam_break(gravity=G):
     """``scenes/dam_break.yaml``'s column at dp = 0.005 (dt as bench/martin_moyce.py), 5 s, sensors on the
-    far wall's face at y = 0.01 and 0.025 m, a row every step."""
+    far wall's face at y = 0.01 and 0.025 m, a row every 0.01 s; with the sensors' step-to-step swing over
+    4-5 s (from their running sums at 4 s and at 5 s: RMS change, per sensor)."""
     dp = 0.005
     dt = round(0.1 * dp / math.sqrt(G * 0.2), 8)
     data = yaml.safe_load((ROOT / "scenes" / "dam_break.yaml").read_text())
     wall = data["tank"]["length"]
-    data.update(discretisation={"spacing": dp}, time={"dt": dt, "end": 5.0}, output={"interval": dt},
+    data.update(discretisation={"spacing": dp}, time={"dt": dt, "end": 5.0}, output={"interval": 0.01},
                 physics={"gravity": gravity},
                 gauges=_sensors([(wall, 0.01), (wall, 0.025)]) + [
                     {"name": "h", "type": "column_height", "x": wall - 0.5 * dp}])
     sim = Simulation(load_scene(data))
+    assert sim.run(until=4.0) == "completed"
+    before = sim.model.sensors.oscillation()
     assert sim.run() == "completed"
-    return {k: np.asarray(v) for k, v in sim.histories().items()}, dt, sim.summary()["pressure_sensors"]
+    after = sim.model.sensors.oscillation()
+    swing = {}
+    for k, (a, b) in enumerate(zip(before, after)):
+        total = b["step_to_step_rms"] ** 2 * b["changes"] - a["step_to_step_rms"] ** 2 * a["changes"]
+        swing[f"s{k}"] = math.sqrt(total / (b["changes"] - a["changes"]))
+    assert sim.summary()["pressure_sensors"]["s0"] == after[0]
+    return {k: np.asarray(v) for k, v in sim.histories().items()}, swing
 
 
 @pytest.fixture(scope="module")
@@ -67,9 +76,9 @@ def _window(h):
 def test_the_water_piled_against_the_far_wall_after_a_dam_break_presses_hydrostatically(settled, sensor, y):
     """4-5 s after the release, where the sloshing has settled (the column at the wall 49 mm, 0.05 m the
     water's area over the tank's length): the sensor's time mean within 5 % of the time mean of
-    ``rho g (h(t) - y)`` (measured 0.994 and 0.995; 0.973 and 0.958 over 3-4 s, 0.970 and 0.959 at dp =
+    ``rho g (h(t) - y)`` (measured 0.992 and 0.992 from these rows, 0.994 and 0.995 from a row every step; 0.973 and 0.958 over 3-4 s, 0.970 and 0.959 at dp =
     0.01 over 4-5 s, the spread the tolerance allows for)."""
-    h, _, _ = settled
+    h, _ = settled
     m = _window(h)
     ratio = h[sensor][m].mean() / (RHO * G * (h["h"][m] - y)).mean()
     assert ratio == pytest.approx(1.0, abs=0.05)
@@ -77,16 +86,11 @@ def test_the_water_piled_against_the_far_wall_after_a_dam_break_presses_hydrosta
 
 @pytest.mark.parametrize("sensor, y", [("s0", 0.01), ("s1", 0.025)])
 def test_the_sensor_row_averages_out_the_step_to_step_oscillation(settled, sensor, y):
-    """The same window: the raw step readings change by 12-23 % of the reading RMS from one step to the
-    next (the MPS pressure's oscillation; measured 0.119 and 0.225), the rows of a 0.01 s output interval
-    (their means) by 1.3-2.3 % (row-to-row RMS under 5 %)."""
-    h, dt, summary = settled
+    """The same window: the step readings change by 12-23 % of the reference from one step to the next
+    (the MPS pressure's oscillation; measured 0.119 and 0.225 from a row every step), the rows of the
+    0.01 s output interval (their means) by 1.3-2.3 % (row-to-row RMS under 5 %)."""
+    h, swing = settled
     m = _window(h)
-    p = h[sensor][m]
     scale = (RHO * G * (h["h"][m] - y)).mean()
-    per_row = int(round(0.01 / dt))
-    rows = p[: len(p) // per_row * per_row].reshape(-1, per_row).mean(axis=1)
-    assert np.sqrt(np.mean(np.diff(p) ** 2)) / scale > 0.08
-    assert np.sqrt(np.mean(np.diff(rows) ** 2)) / scale < 0.05
-    whole = h[sensor][1:]                           # a row every step; the first row is t = 0's reading
-    assert summary[sensor]["step_to_step_rms"] == pytest.approx(np.sqrt(np.mean(np.diff(whole) ** 2)), rel=1e-9)
+    assert swing[sensor] / scale > 0.08
+    assert np.sqrt(np.mean(np.diff(h[sensor][m]) ** 2)) / scale < 0.05
