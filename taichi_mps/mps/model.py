@@ -142,10 +142,8 @@ class MPSModel:
         self.collisions = Collisions(f, self.cells, dp, d.collision_distance, d.collision_restitution,
                                      d.wall_collision_distance, scene.collision_time, self.coupling,
                                      rho * self.particle_area)
-        sensed = [g for g in scene.gauges if g.type == "pressure"]
         #: the ``pressure`` gauges, read at every step (None without one)
-        self.sensors = (PressureSensors(f, [g.point for g in sensed], [g.radius or 2.0 * dp for g in sensed])
-                        if sensed else None)
+        self.sensors = PressureSensors.for_scene(f, scene)
         retreat = self.paddle.retreat if self.paddle is not None else 0.0
         self.guard = DivergenceGuard(f, particles.kind, dp, -0.5 * dp - retreat, scene.tank.length + 0.5 * dp,
                                      -0.5 * dp, scene.tank.height, self.max_neighbours)

@@ -18,6 +18,7 @@ oscillation) is in the readings, not in the row-to-row series (measured in docs/
 "Wall pressure").
 """
 import math
+from typing import Optional
 
 import numpy as np
 import taichi as ti
@@ -27,9 +28,23 @@ from taichi_mps.geometry.lattice import DUMMY
 
 @ti.data_oriented
 class PressureSensors:
-    """The scene's ``pressure`` gauges, in the order given: ``points`` (m, (G, 2)) and ``radii`` (m, G)."""
+    """The scene's ``pressure`` gauges, in the order given: ``names``, ``points`` (m, (G, 2)) and ``radii``
+    (m, G)."""
 
-    def __init__(self, fields, points, radii):
+    #: the running sums (zeroed at the start, kept in checkpoints)
+    _SAVED = ("total", "samples", "last", "square", "change", "changes", "readings", "has_last")
+
+    @classmethod
+    def for_scene(cls, fields, scene) -> Optional["PressureSensors"]:
+        """The sensors of ``scene``'s ``pressure`` gauges (radius two spacings unless given), or None."""
+        sensed = [g for g in scene.gauges if g.type == "pressure"]
+        if not sensed:
+            return None
+        return cls(fields, [g.name for g in sensed], [g.point for g in sensed],
+                   [g.radius or 2.0 * scene.spacing for g in sensed])
+
+    def __init__(self, fields, names, points, radii):
+        self.names = list(names)
         self.n = fields.n
         self.count = g = len(radii)
         self.serial = fields.streaming_serial
@@ -54,9 +69,8 @@ class PressureSensors:
         self.has_last = ti.field(ti.i32, g)
         self.point.from_numpy(np.asarray(points, dtype=np.float64).reshape(g, 2))
         self.radius.from_numpy(np.asarray(radii, dtype=np.float64))
-        for f in (self.total, self.samples, self.last, self.square, self.change, self.changes, self.readings,
-                  self.has_last):
-            f.fill(0)
+        for name in self._SAVED:
+            getattr(self, name).fill(0)
 
     @ti.func
     def _reading(self, s):
@@ -109,13 +123,19 @@ class PressureSensors:
         """Each sensor's mean over the steps since the last call (G,), the running sums then cleared. With
         no step since then (the first row) the present step is read; a sensor whose disc held no particle
         at any of the steps reads NaN."""
-        if not self.samples.to_numpy().any():     # no step since the last row: the present one
+        samples = self.samples.to_numpy()
+        if not samples.any():                     # no step since the last row: the present one
             self._accumulate(0)
-        samples, totals = self.samples.to_numpy(), self.total.to_numpy()
+            samples = self.samples.to_numpy()
+        totals = self.total.to_numpy()
         self.total.fill(0.0)
         self.samples.fill(0)
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(samples > 0, totals / np.maximum(samples, 1), math.nan)
+
+    def row(self) -> dict:
+        """:meth:`read` by gauge name (the ``pressure`` columns of a ``gauges.csv`` row)."""
+        return dict(zip(self.names, self.read().tolist()))
 
     def oscillation(self) -> list[dict]:
         """Per sensor, over the run's steps (a resumed run's included): ``step_to_step_rms`` (Pa), the RMS change of the
@@ -133,8 +153,6 @@ class PressureSensors:
                         "changes": int(n[k])})
         return out
 
-    _SAVED = ("total", "samples", "last", "square", "change", "changes", "readings", "has_last")
-
     def state_dict(self) -> dict:
         """The running sums (a checkpoint between rows resumes the interval's mean and the oscillation's sums)."""
         return {f"sensor_{name}": getattr(self, name).to_numpy() for name in self._SAVED}
@@ -144,6 +162,6 @@ class PressureSensors:
             field = getattr(self, name)
             saved = state.get(f"sensor_{name}")
             if saved is not None and len(saved) == self.count:
-                field.from_numpy(np.asarray(saved, dtype=field.to_numpy().dtype))
+                field.from_numpy(np.asarray(saved))        # a checkpoint keeps each sum's dtype
             else:
                 field.fill(0)

@@ -31,6 +31,8 @@ A gauge with no particle to read reports NaN.
 """
 from __future__ import annotations
 
+from typing import Optional
+
 import numpy as np
 
 from taichi_mps.geometry.lattice import FLUID
@@ -39,9 +41,9 @@ from taichi_mps.geometry.surface import front_position, runup_elevation, surface
 from taichi_mps.setup.particles import lattice_geometry
 
 
-def evaluate_gauges(scene, state: dict, pressures=None) -> dict:
-    """One row of ``gauges.csv`` from ``state``; ``pressures``: the sensors' readings, in the order of the
-    scene's ``pressure`` gauges (None: the row leaves those out)."""
+def evaluate_gauges(scene, state: dict, pressures: Optional[dict] = None) -> dict:
+    """One row of ``gauges.csv`` from ``state``; ``pressures``: the sensors' readings by gauge name
+    (:meth:`~taichi_mps.mps.pressure_sensors.PressureSensors.row`; None: the row leaves those out)."""
 
     dp = scene.spacing
     cell = lattice_geometry(scene)
@@ -49,7 +51,6 @@ def evaluate_gauges(scene, state: dict, pressures=None) -> dict:
     fluid = state["kind"] == FLUID
     pos = state["position"][fluid]
     out = {}
-    sensed = iter(() if pressures is None else pressures)
     for g in scene.gauges:
         if g.type == "elevation":
             level = scene.still_water_level or 0.0
@@ -62,7 +63,7 @@ def evaluate_gauges(scene, state: dict, pressures=None) -> dict:
             out[g.name] = runup_elevation(pos, dp, scene.beach.start, scene.beach.slope, scene.still_water_level,
                                           half_row, g.level)
         elif g.type == "pressure" and pressures is not None:
-            out[g.name] = float(next(sensed))
+            out[g.name] = pressures[g.name]
     return out
 
 

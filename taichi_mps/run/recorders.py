@@ -83,7 +83,7 @@ class Recorders:
     def record(self, time: float, state: dict):
         """Every record's row at ``time`` from the model and ``state`` (a numpy copy of this step's)."""
         sensors = self.model.sensors
-        gauges = evaluate_gauges(self.scene, state, sensors.read() if sensors is not None else ())
+        gauges = evaluate_gauges(self.scene, state, sensors.row() if sensors is not None else None)
         self.history["t"].append(time)
         for k, v in gauges.items():
             self.history.setdefault(k, []).append(v)

@@ -50,8 +50,7 @@ def _sensor_oscillation(sim) -> Optional[dict]:
     sensors = sim.model.sensors
     if sensors is None:
         return None
-    names = [g.name for g in sim.scene.gauges if g.type == "pressure"]
-    return dict(zip(names, sensors.oscillation()))
+    return dict(zip(sensors.names, sensors.oscillation()))
 
 
 def run_summary(sim) -> dict:
